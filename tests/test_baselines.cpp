@@ -6,6 +6,7 @@
 #include "isosym/eval.hpp"
 #include "isosym/io.hpp"
 #include "isosym/shapes.hpp"
+#include "isosym/spectral.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -144,6 +145,41 @@ TEST(BaselineZoomOut, PentapusRotationsNotFound) {
   EXPECT_LT(r.result.symmetries.size(), 10u);
 }
 
+// Involutive ZoomOut: from a noisy functional map of the humanoid's mirror, projecting each
+// C onto the involutions (C = Cᵀ, C² = I) gives a map that is its own inverse far more
+// closely, and no less accurate, than plain ZoomOut from the same start.
+TEST(BaselineZoomOut, InvolutiveProjectionGivesAnInvolution) {
+  const GeneratedShape g = small_humanoid();
+  const TriMesh mesh(g.V, g.F);
+  EigenOptions eo;
+  eo.count = 60;
+  const LaplaceEigenbasis basis = laplace_eigenbasis(mesh, eo);
+  const int n = mesh.num_vertices(), k0 = 20;
+  const std::vector<int>& truth = g.symmetries[1];
+  Eigen::MatrixXd PT(n, k0);
+  for (int v = 0; v < n; ++v) PT.row(v) = basis.eigenvectors.row(truth[v]).head(k0);
+  Eigen::MatrixXd C0 = basis.eigenvectors.leftCols(k0).transpose() * basis.mass.asDiagonal() * PT;
+  std::srand(7);
+  C0 += 0.25 * Eigen::MatrixXd::Random(k0, k0);
+  const auto run = [&](bool involution) { return zoomout_refine(basis, C0, {60, 5, involution, 400, &mesh}); };
+  const std::vector<int> plain = run(false), invol = run(true);
+  const GeodesicSolver solver(mesh);
+  const double diameter = approximate_geodesic_diameter(solver);
+  const auto involution_error = [&](const std::vector<int>& T) {
+    std::vector<int> TT(n), id(n);
+    for (int v = 0; v < n; ++v) TT[v] = T[T[v]];
+    std::iota(id.begin(), id.end(), 0);
+    return map_error(mesh, TT, id, diameter);
+  };
+  const double e_plain = map_error(mesh, plain, truth, diameter), e_invol = map_error(mesh, invol, truth, diameter);
+  const double i_plain = involution_error(plain), i_invol = involution_error(invol);
+  std::printf("humanoid zoomout from a noisy C0: error %.5f / %.5f, T∘T error %.5f / %.5f (plain / involutive)\n",
+              e_plain, e_invol, i_plain, i_invol);
+  EXPECT_LT(e_invol, 0.01);
+  EXPECT_LE(e_invol, e_plain * 1.05);
+  EXPECT_LT(i_invol, 0.5 * i_plain);
+}
+
 // Paper Figs. 7-8: in R^2 the human's canonical form shows its reflection (the best ICP
 // optimum, with a small residual); in R^3 it does not reliably (a rotation fits better and
 // the reflection's residual is higher). The dense pull-back of the R^2 form cannot tell the
@@ -239,7 +275,7 @@ TEST(BaselineRealData, ToscaMichaelReflectionInR2) {
 TEST(BaselineHybrid, PentapusKeepsD5) {
   const GeneratedShape shape = make_pentapus();
   const TriMesh mesh(shape.V, shape.F);
-  const SymmetryResult r = detect_symmetries_with("isosym-zoomout", mesh);
+  const SymmetryResult r = detect_symmetries_with("isosym", mesh);
   EXPECT_EQ(r.group.name, "D5");
   EXPECT_EQ(r.symmetries.size(), 10u);
   EXPECT_EQ(count_kind(r, "rotation"), 4);
@@ -252,7 +288,7 @@ TEST(BaselineHybridRealData, MichaelReflectionSharperThanGmdsAlone) {
   const SymmetryResult plain = detect_symmetries(mesh);
   const SymmetryResult hybrid = refine_symmetries_spectrally(mesh, plain);
   const double a = tosca_reflection_dc("michael0", plain, mesh), b = tosca_reflection_dc("michael0", hybrid, mesh);
-  std::printf("michael0 d_C: isosym %.5f, isosym-zoomout %.5f\n", a, b);
+  std::printf("michael0 d_C: isosym-gmds %.5f, isosym %.5f\n", a, b);
   EXPECT_LT(b, a);
   EXPECT_LE(b, 0.004);  // issue 3's median target, met here by the hybrid (0.0032 measured)
 }

@@ -78,4 +78,14 @@ Colours base_colours(
   return C;
 }
 
+void add_zoomout_options(CLI::App& cmd, ZoomOutOptions& options) {
+  cmd.add_option("--zoomout-k", options.k_final, "zoomout, isosym: final number of eigenfunctions")
+      ->capture_default_str();
+  cmd.add_option("--zoomout-step", options.step, "zoomout, isosym: eigenfunctions added per iteration")
+      ->capture_default_str();
+  cmd.add_option("--zoomout-subsample", options.subsample,
+                 "zoomout, isosym: intermediate point maps on this many vertices (0 = all)")
+      ->capture_default_str();
+}
+
 }  // namespace isosym::cli

@@ -2,6 +2,7 @@
 // Shared pieces of the isosym command-line tool: exit codes, progress bar, mesh loading.
 #pragma once
 
+#include "isosym/baselines.hpp"
 #include "isosym/common.hpp"
 #include "isosym/geodesic.hpp"
 #include "isosym/io.hpp"
@@ -62,6 +63,9 @@ void print_json(const nlohmann::json& j);
 
 /// Registers the foundation commands (info, geodesic, sample, distances, generate).
 void add_mesh_commands(CLI::App& app);
+
+/// --zoomout-k, --zoomout-step, --zoomout-subsample (zoomout and isosym).
+void add_zoomout_options(CLI::App& cmd, isosym::ZoomOutOptions& options);
 /// Registers `detect` (full symmetry detection with report files).
 void add_detect_commands(CLI::App& app);
 /// Registers `eval-dataset` (detect + evaluate over ../shared/data).

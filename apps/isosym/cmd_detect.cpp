@@ -39,15 +39,14 @@ void add_detect_commands(CLI::App& app) {
   auto mo = std::make_shared<MethodOptions>();
   in->add_to(*cmd);
   cmd->add_option("--method", *method,
-                  "isosym (this paper), or a baseline: ovsjanikov (Ovsjanikov et al. 2008), "
+                  "isosym (this paper's detection, then each reflection polished by involutive "
+                  "ZoomOut), isosym-gmds (the paper's pipeline alone), or a baseline: ovsjanikov "
+                  "(Ovsjanikov et al. 2008), "
                   "canonical / canonical3 (canonical forms in R^2 / R^3), zoomout (functional "
                   "maps + ZoomOut)")
       ->check(CLI::IsMember(method_names()))
       ->capture_default_str();
-  cmd->add_option("--zoomout-k", mo->zoomout.k_final, "zoomout: final number of eigenfunctions")
-      ->capture_default_str();
-  cmd->add_option("--zoomout-step", mo->zoomout.step, "zoomout: eigenfunctions added per iteration")
-      ->capture_default_str();
+  add_zoomout_options(*cmd, mo->zoomout);
   cmd->add_option("--canonical-samples", mo->canonical.samples,
                   "canonical: samples embedded by SMACOF")
       ->capture_default_str();

@@ -176,18 +176,20 @@ void add_eval_dataset_command(CLI::App& app) {
   auto opts = std::make_shared<SymmetryOptions>();
   auto quiet = std::make_shared<bool>(false);
   auto methods = std::make_shared<std::string>();
+  auto zoomout = std::make_shared<ZoomOutOptions>();
   cmd->add_option("--data", *data, "Data folder (the shared/data layout)")->capture_default_str();
   cmd->add_option("--methods", *methods,
-                  "Compare methods in one table: 'all' or a comma list of isosym, ovsjanikov, "
-                  "canonical, canonical3, zoomout");
+                  "Compare methods in one table: 'all' or a comma list of isosym, isosym-gmds, "
+                  "ovsjanikov, canonical, canonical3, zoomout");
   cmd->add_option("--only", *filter, "Only shapes whose name contains this");
   cmd->add_option("--json", *json_out, "Also write all rows as JSON here");
   cmd->add_option("-m,--samples", opts->samples, "Farthest-point samples M")->capture_default_str();
+  add_zoomout_options(*cmd, *zoomout);
   cmd->add_flag("-q,--quiet", *quiet, "No progress on stderr");
   cmd->add_flag("-v,--verbose", [opts](int64_t) {
     opts->log = [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); };
   }, "Log each detection stage on stderr");
-  cmd->callback([data, json_out, filter, opts, quiet, methods] {
+  cmd->callback([data, json_out, filter, opts, quiet, methods, zoomout] {
     const std::vector<Shape> shapes = dataset_shapes(*data);
     if (shapes.empty()) throw InvalidInput(*data + ": no shapes with ground truth found");
     if (!methods->empty()) {
@@ -205,6 +207,7 @@ void add_eval_dataset_command(CLI::App& app) {
       }
       MethodOptions mo;
       mo.isosym = *opts;
+      mo.zoomout = *zoomout;
       run_methods_table(shapes, list, *filter, mo, *quiet, *json_out);
       return;
     }
@@ -218,7 +221,10 @@ void add_eval_dataset_command(CLI::App& app) {
       if (!*quiet) std::fprintf(stderr, "eval-dataset: %s\n", shape.name.c_str());
       const TriMesh mesh = read_mesh(shape.mesh);
       const auto t0 = std::chrono::steady_clock::now();
-      const SymmetryResult r = detect_symmetries(mesh, *opts);
+      MethodOptions mo;
+      mo.isosym = *opts;
+      mo.zoomout = *zoomout;
+      const SymmetryResult r = detect_symmetries_with("isosym", mesh, mo);
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const GeodesicSolver solver(mesh);
       nlohmann::json row = {{"shape", shape.name}, {"family", shape.family},

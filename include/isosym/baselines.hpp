@@ -102,12 +102,15 @@ class NearestRowSearch {
 struct ZoomOutOptions {
   std::function<void(const std::string&)> log;
   int k_init = 20;   ///< size of the initial diagonal ±1 functional map
-  int k_final = 100; ///< ZoomOut upsamples to this many eigenfunctions
-  /// Eigenfunctions added per ZoomOut iteration. Melzi et al. use 1; 4 costs a third as much
-  /// (each iteration is an exact nearest-neighbour search in up to k_final dimensions over
-  /// all vertex pairs) and measured as good on TOSCA: d_C 0.0030 vs 0.0039 (michael0), 0.0069
-  /// vs 0.0069 (dog1) for steps 4 vs 1.
-  int step = 4;
+  /// ZoomOut upsamples to this many eigenfunctions. Median d_C over the 23 TOSCA and FAUST
+  /// shapes (isosym / zoomout): 0.0073 / 0.0076 at 100 in steps of 4 without the involutive
+  /// projection; 0.0047 / 0.0065 at 250 in steps of 10 on a 1000-vertex subsample with it.
+  int k_final = 250;
+  /// Eigenfunctions added per ZoomOut iteration. Melzi et al. use 1; each iteration is an
+  /// exact nearest-neighbour search in up to k_final dimensions. At k_final = 100, step 4
+  /// measured as good as 1 on TOSCA (d_C 0.0030 vs 0.0039 michael0, 0.0069 both dog1); at
+  /// 250, 10 as good as 4 (centaur1 0.0110 vs 0.0087, victoria1 0.0105 vs 0.0133).
+  int step = 10;
   /// Signs without ground truth: the first `signature_eigenfunctions` of multiplicity one are
   /// signed by the Ovsjanikov E(s) test; the `candidates` best non-trivial signatures each
   /// give a nearest-neighbour map whose projected functional map signs all k_init functions;
@@ -122,6 +125,10 @@ struct ZoomOutOptions {
   double accept_relative = 1.3;
   double accept_cap = 0.03;
   double repeated_tolerance = 0.02;  ///< as OvsjanikovOptions::repeated_tolerance
+  /// Refine reflections (order-2, orientation-reversing maps) with their functional maps
+  /// projected onto involutions at each ZoomOut step.
+  bool involutive_reflections = true;
+  int subsample = 1000;  ///< see ZoomOutRefineOptions::subsample
   MapMeasureOptions measure;
   EigenOptions eigen;  ///< count is raised to k_final
 };
@@ -150,8 +157,19 @@ ZoomOutResult zoomout_symmetries(const TriMesh& mesh, const ZoomOutOptions& opti
 
 /// One ZoomOut refinement of a point map T0 (self-map) from k_init to k_final (Alg. 1).
 /// \param[in] basis  eigenbasis with at least k_final eigenfunctions
+struct ZoomOutRefineOptions {
+  int k_final = 100;
+  int step = 4;
+  /// Project each functional map onto the involutive orthogonal matrices (C = Cᵀ, C² = I),
+  /// as the map of an isometric reflection must be.
+  bool involution = false;
+  /// Intermediate point maps only for this many vertices (Euclidean farthest points, at least
+  /// 2 k_final; 0 = all); needs `mesh`.
+  int subsample = 0;
+  const TriMesh* mesh = nullptr;
+};
 std::vector<int> zoomout_refine(const LaplaceEigenbasis& basis, const Eigen::MatrixXd& C0,
-                                int k_final, int step);
+                                const ZoomOutRefineOptions& options);
 
 /// isosym's detection with each non-identity dense map then refined by ZoomOut, started from
 /// the map's own functional map on k_init eigenfunctions (so the signs, the rotations and the
@@ -210,7 +228,8 @@ struct MethodOptions {
   ZoomOutOptions zoomout;
 };
 
-/// "isosym", "isosym-zoomout" (isosym, then refine_symmetries_spectrally), "ovsjanikov",
+/// "isosym" (detect_symmetries, then refine_symmetries_spectrally: the default pipeline),
+/// "isosym-gmds" (detect_symmetries alone: the paper's pipeline), "ovsjanikov",
 /// "canonical" (R^2), "canonical3" (R^3), "zoomout".
 std::vector<std::string> method_names();
 

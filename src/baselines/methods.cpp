@@ -5,13 +5,13 @@
 namespace isosym {
 
 std::vector<std::string> method_names() {
-  return {"isosym", "isosym-zoomout", "ovsjanikov", "canonical", "canonical3", "zoomout"};
+  return {"isosym", "isosym-gmds", "ovsjanikov", "canonical", "canonical3", "zoomout"};
 }
 
 SymmetryResult detect_symmetries_with(const std::string& method, const TriMesh& mesh,
                                       const MethodOptions& options, const ProgressFn& progress) {
-  if (method == "isosym") return detect_symmetries(mesh, options.isosym, progress);
-  if (method == "isosym-zoomout")
+  if (method == "isosym-gmds") return detect_symmetries(mesh, options.isosym, progress);
+  if (method == "isosym")
     return refine_symmetries_spectrally(mesh, detect_symmetries(mesh, options.isosym, progress),
                                         options.zoomout, progress);
   if (method == "ovsjanikov") return ovsjanikov_symmetries(mesh, options.ovsjanikov, progress);

@@ -5,10 +5,13 @@
 #include "isosym/baselines.hpp"
 #include "isosym/sampling.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numeric>
 
 namespace isosym {
@@ -175,24 +178,68 @@ OvsjanikovResult ovsjanikov_symmetries(const TriMesh& mesh, const OvsjanikovOpti
   return out;
 }
 
+// Nearest involutive orthogonal matrix to C: an isometric involution T has C orthogonal with
+// C² = I, i.e. symmetric with eigenvalues ±1; the projection keeps the eigenvectors of the
+// symmetric part and rounds its eigenvalues to their signs.
+Eigen::MatrixXd nearest_involution(const Eigen::MatrixXd& C) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (C + C.transpose()));
+  const Eigen::VectorXd s = es.eigenvalues().unaryExpr([](double x) { return x < 0 ? -1.0 : 1.0; });
+  return es.eigenvectors() * s.asDiagonal() * es.eigenvectors().transpose();
+}
+
+// Deterministic, spread-out vertex subset: Euclidean farthest points from vertex 0.
+std::vector<int> euclidean_farthest_points(const TriMesh& mesh, int count) {
+  const Eigen::Index n = mesh.num_vertices();
+  std::vector<int> out;
+  Eigen::VectorXd dist = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
+  int next = 0;
+  for (int c = 0; c < count; ++c) {
+    out.push_back(next);
+    const Eigen::RowVector3d p = mesh.V().row(next);
+    dist = dist.cwiseMin((mesh.V().rowwise() - p).rowwise().squaredNorm());
+    dist.maxCoeff(&next);
+  }
+  return out;
+}
+
 std::vector<int> zoomout_refine(const LaplaceEigenbasis& basis, const Eigen::MatrixXd& C0,
-                                int k_final, int step) {
+                                const ZoomOutRefineOptions& options) {
   const int available = static_cast<int>(basis.eigenvectors.cols());
+  const int k_final = options.k_final, step = options.step;
+  const Eigen::Index n = basis.eigenvectors.rows();
   if (k_final > available || C0.rows() != C0.cols() || C0.rows() > k_final || step < 1)
     throw InvalidInput("zoomout_refine: need square C0 of size <= k_final <= #eigenfunctions, step >= 1");
   // Melzi et al. 2019, Alg. 1: alternate the point map T(x) = argmin_y |Φ_k(y) - Φ_k(x) C|
   // (since φ_j∘T ≈ Σ_i C_ij φ_i) and the functional map of T on k + step functions.
-  Eigen::MatrixXd C = C0;
+  // With a subsample S (their accelerated variant) the point map is sought only for x in S
+  // (images still among all vertices) and C is the least-squares fit Φ_S C ≈ Φ_T(S); the
+  // last map is computed for every vertex.
+  const bool sub = options.subsample > 0 && options.subsample < n && options.mesh;
+  const std::vector<int> S = sub ? euclidean_farthest_points(*options.mesh, std::max(options.subsample, 2 * k_final))
+                                 : std::vector<int>{};
+  Eigen::MatrixXd C = options.involution ? nearest_involution(C0) : C0;
   int k = static_cast<int>(C0.rows());
-  std::vector<int> T;
   for (;;) {
     const Eigen::MatrixXd Phi = basis.eigenvectors.leftCols(k);
-    T = nearest_rows(Phi * C, Phi);
-    if (k >= k_final) break;
-    k = std::min(k + step, k_final);
-    C = functional_map(basis, T, k);
+    if (!sub || k >= k_final) {
+      const std::vector<int> T = nearest_rows(Phi * C, Phi);
+      if (k >= k_final) return T;
+      k = std::min(k + step, k_final);
+      C = functional_map(basis, T, k);
+    } else {
+      Eigen::MatrixXd PhiS(S.size(), k);
+      for (size_t r = 0; r < S.size(); ++r) PhiS.row(r) = Phi.row(S[r]);
+      const std::vector<int> TS = nearest_rows(PhiS * C, Phi);
+      k = std::min(k + step, k_final);
+      Eigen::MatrixXd A(S.size(), k), B(S.size(), k);
+      for (size_t r = 0; r < S.size(); ++r) {
+        A.row(r) = basis.eigenvectors.row(S[r]).head(k);
+        B.row(r) = basis.eigenvectors.row(TS[r]).head(k);
+      }
+      C = (A.transpose() * A).ldlt().solve(A.transpose() * B);
+    }
+    if (options.involution) C = nearest_involution(C);
   }
-  return T;
 }
 
 ZoomOutResult zoomout_symmetries(const TriMesh& mesh, const ZoomOutOptions& options,
@@ -246,7 +293,7 @@ ZoomOutResult zoomout_symmetries(const TriMesh& mesh, const ZoomOutOptions& opti
     C0(0, 0) = 1;  // constants map to constants
     for (size_t k = 0; k < used.size(); ++k)
       if (used[k] < k_init) C0(used[k], used[k]) = ((mask >> k) & 1u) ? -1 : 1;
-    const std::vector<int> T0 = zoomout_refine(basis, C0, k_init, options.step);
+    const std::vector<int> T0 = zoomout_refine(basis, C0, {k_init, options.step});
     ZoomOutCandidate c;
     c.signs = scan.scores[r].signs;
     c.energy = scan.scores[r].energy;
@@ -267,7 +314,7 @@ ZoomOutResult zoomout_symmetries(const TriMesh& mesh, const ZoomOutOptions& opti
     if (c.identity || refined_count >= options.refine) continue;
     report_progress(progress, "zoomout", double(refined_count) / options.refine);
     ++refined_count;
-    refined[i] = zoomout_refine(basis, starts[i], k_final, options.step);
+    refined[i] = zoomout_refine(basis, starts[i], {k_final, options.step, false, options.subsample, &mesh});
     c.refined = true;
     c.identity = is_identity(refined[i]);
     c.distortion_mean = c.identity ? 0 : mean_distortion(solver, fps, refined[i], diameter);
@@ -324,7 +371,10 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
   for (size_t k = 1; k < detected.symmetries.size(); ++k) {
     report_progress(progress, "zoomout", double(k - 1) / detected.symmetries.size());
     const std::vector<int>& T0 = detected.symmetries[k].map;
-    const std::vector<int> T = zoomout_refine(basis, functional_map(basis, T0, k_init), k_final, options.step);
+    const bool involution = options.involutive_reflections && detected.symmetries[k].kind == "reflection";
+    const std::vector<int> T =
+        zoomout_refine(basis, functional_map(basis, T0, k_init),
+                       {k_final, options.step, involution, options.subsample, &mesh});
     // GMDS minimises exactly this distortion, so the refined map is rarely lower in it; the
     // refined map is kept while it is still the same symmetry (mean d_Π to the original over
     // the samples at most δ) and not the identity: ZoomOut's smoothness brings the map closer
@@ -343,7 +393,7 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
     moved /= std::max<size_t>(1, fps.samples.size());
     const bool keep = !identity && moved <= detected.delta;
     logf(options.log,
-         "isosym-zoomout: symmetry %zu: moved %.4f (delta %.4f), mean distortion before %.5f of the diameter%s",
+         "spectral refinement: symmetry %zu: moved %.4f (delta %.4f), mean distortion before %.5f of the diameter%s",
          k, moved, detected.delta, before, keep ? "" : " (kept the original)");
     maps.push_back(keep ? T : T0);
   }

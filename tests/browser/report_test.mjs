@@ -146,6 +146,8 @@ try {
     check(reportBytes < 5e6, `report under 5 MB (${(reportBytes / 1e6).toFixed(2)} MB)`);
 
     const page = await browser.newPage({ viewport: { width: 1400, height: 1000 } });
+    // Software WebGL on 2 busy cores can take well over playwright's 30 s default.
+    page.setDefaultTimeout(120000);
     const folderUrl = pathToFileURL(rep.dir).href + '/';
     const outside = [];
     const errors = [];
@@ -158,7 +160,7 @@ try {
     });
     const t0 = Date.now();
     await page.goto(pathToFileURL(index).href);
-    await page.waitForFunction(() => document.body.dataset.state === 'ready', null, { timeout: 30000 });
+    await page.waitForFunction(() => document.body.dataset.state === 'ready', null, { timeout: 120000 });
     const openSeconds = (Date.now() - t0) / 1000;
     console.log(`  opened and drawn in ${openSeconds.toFixed(2)} s`);
     check(openSeconds < 10, `page ready in ${openSeconds.toFixed(2)} s (target 2 s)`);
