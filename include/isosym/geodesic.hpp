@@ -52,7 +52,8 @@ class GeodesicSolver {
   MatrixXfR distance_matrix(const std::vector<int>& sources, const ProgressFn& progress = {},
                             const FastMarchingOptions& options = {}) const;
 
-  struct Corner;  // implementation detail (public so the .cpp can use it in helpers)
+  struct Target;  // implementation details (public so the .cpp can use them in helpers)
+  struct Corner;
   struct Scratch;
 
  private:
@@ -60,8 +61,10 @@ class GeodesicSolver {
              double stop_radius) const;
 
   const TriMesh* mesh_ = nullptr;
-  std::vector<int> corner_offsets_;   // per vertex: the updates that read from it
+  std::vector<int> target_offsets_;  // per vertex: the neighbours it updates
+  std::vector<Target> targets_;      // each with its edge update and its triangle updates
   std::vector<Corner> corners_;
+  std::vector<int> corner_offsets_;  // per vertex: where its triangle updates start
 };
 
 /// Vertex distance maps computed on demand and kept (SPEC §4: never an n×n matrix; only the

@@ -9,24 +9,34 @@
 
 #include "geodesic/indexed_heap.hpp"
 
+#include <Eigen/Geometry>
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 
 namespace isosym {
 
-// One way to update the vertex `target` from two already-reached vertices p, q: in a planar
-// frame with p = (0,0), q = (c,0), the target at (cx, cy), cy > 0. For an obtuse corner the
-// (p, q) pair may be an unfolded vertex W rather than a neighbour, giving an acute virtual
-// triangle.
+// One way to update a neighbour `target` of the accepted vertex p from p and a second
+// already-reached vertex q: in a planar frame with p = (0,0), q = (c,0), the target at (cx, cy),
+// cy > 0. For an obtuse corner the (p, q) pair may be an unfolded vertex W rather than a
+// neighbour, giving an acute virtual triangle. Floats: the scheme's error is ~1e-3, and small
+// records cut the memory traffic of the hot loop.
 struct GeodesicSolver::Corner {
-  int target, q;  // p is the vertex whose list holds the corner
-  // |pq|, target position, |p target|, |q target|, 1 / (2 |pq|). Floats: the scheme's error
-  // is ~1e-3, and 32-byte corners halve the memory traffic of the hot loop.
-  float c, cx, cy, lp, lq, inv_2c;
+  int q;
+  float c, cx, cy, inv_2c;  // |pq|, target position, 1 / (2 |pq|)
+};
+
+// A vertex that p updates: the edge update T_p + |p target| (along an unfolded edge for a
+// virtual W) and the triangle updates corners_[b, end), b being the previous target's end
+// (corner_offsets_[p] for p's first target).
+struct GeodesicSolver::Target {
+  int target;
+  float edge;
+  int end;
 };
 
 namespace {
@@ -35,13 +45,17 @@ struct FullCorner {
   int target, p, q;
   double c, cx, cy, lp, lq;
 };
+
+// Per-vertex march state: kUnreached, or 2 f when front f reached it, 2 f + 1 once accepted;
+// one load answers both "accepted?" and "same front?".
+constexpr int kUnreached = -2;
 }  // namespace
 
 struct GeodesicSolver::Scratch {
-  std::vector<double> T;
-  std::vector<char> accepted;
-  std::vector<int> front;  // which source's front reached each vertex
-  detail::IndexedHeap heap;
+  std::vector<int> state;
+  std::vector<int> reached;  // vertices whose state is not kUnreached
+  detail::QuaternaryHeap heap;
+  bool clean = false;  // state all kUnreached, heap empty (a march left early otherwise)
 };
 
 namespace {
@@ -54,6 +68,27 @@ FullCorner make_corner(int target, int p, int q, const Eigen::Vector2d& p2,
   const Eigen::Vector2d rel = t2 - p2;
   const double x = rel.dot(u), y = std::abs(u.x() * rel.y() - u.y() * rel.x());
   return {target, p, q, (q2 - p2).norm(), x, y, (t2 - p2).norm(), (t2 - q2).norm()};
+}
+
+// Hints the cache to load the `lines` 64-byte lines from p on (a fixed count: a loop to the
+// exact end costs more in mispredicted exits than the spare lines do). Prefetches never fault.
+template <int lines>
+inline void prefetch(const void* p) {
+#if defined(__GNUC__)
+  const auto address = reinterpret_cast<std::uintptr_t>(p);  // may run past the array's end
+  for (int l = 0; l < lines; ++l)
+    __builtin_prefetch(reinterpret_cast<const void*>(address + 64 * l));
+#else
+  (void)p;
+#endif
+}
+
+// A number increasing with the angle atan2(y, x) over (-pi, pi], without the arctangent.
+double pseudo_angle(double x, double y) {
+  const double sum = std::abs(x) + std::abs(y);
+  if (sum == 0) return 0;
+  const double r = y / sum;  // in [-1, 1]
+  return x >= 0 ? r : (y >= 0 ? 2 - r : -2 - r);
 }
 
 // Position of a triangle's third vertex given its distances to p2 and q2, on the side of line
@@ -137,27 +172,79 @@ GeodesicSolver::GeodesicSolver(const TriMesh& mesh) : mesh_(&mesh) {
       if (!split) corners.push_back(make_corner(C, A, B, A2, B2, C2));
     }
   }
-  // Index corners by the vertices they read from (p and q): accepting a vertex visits exactly
-  // the updates it can enable.
+  // Index the updates by the vertices they read from (p and q, each at the origin of its own
+  // copy), grouped by target: accepting a vertex visits exactly the updates it can enable and
+  // pushes each neighbour at most once. slots: 2 * corner + (read from q).
   const int n = mesh.num_vertices();
-  corner_offsets_.assign(n + 1, 0);
+  std::vector<int> start(n + 1, 0);
   for (const FullCorner& c : corners) {
-    ++corner_offsets_[c.p + 1];
-    ++corner_offsets_[c.q + 1];
+    ++start[c.p + 1];
+    ++start[c.q + 1];
   }
-  for (int v = 0; v < n; ++v) corner_offsets_[v + 1] += corner_offsets_[v];
-  corners_.resize(2 * corners.size());
-  std::vector<int> fill(corner_offsets_.begin(), corner_offsets_.end() - 1);
+  for (int v = 0; v < n; ++v) start[v + 1] += start[v];
+  std::vector<int> slots(start[n]);
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (size_t i = 0; i < corners.size(); ++i) {
+      slots[fill[corners[i].p]++] = static_cast<int>(2 * i);
+      slots[fill[corners[i].q]++] = static_cast<int>(2 * i + 1);
+    }
+  }
+  // Targets in angular order around the reader, and each target's corners by the side of their
+  // q: the accepted neighbours of a vertex form one arc, so the hot loop's "accepted?" and
+  // "q accepted?" branches come in runs that the branch predictor follows (20-25% faster than
+  // ordering by index). Only the order changes, not the values.
+  struct Key {
+    double angle;  // of the target around the reader
+    int target;
+    double wing;  // side of q
+    int slot;
+  };
+  std::vector<Key> keys;
+  const Eigen::MatrixXd normals = area_weighted_vertex_normals(mesh);
   const auto f = [](double x) { return static_cast<float>(x); };
-  for (const FullCorner& c : corners) {
-    const float inv = f(0.5 / c.c);
-    corners_[fill[c.p]++] = {c.target, c.q, f(c.c), f(c.cx), f(c.cy), f(c.lp), f(c.lq), inv};
-    // Mirrored so that the reading vertex is at the origin.
-    corners_[fill[c.q]++] = {c.target, c.p, f(c.c), f(c.c - c.cx), f(c.cy), f(c.lq), f(c.lp), inv};
+  target_offsets_.assign(n + 1, 0);
+  corner_offsets_.assign(n + 1, 0);
+  targets_.reserve(start[n] / 2 + 1);
+  corners_.reserve(start[n]);
+  for (int v = 0; v < n; ++v) {
+    Eigen::Vector3d normal = normals.row(v).transpose();
+    if (!(normal.squaredNorm() > 0.5)) normal = Eigen::Vector3d::UnitZ();  // zero: any plane
+    const Eigen::Vector3d u = normal.unitOrthogonal(), w = normal.cross(u);
+    keys.clear();
+    for (int i = start[v]; i < start[v + 1]; ++i) {
+      const FullCorner& c = corners[slots[i] >> 1];
+      const int q = (slots[i] & 1) ? c.p : c.q;
+      const Eigen::Vector3d dt = (V.row(c.target) - V.row(v)).transpose();
+      const Eigen::Vector3d dq = (V.row(q) - V.row(v)).transpose();
+      keys.push_back({pseudo_angle(dt.dot(u), dt.dot(w)), c.target, dt.cross(dq).dot(normal),
+                      slots[i]});
+    }
+    std::stable_sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
+      if (a.angle != b.angle) return a.angle < b.angle;
+      if (a.target != b.target) return a.target < b.target;
+      return a.wing < b.wing;
+    });
+    for (size_t i = 0; i < keys.size();) {
+      const int target = keys[i].target;
+      // The smallest of the group's edge lengths (they differ only between unfoldings).
+      float edge = std::numeric_limits<float>::infinity();
+      for (; i < keys.size() && keys[i].target == target; ++i) {
+        const FullCorner& c = corners[keys[i].slot >> 1];
+        const float inv = f(0.5 / c.c);
+        if (keys[i].slot & 1) {  // mirrored so that the reading vertex is at the origin
+          corners_.push_back({c.p, f(c.c), f(c.c - c.cx), f(c.cy), inv});
+          edge = std::min(edge, f(c.lq));
+        } else {
+          corners_.push_back({c.q, f(c.c), f(c.cx), f(c.cy), inv});
+          edge = std::min(edge, f(c.lp));
+        }
+      }
+      targets_.push_back({target, edge, static_cast<int>(corners_.size())});
+    }
+    target_offsets_[v + 1] = static_cast<int>(targets_.size());
+    corner_offsets_[v + 1] = static_cast<int>(corners_.size());
   }
-  for (int v = 0; v < n; ++v)
-    std::stable_sort(corners_.begin() + corner_offsets_[v], corners_.begin() + corner_offsets_[v + 1],
-                     [](const Corner& a, const Corner& b) { return a.target < b.target; });
 }
 
 GeodesicSolver::~GeodesicSolver() = default;
@@ -173,47 +260,64 @@ void GeodesicSolver::march(const std::vector<int>& sources, const std::vector<do
       throw InvalidInput("geodesic: source " + std::to_string(s) + " out of range [0, " +
                          std::to_string(n) + ")");
   thread_local Scratch scratch;
-  auto& accepted = scratch.accepted;
-  auto& front = scratch.front;
-  front.assign(n, -1);
+  auto& state = scratch.state;
+  auto& reached = scratch.reached;
   auto& heap = scratch.heap;
-  accepted.assign(n, 0);
-  heap.reset(n);
+  // Scratch is left reset by the previous march; a full reset only for another vertex count or
+  // after a march that did not finish. With a stop radius only the reached vertices are
+  // tracked and reset; a full march reaches (nearly) all, so a plain fill is cheaper.
+  if (!scratch.clean || static_cast<int>(state.size()) != n) {
+    state.assign(n, kUnreached);
+    heap.reset(n);
+    reached.clear();
+  }
+  scratch.clean = false;
+  const bool tracked = std::isfinite(stop_radius);
   std::fill(T, T + n, kInf);
   for (size_t i = 0; i < sources.size(); ++i) {
     const double t0 = initial.empty() ? 0.0 : initial[i];
-    if (t0 < T[sources[i]]) {
-      T[sources[i]] = t0;
+    const int s = sources[i];
+    if (t0 < T[s]) {
+      if (tracked && state[s] == kUnreached) reached.push_back(s);
+      T[s] = t0;
       // Vertex sources are separate fronts; the corners of a surface-point source are one.
-      front[sources[i]] = initial.empty() ? static_cast<int>(i) : 0;
-      heap.push_or_decrease(sources[i], t0);
+      state[s] = 2 * (initial.empty() ? static_cast<int>(i) : 0);
+      heap.push_or_decrease(s, t0);
     }
   }
+  const Target* targets = targets_.data();
   const Corner* corners = corners_.data();
-  const int* offsets = corner_offsets_.data();
+  const int* offsets = target_offsets_.data();
+  const int* corner_offsets = corner_offsets_.data();
   while (!heap.empty()) {
     const auto [t, v] = heap.pop();
     if (t > stop_radius) break;
-    accepted[v] = 1;
-    // v's updates are grouped by target, so each neighbour is pushed at most once per
-    // acceptance with the best of its edge and triangle updates.
-    const int end = offsets[v + 1];
-    for (int i = offsets[v]; i < end;) {
-      const int z = corners[i].target;
-      if (accepted[z]) {
-        while (i < end && corners[i].target == z) ++i;
+    // The next vertex to accept is most likely the heap's top now: fetch its updates while this
+    // one is processed (they are read once per march, so they are rarely in cache).
+    if (!heap.empty()) {
+      const int w = heap.top();
+      prefetch<2>(targets + offsets[w]);  // ~7 targets of 12 bytes
+      prefetch<5>(corners + corner_offsets[w]);  // ~14 corners of 20 bytes
+    }
+    const int accepted_here = state[v] | 1;  // accepted, v's front
+    state[v] = accepted_here;
+    int k = corner_offsets[v];
+    for (int g = offsets[v], end = offsets[v + 1]; g < end; ++g) {
+      const Target& tg = targets[g];
+      const int z = tg.target;
+      if (state[z] & 1) {  // accepted (or unreached: -2 is even)
+        k = tg.end;
         continue;
       }
-      double tz = T[z];
-      for (; i < end && corners[i].target == z; ++i) {
-        const Corner& c = corners[i];
-        tz = std::min(tz, t + c.lp);  // edge update (along an unfolded edge for virtual W)
-        // Triangle updates need both values from the same front: mixing two sources' values
-        // in one virtual source undershoots on the line where the fronts meet.
-        if (!accepted[c.q] || front[c.q] != front[v]) continue;
-        // Triangle update, solved once: when the later of p and q is accepted. Virtual source
-        // S = (sx, sy), sy < 0, with |S p| = t and |S q| = tb; the ray S -> C meets y = 0 at
-        // x = (sx cy - cx sy) / (cy - sy), which must lie on the edge [0, c].
+      double tz = std::min(T[z], t + tg.edge);
+      for (; k < tg.end; ++k) {
+        const Corner& c = corners[k];
+        // Triangle updates need both values from the same front (mixing two sources' values
+        // in one virtual source undershoots on the line where the fronts meet), and are
+        // solved once: when the later of p and q is accepted.
+        if (state[c.q] != accepted_here) continue;
+        // Virtual source S = (sx, sy), sy < 0, with |S p| = t and |S q| = tb; the ray S -> C
+        // meets y = 0 at x = (sx cy - cx sy) / (cy - sy), which must lie on the edge [0, c].
         const double tb = T[c.q];
         const double sx = (t * t - tb * tb + c.c * c.c) * c.inv_2c;
         const double h2 = t * t - sx * sx;
@@ -226,15 +330,24 @@ void GeodesicSolver::march(const std::vector<int>& sources, const std::vector<do
         }
       }
       if (tz < T[z]) {
+        if (tracked && state[z] == kUnreached) reached.push_back(z);
         T[z] = tz;
-        front[z] = front[v];
+        state[z] = accepted_here - 1;
         heap.push_or_decrease(z, tz);
       }
     }
   }
-  if (std::isfinite(stop_radius))
-    for (int v = 0; v < n; ++v)
-      if (!accepted[v]) T[v] = kInf;
+  if (tracked) {
+    for (int v : reached) {
+      if (!(state[v] & 1)) T[v] = kInf;  // reached, but beyond the radius
+      state[v] = kUnreached;
+    }
+    reached.clear();
+  } else {
+    std::fill(state.begin(), state.end(), kUnreached);
+  }
+  heap.clear();
+  scratch.clean = true;
 }
 
 Eigen::VectorXd GeodesicSolver::distances_from(const std::vector<int>& sources,
