@@ -144,7 +144,8 @@ class SummaryReporter : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& r : runs)
-      if (r.aggregate_name == "median") medians[r.run_name.str()] = r.GetAdjustedRealTime();
+      // benchmark_name() carries the "_median" suffix that the lookup below expects.
+      if (r.aggregate_name == "median") medians[r.benchmark_name()] = r.GetAdjustedRealTime();
   }
   std::map<std::string, double> medians;  // ms per iteration
 };
