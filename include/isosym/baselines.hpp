@@ -99,6 +99,13 @@ class NearestRowSearch {
 
 // --- Functional maps + ZoomOut ----------------------------------------------------------
 
+/// EigenOptions with a 5% Lanczos margin (see ZoomOutOptions::eigen).
+inline EigenOptions zoomout_eigen_options() {
+  EigenOptions e;
+  e.oversampling_fraction = 0.05;
+  return e;
+}
+
 struct ZoomOutOptions {
   std::function<void(const std::string&)> log;
   int k_init = 20;   ///< size of the initial diagonal ±1 functional map
@@ -130,7 +137,9 @@ struct ZoomOutOptions {
   bool involutive_reflections = true;
   int subsample = 1000;  ///< see ZoomOutRefineOptions::subsample
   MapMeasureOptions measure;
-  EigenOptions eigen;  ///< count is raised to k_final
+  /// count is raised to k_final. ZoomOut needs no guard against a missed copy of a repeated
+  /// eigenvalue near k_final, so the Lanczos margin is 5% (1.0 s instead of 1.7 s at 250).
+  EigenOptions eigen = zoomout_eigen_options();
 };
 
 struct ZoomOutCandidate {

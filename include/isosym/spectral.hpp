@@ -51,6 +51,7 @@ struct EigenOptions {
   /// Extra eigenpairs computed beyond count (at least this many, and count/4), so that no
   /// copy of a repeated eigenvalue is missed (Lanczos finds copies only through rounding).
   int oversampling = 10;
+  double oversampling_fraction = 0.25;  ///< ... and at least this fraction of count
   /// Consecutive eigenvalues λ_i <= λ_j form one eigenspace when (λ_j - λ_i) <= tolerance ×
   /// λ_j (a relative gap: eigenvalues scale with 1/area). The constant eigenfunction is
   /// always alone.

@@ -80,7 +80,7 @@ LaplaceEigenbasis laplace_eigenbasis(const Laplacian& lap, const EigenOptions& o
   // eigenspaces) only through rounding, and may declare convergence with a copy missing.
   // Asking for a margin of extra pairs beyond K (and keeping the K smallest) makes that
   // far less likely: the missing copy must then escape a much larger subspace.
-  const int nev = std::min(n - 1, K + std::max(options.oversampling, K / 4));
+  const int nev = std::min(n - 1, K + std::max(options.oversampling, int(options.oversampling_fraction * K)));
   ShiftInvertOp op(lap.L, lap.mass);
   const int ncv = std::min(n, std::max(2 * nev + 1, nev + 20));
   Spectra::SymEigsShiftSolver<ShiftInvertOp> solver(op, nev, ncv, sigma);

@@ -1,0 +1,95 @@
+// SPDX-License-Identifier: MPL-2.0
+// Whole symmetry detection on a 5k-vertex TOSCA shape at M = 64, 128, 256 samples (issue 3):
+// per-stage seconds, d_C of the reflection against the ground truth, and the paper's figures
+// (Sec. 7.3: d_C ≈ 0.009 on samples, 30 / 70 / 260 s at N = 64 / 128 / 256) beside them.
+// Both the paper's pipeline (isosym-gmds) and the default one (isosym: + spectral polish) run
+// in the same process. Run: ./build/bench_detect [--shape michael0]
+#include "isosym/baselines.hpp"
+#include "isosym/eval.hpp"
+#include "isosym/io.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+using namespace isosym;
+
+namespace {
+
+std::string g_shape = "michael0";
+
+std::string tosca_dir() {
+  return std::string(ISOSYM_SHARED_DIR) + "/data/tosca_r_bcicp/Dataset/TOSCA_Isometric/vtx_5k";
+}
+
+struct Loaded {
+  TriMesh mesh;
+  GroundTruthPairs truth;
+};
+
+const Loaded& loaded() {
+  static const Loaded l = [] {
+    const std::string dir = tosca_dir();
+    Loaded x{read_mesh(dir + "/" + g_shape + ".off"), {}};
+    x.truth = read_ground_truth_pairs(dir + "/corres/" + g_shape + ".vts",
+                                      dir + "/corres/" + g_shape + ".sym.vts", x.mesh.num_vertices(), 1);
+    return x;
+  }();
+  return l;
+}
+
+// Least d_C over the orientation-reversing maps (1 when there is none).
+double reflection_dc(const SymmetryResult& r) {
+  const GeodesicSolver solver(loaded().mesh);
+  double best = 1;
+  for (size_t k = 1; k < r.symmetries.size(); ++k)
+    if (r.symmetries[k].orientation_reversing)
+      best = std::min(best, evaluate_map(solver, r.symmetries[k].map, loaded().truth, r.diameter).d_c);
+  return best;
+}
+
+void BM_Detect(benchmark::State& state, const std::string& method) {
+  const int M = static_cast<int>(state.range(0));
+  MethodOptions mo;
+  mo.isosym.samples = M;
+  SymmetryResult r;
+  for (auto _ : state) r = detect_symmetries_with(method, loaded().mesh, mo);
+  for (const auto& [stage, seconds] : r.timings_s) state.counters[stage + "_s"] = seconds;
+  state.counters["d_C"] = reflection_dc(r);
+  state.counters["symmetries"] = static_cast<double>(r.symmetries.size());
+  const double paper_s = M == 64 ? 30 : M == 128 ? 70 : 260;
+  state.counters["paper_s"] = paper_s;
+  state.counters["paper_d_C"] = 0.009;
+  state.SetLabel(g_shape + " " + method + ", paper: d_C 0.009 (samples only) in " +
+                 std::to_string(static_cast<int>(paper_s)) + " s");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // --shape NAME is ours; the rest goes to Google Benchmark.
+  std::vector<char*> args{argv[0]};
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--shape") == 0 && i + 1 < argc) g_shape = argv[++i];
+    else args.push_back(argv[i]);
+  }
+  argc = static_cast<int>(args.size());
+  argv = args.data();
+  if (!std::filesystem::exists(tosca_dir() + "/" + g_shape + ".off")) {
+    std::fprintf(stderr, "bench_detect: %s not found under %s (../shared absent?): nothing to run\n",
+                 g_shape.c_str(), tosca_dir().c_str());
+    return 0;
+  }
+  for (const std::string method : {"isosym-gmds", "isosym"})
+    benchmark::RegisterBenchmark(("detect/" + method).c_str(), BM_Detect, method)
+        ->Arg(64)->Arg(128)->Arg(256)
+        ->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3)
+        ->ReportAggregatesOnly(true)->UseRealTime();
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+}
