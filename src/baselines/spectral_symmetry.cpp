@@ -363,6 +363,8 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
   eo.count = k_final;
   report_progress(progress, "eigenbasis", 0);
   const LaplaceEigenbasis basis = laplace_eigenbasis(mesh, eo);
+  const double t_eigen = seconds_since(t_all);
+  auto t = Clock::now();
   const GeodesicSolver solver(mesh);
   FarthestPointSamples fps;
   fps.samples = detected.samples;
@@ -398,10 +400,15 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
     maps.push_back(keep ? T : T0);
   }
   report_progress(progress, "zoomout", 1.0);
+  const double t_zoomout = seconds_since(t);
+  t = Clock::now();
   MapMeasureOptions mo = options.measure;
   mo.samples = static_cast<int>(detected.samples.size());
   SymmetryResult r = measure_symmetries(mesh, maps, mo);
   r.timings_s = detected.timings_s;
+  r.timings_s["spectral_eigenbasis"] = t_eigen;
+  r.timings_s["spectral_zoomout"] = t_zoomout;
+  r.timings_s["spectral_measure"] = seconds_since(t);
   r.timings_s["spectral_refinement"] = seconds_since(t_all);
   r.timings_s["total"] = detected.timings_s.count("total") ? detected.timings_s.at("total") + seconds_since(t_all)
                                                           : seconds_since(t_all);

@@ -82,7 +82,10 @@ LaplaceEigenbasis laplace_eigenbasis(const Laplacian& lap, const EigenOptions& o
   // far less likely: the missing copy must then escape a much larger subspace.
   const int nev = std::min(n - 1, K + std::max(options.oversampling, int(options.oversampling_fraction * K)));
   ShiftInvertOp op(lap.L, lap.mass);
-  const int ncv = std::min(n, std::max(2 * nev + 1, nev + 20));
+  // Krylov dimension 2 nev + 1, but at most nev + 100: beyond that the orthogonalisation
+  // (n · ncv² per restart) costs more than the extra restarts save (250 pairs on 5k vertices:
+  // 1.1 s instead of 1.45 s, same eigenvalues).
+  const int ncv = std::min(n, std::max(std::min(2 * nev + 1, nev + 100), nev + 20));
   Spectra::SymEigsShiftSolver<ShiftInvertOp> solver(op, nev, ncv, sigma);
   solver.init();
   const int converged = static_cast<int>(solver.compute(Spectra::SortRule::LargestMagn,
