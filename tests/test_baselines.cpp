@@ -161,7 +161,7 @@ TEST(BaselineZoomOut, InvolutiveProjectionGivesAnInvolution) {
   Eigen::MatrixXd C0 = basis.eigenvectors.leftCols(k0).transpose() * basis.mass.asDiagonal() * PT;
   std::srand(7);
   C0 += 0.25 * Eigen::MatrixXd::Random(k0, k0);
-  const auto run = [&](bool involution) { return zoomout_refine(basis, C0, {60, 5, involution, 400, &mesh}); };
+  const auto run = [&](bool involution) { return zoomout_refine(basis, C0, {60, 5, involution, zoomout_subsample(mesh, 400, 60)}); };
   const std::vector<int> plain = run(false), invol = run(true);
   const GeodesicSolver solver(mesh);
   const double diameter = approximate_geodesic_diameter(solver);

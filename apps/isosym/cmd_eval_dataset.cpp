@@ -192,6 +192,9 @@ void add_eval_dataset_command(CLI::App& app) {
   cmd->callback([data, json_out, filter, opts, quiet, methods, zoomout] {
     const std::vector<Shape> shapes = dataset_shapes(*data);
     if (shapes.empty()) throw InvalidInput(*data + ": no shapes with ground truth found");
+    MethodOptions mo;
+    mo.isosym = *opts;
+    mo.zoomout = *zoomout;
     if (!methods->empty()) {
       std::vector<std::string> list;
       if (*methods == "all") {
@@ -205,9 +208,6 @@ void add_eval_dataset_command(CLI::App& app) {
           list.push_back(m);
         }
       }
-      MethodOptions mo;
-      mo.isosym = *opts;
-      mo.zoomout = *zoomout;
       run_methods_table(shapes, list, *filter, mo, *quiet, *json_out);
       return;
     }
@@ -221,9 +221,6 @@ void add_eval_dataset_command(CLI::App& app) {
       if (!*quiet) std::fprintf(stderr, "eval-dataset: %s\n", shape.name.c_str());
       const TriMesh mesh = read_mesh(shape.mesh);
       const auto t0 = std::chrono::steady_clock::now();
-      MethodOptions mo;
-      mo.isosym = *opts;
-      mo.zoomout = *zoomout;
       const SymmetryResult r = detect_symmetries_with("isosym", mesh, mo);
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const GeodesicSolver solver(mesh);

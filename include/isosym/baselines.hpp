@@ -135,7 +135,7 @@ struct ZoomOutOptions {
   /// Refine reflections (order-2, orientation-reversing maps) with their functional maps
   /// projected onto involutions at each ZoomOut step.
   bool involutive_reflections = true;
-  int subsample = 1000;  ///< see ZoomOutRefineOptions::subsample
+  int subsample = 1000;  ///< size of ZoomOutRefineOptions::subsample (zoomout_subsample; 0 = all)
   MapMeasureOptions measure;
   /// count is raised to k_final. ZoomOut needs no guard against a missed copy of a repeated
   /// eigenvalue near k_final, so the Lanczos margin is 5% (1.0 s instead of 1.7 s at 250).
@@ -167,16 +167,20 @@ ZoomOutResult zoomout_symmetries(const TriMesh& mesh, const ZoomOutOptions& opti
 /// One ZoomOut refinement of a point map T0 (self-map) from k_init to k_final (Alg. 1).
 /// \param[in] basis  eigenbasis with at least k_final eigenfunctions
 struct ZoomOutRefineOptions {
-  int k_final = 100;
-  int step = 4;
+  int k_final = 250;  ///< as ZoomOutOptions::k_final
+  int step = 10;      ///< as ZoomOutOptions::step
   /// Project each functional map onto the involutive orthogonal matrices (C = Cᵀ, C² = I),
   /// as the map of an isometric reflection must be.
   bool involution = false;
-  /// Intermediate point maps only for this many vertices (Euclidean farthest points, at least
-  /// 2 k_final; 0 = all); needs `mesh`.
-  int subsample = 0;
-  const TriMesh* mesh = nullptr;
+  /// Vertices on which the intermediate point maps are sought (empty: all; at least 2 k_final
+  /// rows are needed for the least-squares fit), e.g. zoomout_subsample().
+  std::vector<int> subsample;
 };
+
+/// Deterministic, spread-out vertex subset for ZoomOutRefineOptions::subsample: Euclidean
+/// farthest points from vertex 0, max(count, 2 k_final) of them; empty when count <= 0 or the
+/// subset would not be smaller than the mesh.
+std::vector<int> zoomout_subsample(const TriMesh& mesh, int count, int k_final);
 std::vector<int> zoomout_refine(const LaplaceEigenbasis& basis, const Eigen::MatrixXd& C0,
                                 const ZoomOutRefineOptions& options);
 

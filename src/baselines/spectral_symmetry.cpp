@@ -178,6 +178,8 @@ OvsjanikovResult ovsjanikov_symmetries(const TriMesh& mesh, const OvsjanikovOpti
   return out;
 }
 
+namespace {
+
 // Nearest involutive orthogonal matrix to C: an isometric involution T has C orthogonal with
 // C² = I, i.e. symmetric with eigenvalues ±1; the projection keeps the eigenvectors of the
 // symmetric part and rounds its eigenvalues to their signs.
@@ -187,9 +189,13 @@ Eigen::MatrixXd nearest_involution(const Eigen::MatrixXd& C) {
   return es.eigenvectors() * s.asDiagonal() * es.eigenvectors().transpose();
 }
 
-// Deterministic, spread-out vertex subset: Euclidean farthest points from vertex 0.
-std::vector<int> euclidean_farthest_points(const TriMesh& mesh, int count) {
-  const Eigen::Index n = mesh.num_vertices();
+}  // namespace
+
+std::vector<int> zoomout_subsample(const TriMesh& mesh, int count, int k_final) {
+  const int n = mesh.num_vertices();
+  if (count <= 0) return {};
+  count = std::max(count, 2 * k_final);
+  if (count >= n) return {};
   std::vector<int> out;
   Eigen::VectorXd dist = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
   int next = 0;
@@ -214,9 +220,8 @@ std::vector<int> zoomout_refine(const LaplaceEigenbasis& basis, const Eigen::Mat
   // With a subsample S (their accelerated variant) the point map is sought only for x in S
   // (images still among all vertices) and C is the least-squares fit Φ_S C ≈ Φ_T(S); the
   // last map is computed for every vertex.
-  const bool sub = options.subsample > 0 && options.subsample < n && options.mesh;
-  const std::vector<int> S = sub ? euclidean_farthest_points(*options.mesh, std::max(options.subsample, 2 * k_final))
-                                 : std::vector<int>{};
+  const std::vector<int>& S = options.subsample;
+  const bool sub = !S.empty() && static_cast<Eigen::Index>(S.size()) < n;
   Eigen::MatrixXd C = options.involution ? nearest_involution(C0) : C0;
   int k = static_cast<int>(C0.rows());
   for (;;) {
@@ -293,7 +298,7 @@ ZoomOutResult zoomout_symmetries(const TriMesh& mesh, const ZoomOutOptions& opti
     C0(0, 0) = 1;  // constants map to constants
     for (size_t k = 0; k < used.size(); ++k)
       if (used[k] < k_init) C0(used[k], used[k]) = ((mask >> k) & 1u) ? -1 : 1;
-    const std::vector<int> T0 = zoomout_refine(basis, C0, {k_init, options.step});
+    const std::vector<int> T0 = zoomout_refine(basis, C0, {k_init, options.step, false, {}});
     ZoomOutCandidate c;
     c.signs = scan.scores[r].signs;
     c.energy = scan.scores[r].energy;
@@ -308,13 +313,14 @@ ZoomOutResult zoomout_symmetries(const TriMesh& mesh, const ZoomOutOptions& opti
     return out.candidates[a].initial_distortion < out.candidates[b].initial_distortion;
   });
   std::vector<std::vector<int>> refined(out.candidates.size());
+  const std::vector<int> subsample = zoomout_subsample(mesh, options.subsample, k_final);
   int refined_count = 0;
   for (size_t i : screen) {
     ZoomOutCandidate& c = out.candidates[i];
     if (c.identity || refined_count >= options.refine) continue;
     report_progress(progress, "zoomout", double(refined_count) / options.refine);
     ++refined_count;
-    refined[i] = zoomout_refine(basis, starts[i], {k_final, options.step, false, options.subsample, &mesh});
+    refined[i] = zoomout_refine(basis, starts[i], {k_final, options.step, false, subsample});
     c.refined = true;
     c.identity = is_identity(refined[i]);
     c.distortion_mean = c.identity ? 0 : mean_distortion(solver, fps, refined[i], diameter);
@@ -369,6 +375,7 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
   FarthestPointSamples fps;
   fps.samples = detected.samples;
   fps.D = detected.sample_distances;
+  const std::vector<int> subsample = zoomout_subsample(mesh, options.subsample, k_final);  // once per shape
   std::vector<std::vector<int>> maps;
   for (size_t k = 1; k < detected.symmetries.size(); ++k) {
     report_progress(progress, "zoomout", double(k - 1) / detected.symmetries.size());
@@ -376,7 +383,7 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
     const bool involution = options.involutive_reflections && detected.symmetries[k].kind == "reflection";
     const std::vector<int> T =
         zoomout_refine(basis, functional_map(basis, T0, k_init),
-                       {k_final, options.step, involution, options.subsample, &mesh});
+                       {k_final, options.step, involution, subsample});
     // GMDS minimises exactly this distortion, so the refined map is rarely lower in it; the
     // refined map is kept while it is still the same symmetry (mean d_Π to the original over
     // the samples at most δ) and not the identity: ZoomOut's smoothness brings the map closer
