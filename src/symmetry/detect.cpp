@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cstdio>
 #include <cmath>
 #include <numeric>
@@ -159,11 +160,15 @@ double mean_image_distortion(DistanceMapCache& cache, const Eigen::MatrixXd& D,
   return M > 1 ? 2 * sum / (double(M) * (M - 1)) : 0;
 }
 
+enum class Built { kRefined, kRejectedByProbe, kDuplicate };
+
 // From initial sample images (vertices) to a refined, dense, measured symmetry. A short GMDS
-// probe comes first: a candidate whose distortion stays above `reject_above` after it is
-// dropped (returns false) before the full refinement and the dense map are paid for.
-bool build_symmetry(Context& c, const std::vector<int>& image_vertices, double reject_above,
-                    Symmetry& s) {
+// probe comes first: a candidate whose distortion stays above `reject_above` after it, or
+// that `is_duplicate` recognises as a map already found, is dropped before the full
+// refinement and the dense map are paid for.
+Built build_symmetry(Context& c, const std::vector<int>& image_vertices, double reject_above,
+                     const std::function<bool(const std::vector<SurfacePoint>&)>& is_duplicate,
+                     Symmetry& s) {
   std::vector<SurfacePoint> images;
   for (int v : image_vertices) images.push_back(vertex_point(c.mesh, v));
   // Stress weights exp(-(d_ij / σ)²): long-range pairs change most under the non-isometric
@@ -180,7 +185,11 @@ bool build_symmetry(Context& c, const std::vector<int>& image_vertices, double r
     images = refine_gmds(c.cache, c.fps.D, images, W, go).images;
     if (mean_image_distortion(c.cache, c.fps.D, images) > reject_above) {
       s.sample_images = images;
-      return false;
+      return Built::kRejectedByProbe;
+    }
+    if (is_duplicate && is_duplicate(images)) {
+      s.sample_images = images;
+      return Built::kDuplicate;
     }
     go.max_iterations = c.options.gmds_iterations - go.max_iterations;
     if (go.max_iterations > 0) images = refine_gmds(c.cache, c.fps.D, images, W, go).images;
@@ -200,7 +209,7 @@ bool build_symmetry(Context& c, const std::vector<int>& image_vertices, double r
   }
   s.global_asymmetry = s.local_asymmetry.maxCoeff();
   s.orientation_reversing = reverses_orientation(c, images);
-  return true;
+  return Built::kRefined;
 }
 
 // d_Π between a map given by sample images (vertices) and a symmetry (Sec. 3), in its mean
@@ -305,9 +314,9 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
     syms.push_back(std::move(id));
   }
   // A candidate (sample images as vertices) is refined unless it lies within δ of a map
-  // already kept or refined, or is a near-copy of a rejected one (only near-copies: a true
-  // symmetry can lie within δ of a rejected half-symmetry, which agrees with it on half the
-  // shape). A short probe drops hopeless candidates before full refinement.
+  // already kept, or is a near-copy (0.25 δ) of one refined or rejected (only near-copies: a
+  // true symmetry can lie within δ of a rejected half-symmetry, which agrees with it on half
+  // the shape). A short probe drops hopeless candidates and copies before full refinement.
   const double cap = options.accept_cap * result.diameter;
   std::vector<Symmetry> pool, rejected;
   const auto near_any = [&](const std::vector<int>& imgs, const std::vector<Symmetry>& set,
@@ -317,18 +326,35 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
     nearest_symmetry(c, imgs, set, dist);
     return dist <= radius;
   };
+  const auto vertices_of = [&](const std::vector<SurfacePoint>& points) {
+    std::vector<int> v;
+    for (const auto& p : points) v.push_back(nearest_corner(mesh, p));
+    return v;
+  };
+  // Coarse maps of one symmetry are often more than δ apart (michael0: 13 coarse maps of the
+  // reflection), but after the probe they lie within 0.2-0.3 δ of each other, while distinct
+  // symmetries are more than δ apart: a probed map within δ/2 of a refined one is a copy, and
+  // its full refinement is skipped (michael0: 12 of 13, the refinement 2.0 s -> 1.0 s).
+  const auto is_duplicate = [&](const std::vector<SurfacePoint>& probe) {
+    const std::vector<int> v = vertices_of(probe);
+    double d_kept = std::numeric_limits<double>::infinity(), d_pool = d_kept;
+    nearest_symmetry(c, v, syms, d_kept);
+    if (!pool.empty()) nearest_symmetry(c, v, pool, d_pool);
+    logf(options.log, "  probe: d_Pi to kept %.3f R, to refined %.3f R", d_kept / R, d_pool / R);
+    return d_kept <= result.delta || d_pool <= 0.5 * result.delta;
+  };
   const auto refine_candidate = [&](const std::vector<int>& imgs, Symmetry& s) {
     if (near_any(imgs, syms, result.delta) || near_any(imgs, pool, 0.25 * result.delta) ||
         near_any(imgs, rejected, 0.25 * result.delta))
       return false;
     ++refined_count;
-    const bool probe_ok = build_symmetry(c, imgs, options.probe_factor * cap, s);
+    const Built built = build_symmetry(c, imgs, options.probe_factor * cap, is_duplicate, s);
+    const bool probe_ok = built == Built::kRefined;
     logf(options.log, "candidate %d: %s, mean distortion %.5f of the diameter", refined_count,
-         probe_ok ? "refined" : "rejected by the probe",
+         probe_ok ? "refined" : built == Built::kDuplicate ? "a copy after the probe" : "rejected by the probe",
          (probe_ok ? s.distortion_mean : mean_image_distortion(cache, fps.D, s.sample_images)) /
              result.diameter);
-    std::vector<int> refined;
-    for (const auto& p : s.sample_images) refined.push_back(nearest_corner(mesh, p));
+    const std::vector<int> refined = vertices_of(s.sample_images);
     if (!probe_ok || s.distortion_mean > cap || near_any(refined, syms, result.delta) ||
         near_any(refined, pool, 0.25 * result.delta)) {
       rejected.push_back(std::move(s));
