@@ -6,6 +6,20 @@ option(ISOSYM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ISOSYM_BUILD_CLI "Build the isosym command-line tool" ON)
 option(ISOSYM_BUILD_BENCH "Build the Google Benchmark targets" ON)
 
+# Eigen's dense products (ZoomOut's nearest-neighbour searches, the Lanczos basis) run about
+# twice as fast with AVX2/FMA. Every target gets the flag: Eigen's alignment depends on it, so
+# translation units must agree. Turn it off for binaries that run on other CPUs.
+option(ISOSYM_NATIVE "Compile for the building machine's CPU (-march=native)" ON)
+if(ISOSYM_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native ISOSYM_HAS_MARCH_NATIVE)
+  if(ISOSYM_HAS_MARCH_NATIVE)
+    # Without AVX-512: GCC 12 warns (-Wmaybe-uninitialized) inside its AVX-512 intrinsics as
+    # Eigen uses them, and AVX2/FMA already gives the speed-up.
+    add_compile_options(-march=native -mno-avx512f)
+  endif()
+endif()
+
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)

@@ -13,6 +13,15 @@ using isosym::iotest::expect_error;
 
 namespace {
 
+// The first rows of M followed by zero rows up to `rows` (conservativeResize's realloc path
+// trips GCC 12's -Wuse-after-free inside Eigen when built with AVX alignment).
+template <class Matrix>
+Matrix grown(const Matrix& M, Eigen::Index rows) {
+  Matrix out = Matrix::Zero(rows, M.cols());
+  out.topRows(M.rows()) = M;
+  return out;
+}
+
 // Unit square split into two triangles (CCW), plus `extra` copies shifted along x by 3, 6, ...
 void squares(int copies, MatrixV& V, MatrixF& F) {
   V.resize(4 * copies, 3);
@@ -98,9 +107,9 @@ TEST(ValidateMesh, ZeroAreaFacesRejectedOrRemoved) {
   MatrixF F;
   squares(1, V, F);
   // Two degenerate faces on a collinear point 4 = midpoint of edge 0-1.
-  V.conservativeResize(5, 3);
+  V = grown(V, 5);
   V.row(4) << 0.5, 0, 0;
-  F.conservativeResize(4, 3);
+  F = grown(F, 4);
   F.row(2) << 0, 4, 1;
   F.row(3) << 4, 1, 0;
   expect_error<InvalidInput>([&] { validate_mesh(V, F, "flat.off"); },
@@ -140,10 +149,10 @@ TEST(ValidateMesh, ComponentsRejectedUnlessAskedFor) {
   MatrixF F;
   squares(2, V, F);
   // Make the second square bigger (two more triangles) so "largest" is well defined.
-  V.conservativeResize(10, 3);
+  V = grown(V, 10);
   V.row(8) << 7, 0, 0;
   V.row(9) << 7, 1, 0;
-  F.conservativeResize(6, 3);
+  F = grown(F, 6);
   F.row(4) << 5, 8, 9;
   F.row(5) << 5, 9, 6;
   expect_error<InvalidInput>([&] { validate_mesh(V, F, "two.off"); },

@@ -23,7 +23,7 @@ namespace isosym {
 
 /// How the dense maps of any method are measured and turned into a SymmetryResult.
 struct MapMeasureOptions {
-  int samples = 128;          ///< M farthest-point samples (as SymmetryOptions::samples)
+  int samples = 128;          ///< M farthest-point samples (the baselines' acceptance was set at 128)
   double delta_factor = 1.5;  ///< two maps are the same when d_Π (mean form) <= factor × R
   int max_finite_order = 12;  ///< as SymmetryOptions::max_finite_order
 };
@@ -112,7 +112,9 @@ struct ZoomOutOptions {
   /// ZoomOut upsamples to this many eigenfunctions. Median d_C over the 23 TOSCA and FAUST
   /// shapes (isosym / zoomout): 0.0073 / 0.0076 at 100 in steps of 4 without the involutive
   /// projection; 0.0047 / 0.0065 at 250 in steps of 10 on a 1000-vertex subsample with it.
-  int k_final = 250;
+  /// 200 is the knee: the same d_C as 250 and 350 on michael0, dog1, horse5, wolf0, centaur0
+  /// and victoria1 (within 0.0003), while 150 loses up to 0.0005 and 100 up to 0.002.
+  int k_final = 200;
   /// Eigenfunctions added per ZoomOut iteration. Melzi et al. use 1; each iteration is an
   /// exact nearest-neighbour search in up to k_final dimensions. At k_final = 100, step 4
   /// measured as good as 1 on TOSCA (d_C 0.0030 vs 0.0039 michael0, 0.0069 both dog1); at
@@ -167,7 +169,7 @@ ZoomOutResult zoomout_symmetries(const TriMesh& mesh, const ZoomOutOptions& opti
 /// One ZoomOut refinement of a point map T0 (self-map) from k_init to k_final (Alg. 1).
 /// \param[in] basis  eigenbasis with at least k_final eigenfunctions
 struct ZoomOutRefineOptions {
-  int k_final = 250;  ///< as ZoomOutOptions::k_final
+  int k_final = 200;  ///< as ZoomOutOptions::k_final
   int step = 10;      ///< as ZoomOutOptions::step
   /// Project each functional map onto the involutive orthogonal matrices (C = Cᵀ, C² = I),
   /// as the map of an isometric reflection must be.
@@ -192,6 +194,15 @@ std::vector<int> zoomout_refine(const LaplaceEigenbasis& basis, const Eigen::Mat
 SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryResult& detected,
                                             const ZoomOutOptions& options = {},
                                             const ProgressFn& progress = {});
+/// The same with the eigenbasis computed beforehand (at least min(k_final, #V - 1)
+/// eigenfunctions, e.g. from spectral_refinement_eigen_options), so that it can be computed
+/// while detect_symmetries runs. \throws InvalidInput when the basis is too small.
+SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryResult& detected,
+                                            const LaplaceEigenbasis& basis,
+                                            const ZoomOutOptions& options = {},
+                                            const ProgressFn& progress = {});
+/// The eigenbasis refine_symmetries_spectrally computes: options.eigen with count k_final.
+EigenOptions spectral_refinement_eigen_options(const TriMesh& mesh, const ZoomOutOptions& options);
 
 // --- Canonical forms --------------------------------------------------------------------
 

@@ -359,17 +359,35 @@ ZoomOutResult zoomout_symmetries(const TriMesh& mesh, const ZoomOutOptions& opti
   return out;
 }
 
+EigenOptions spectral_refinement_eigen_options(const TriMesh& mesh, const ZoomOutOptions& options) {
+  EigenOptions eo = options.eigen;
+  eo.count = std::min(options.k_final, mesh.num_vertices() - 1);
+  return eo;
+}
+
 SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryResult& detected,
+                                            const ZoomOutOptions& options, const ProgressFn& progress) {
+  const auto t = Clock::now();
+  report_progress(progress, "eigenbasis", 0);
+  const LaplaceEigenbasis basis = laplace_eigenbasis(mesh, spectral_refinement_eigen_options(mesh, options));
+  SymmetryResult r = refine_symmetries_spectrally(mesh, detected, basis, options, progress);
+  const double t_eigen = seconds_since(t);
+  r.timings_s["spectral_eigenbasis"] = t_eigen;
+  r.timings_s["spectral_refinement"] += t_eigen;
+  r.timings_s["total"] += t_eigen;
+  return r;
+}
+
+SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryResult& detected,
+                                            const LaplaceEigenbasis& basis,
                                             const ZoomOutOptions& options, const ProgressFn& progress) {
   const auto t_all = Clock::now();
   const int n = mesh.num_vertices();
   const int k_final = std::min(options.k_final, n - 1);
   const int k_init = std::min(options.k_init, k_final);
-  EigenOptions eo = options.eigen;
-  eo.count = k_final;
-  report_progress(progress, "eigenbasis", 0);
-  const LaplaceEigenbasis basis = laplace_eigenbasis(mesh, eo);
-  const double t_eigen = seconds_since(t_all);
+  if (basis.eigenvectors.rows() != n || basis.eigenvectors.cols() < k_final)
+    throw InvalidInput("refine_symmetries_spectrally: the eigenbasis needs " + std::to_string(k_final) +
+                       " eigenfunctions on the " + std::to_string(n) + " vertices");
   auto t = Clock::now();
   const GeodesicSolver solver(mesh);
   FarthestPointSamples fps;
@@ -413,7 +431,6 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
   mo.samples = static_cast<int>(detected.samples.size());
   SymmetryResult r = measure_symmetries(mesh, maps, mo);
   r.timings_s = detected.timings_s;
-  r.timings_s["spectral_eigenbasis"] = t_eigen;
   r.timings_s["spectral_zoomout"] = t_zoomout;
   r.timings_s["spectral_measure"] = seconds_since(t);
   r.timings_s["spectral_refinement"] = seconds_since(t_all);
