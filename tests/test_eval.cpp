@@ -129,6 +129,34 @@ TEST(EvalCorrespondence, StopRadiusFastPathEqualsFullMarching) {
   EXPECT_EQ(one.within, many.within);
 }
 
+TEST(EvalCorrespondence, GroundTruthFloorFromSourcesWithSeveralTargets) {
+  // Unit square grid (FMM exact along grid lines): source 0 listed with targets 5 and 7 (two
+  // nodes apart along x), source 1 twice with the same target, source 2 with 4 nodes three
+  // times (sum of pairwise distances 1 + 2 + 1 = 4 nodes, over m - 1 = 2).
+  const int nx = 10;
+  const double h = 1.0 / nx;
+  const TriMesh mesh(grid_vertices(nx, nx, 1.0, 1.0), grid_faces(nx, nx));
+  GeodesicSolver solver(mesh);
+  GroundTruthPairs t;
+  t.src = {0, 0, 1, 1, 2, 2, 2, 3};
+  t.dst = {5, 7, 1, 1, 4, 5, 6, 3};
+  const GroundTruthFloor f = ground_truth_floor(solver, t, 1.0);
+  EXPECT_EQ(f.pairs, 8);
+  EXPECT_EQ(f.sources, 4);
+  EXPECT_EQ(f.repeated_sources, 2);
+  EXPECT_FALSE(f.exact);
+  EXPECT_NEAR(f.d_c_floor, (2 * h + 4 * h / 2) / 8, 1e-9);
+  // The floor is attained: 0 -> 5, 2 -> 5 (the median target), the rest exact.
+  std::vector<int> map = identity_map(mesh.num_vertices());
+  map[0] = 5;
+  map[2] = 5;
+  EXPECT_NEAR(evaluate_map(solver, map, t, 1.0).d_c, f.d_c_floor, 1e-9);
+  map[2] = 4;  // any other choice scores more
+  EXPECT_GT(evaluate_map(solver, map, t, 1.0).d_c, f.d_c_floor + h / 16);
+  t.dst[0] = 900;
+  EXPECT_THROW(ground_truth_floor(solver, t, 1.0), InvalidInput);
+}
+
 TEST(EvalCorrespondence, RejectsBadInput) {
   const TriMesh mesh = sphere(1);
   GeodesicSolver solver(mesh);
@@ -192,6 +220,17 @@ TEST(EvalTosca, GroundTruthReflectionScoresItsOwnNoise) {
       "(within 0.05: %.3f), %.2f s\n",
       diameter, gt.d_c, gt.within[2], id.d_c, id.within[2], seconds);
   EXPECT_LT(gt.d_c, 0.004);
+  // The ground truth lists some sources twice with different targets: no map can score 0, and
+  // the map above (first target of each source) attains the floor when no source has three.
+  const GroundTruthFloor floor = ground_truth_floor(solver, truth, diameter);
+  std::printf("michael0: %d of %d sources have two or more targets, d_C floor %.5f (%s)\n",
+              floor.repeated_sources, floor.sources, floor.d_c_floor, floor.exact ? "exact" : "bound");
+  EXPECT_GT(floor.repeated_sources, 100);
+  EXPECT_GT(floor.d_c_floor, 0.0);
+  EXPECT_LE(floor.d_c_floor, gt.d_c * 1.02);  // fast marching is not exactly symmetric
+  if (floor.exact) {
+    EXPECT_NEAR(floor.d_c_floor, gt.d_c, 0.02 * gt.d_c);
+  }
   EXPECT_GT(id.d_c, 0.05);  // the identity maps left to left
   EXPECT_GT(gt.within[2], 0.95);
 }

@@ -88,4 +88,31 @@ void add_zoomout_options(CLI::App& cmd, ZoomOutOptions& options) {
       ->capture_default_str();
 }
 
+void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
+  cmd.add_option("-m,--samples", options.samples, "Farthest-point samples M")->capture_default_str();
+  cmd.add_option("--epsilon", options.epsilon_relative,
+                  "Branch-and-bound distortion bound as a fraction of the diameter "
+                  "(default: --epsilon-factor times the covering radius R)");
+  cmd.add_option("--epsilon-factor", options.epsilon_factor, "ε in units of R")->capture_default_str();
+  cmd.add_option("--max-symmetries", options.max_symmetries, "At most K symmetries (identity included)")
+      ->capture_default_str();
+  cmd.add_option("--anchors", options.anchors, "Anchor samples searched by branch and bound")
+      ->capture_default_str();
+  cmd.add_option("--candidates", options.candidates, "Candidate images per anchor")->capture_default_str();
+  cmd.add_option("--accept", options.accept_distortion,
+                  "Always accept a refined map whose mean distortion is at most this fraction of "
+                  "the diameter")
+      ->capture_default_str();
+  cmd.add_option("--accept-relative", options.accept_relative,
+                  "Also accept maps up to this multiple of the best map's distortion")
+      ->capture_default_str();
+  cmd.add_option("--accept-cap", options.accept_cap,
+                  "Never accept a map above this mean distortion (fraction of the diameter)")
+      ->capture_default_str();
+  cmd.add_option("--seed", options.seed, "Seed of every randomised step")->capture_default_str();
+  cmd.add_flag("--no-refine", [&options](int64_t) { options.refine = false; }, "Skip GMDS refinement");
+  cmd.add_flag("--no-completion", [&options](int64_t) { options.complete = false; },
+                "Skip group completion by composition");
+}
+
 }  // namespace isosym::cli

@@ -33,7 +33,6 @@ void add_detect_commands(CLI::App& app) {
   auto in = std::make_shared<MeshInputOptions>();
   auto out = std::make_shared<std::string>();
   auto opts = std::make_shared<SymmetryOptions>();
-  auto epsilon = std::make_shared<double>(-1);
   auto require = std::make_shared<bool>(false);
   auto method = std::make_shared<std::string>("isosym");
   auto mo = std::make_shared<MethodOptions>();
@@ -51,39 +50,15 @@ void add_detect_commands(CLI::App& app) {
                   "canonical: samples embedded by SMACOF")
       ->capture_default_str();
   cmd->add_option("-o,--out", *out, "Output folder")->required();
-  cmd->add_option("-m,--samples", opts->samples, "Farthest-point samples M")->capture_default_str();
-  cmd->add_option("--epsilon", *epsilon,
-                  "Branch-and-bound distortion bound as a fraction of the diameter "
-                  "(default: --epsilon-factor times the covering radius R)");
-  cmd->add_option("--epsilon-factor", opts->epsilon_factor, "ε in units of R")->capture_default_str();
-  cmd->add_option("--max-symmetries", opts->max_symmetries, "At most K symmetries (identity included)")
-      ->capture_default_str();
-  cmd->add_option("--anchors", opts->anchors, "Anchor samples searched by branch and bound")
-      ->capture_default_str();
-  cmd->add_option("--candidates", opts->candidates, "Candidate images per anchor")->capture_default_str();
-  cmd->add_option("--accept", opts->accept_distortion,
-                  "Always accept a refined map whose mean distortion is at most this fraction of "
-                  "the diameter")
-      ->capture_default_str();
-  cmd->add_option("--accept-relative", opts->accept_relative,
-                  "Also accept maps up to this multiple of the best map's distortion")
-      ->capture_default_str();
-  cmd->add_option("--accept-cap", opts->accept_cap,
-                  "Never accept a map above this mean distortion (fraction of the diameter)")
-      ->capture_default_str();
-  cmd->add_option("--seed", opts->seed, "Seed of every randomised step")->capture_default_str();
-  cmd->add_flag("--no-refine", [opts](int64_t) { opts->refine = false; }, "Skip GMDS refinement");
-  cmd->add_flag("--no-completion", [opts](int64_t) { opts->complete = false; },
-                "Skip group completion by composition");
+  add_symmetry_options(*cmd, *opts);
   cmd->add_flag("--require-symmetry", *require, "Exit with code 3 when no symmetry is found");
   auto html = std::make_shared<bool>(false);
   cmd->add_flag("--report", *html, "Also write DIR/index.html (isosym report)");
   cmd->add_flag("-v,--verbose", [opts](int64_t) {
     opts->log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   }, "Log each stage's sizes and decisions on stderr");
-  cmd->callback([in, out, opts, epsilon, require, method, html, mo] {
+  cmd->callback([in, out, opts, require, method, html, mo] {
     const TriMesh mesh = load_mesh(*in);
-    if (*epsilon >= 0) opts->epsilon_relative = *epsilon;
     ProgressBar bar(in->quiet);
     mo->isosym = *opts;
     mo->ovsjanikov.log = mo->canonical.log = mo->zoomout.log = opts->log;

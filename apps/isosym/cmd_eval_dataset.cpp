@@ -100,6 +100,24 @@ ReflectionScore score_reflection(const GeodesicSolver& solver, const SymmetryRes
   return score;
 }
 
+// Landmark shapes: maps that keep every landmark in its orbit, and among them the non-identity
+// ones that also permute the landmarks (a map may keep the orbits yet fold two legs onto one).
+struct LandmarkScore {
+  int orbit_maps = 0, permutations = 0;
+};
+LandmarkScore score_landmarks(const GeodesicSolver& solver, const SymmetryResult& r,
+                              const LandmarkOrbits& orbits, nlohmann::json& row) {
+  LandmarkScore score;
+  for (const auto& s : r.symmetries) {
+    const LandmarkCheck check = check_landmark_orbits(solver, s.map, orbits);
+    score.orbit_maps += check.maps_orbits;
+    score.permutations += check.maps_orbits && check.permutes && !check.is_identity;
+  }
+  row["orbit_preserving_maps"] = score.orbit_maps;
+  row["landmark_permutations"] = score.permutations;
+  return score;
+}
+
 // `--methods`: every method on the same meshes in the same run, one table (issue 6).
 void run_methods_table(const std::vector<Shape>& shapes, const std::vector<std::string>& methods,
                        const std::string& filter, const MethodOptions& mo, bool quiet,
@@ -107,7 +125,7 @@ void run_methods_table(const std::vector<Shape>& shapes, const std::vector<std::
   nlohmann::json rows = nlohmann::json::array();
   std::map<std::string, std::vector<double>> dcs, times;
   std::map<std::string, int> ok;
-  std::printf("%-14s %-7s", "shape", "family");
+  std::printf("%-14s %-7s %7s", "shape", "family", "floor");
   for (const auto& m : methods) std::printf(" | %-10s %7s %6s %3s %6s", m.c_str(), "d_C", "<=0.05", "#", "time");
   std::printf("\n");
   int reflection_shapes = 0;
@@ -122,6 +140,13 @@ void run_methods_table(const std::vector<Shape>& shapes, const std::vector<std::
         pairs ? read_ground_truth_pairs(shape.src_vts, shape.dst_vts, mesh.num_vertices(), 1) : GroundTruthPairs{};
     nlohmann::json row = {{"shape", shape.name}, {"family", shape.family}, {"vertices", mesh.num_vertices()}};
     std::printf("%-14s %-7s", shape.name.c_str(), shape.family.c_str());
+    if (pairs) {
+      const GroundTruthFloor floor = ground_truth_floor(solver, gt, approximate_geodesic_diameter(solver));
+      row["d_c_floor"] = floor.d_c_floor;
+      std::printf(" %7.4f", floor.d_c_floor);
+    } else {
+      std::printf(" %7s", "");
+    }
     for (const auto& m : methods) {
       if (!quiet) std::fprintf(stderr, "eval-dataset: %s / %s\n", shape.name.c_str(), m.c_str());
       const auto t0 = std::chrono::steady_clock::now();
@@ -138,12 +163,10 @@ void run_methods_table(const std::vector<Shape>& shapes, const std::vector<std::
                     r.symmetries.size(), seconds);
       } else {
         const LandmarkOrbits orbits = read_landmark_orbits(shape.landmarks, shape.orbits, mesh.num_vertices());
-        int orbit_maps = 0;
-        for (const auto& s : r.symmetries) orbit_maps += check_landmark_orbits(solver, s.map, orbits).maps_orbits;
-        cell["orbit_preserving_maps"] = orbit_maps;
+        const LandmarkScore score = score_landmarks(solver, r, orbits, cell);
         cell["expected_order"] = shape.expected;
-        std::printf(" | %-10s %4d/%-2d orb %3zu %6.1f", r.group.name.substr(0, 10).c_str(), orbit_maps,
-                    shape.expected, r.symmetries.size(), seconds);
+        std::printf(" | %-10s %4d/%-2d prm %3zu %6.1f", r.group.name.substr(0, 10).c_str(),
+                    score.permutations + 1, shape.expected, r.symmetries.size(), seconds);
       }
       row[m] = cell;
       std::fflush(stdout);
@@ -183,7 +206,7 @@ void add_eval_dataset_command(CLI::App& app) {
                   "ovsjanikov, canonical, canonical3, zoomout");
   cmd->add_option("--only", *filter, "Only shapes whose name contains this");
   cmd->add_option("--json", *json_out, "Also write all rows as JSON here");
-  cmd->add_option("-m,--samples", opts->samples, "Farthest-point samples M")->capture_default_str();
+  add_symmetry_options(*cmd, *opts);
   add_zoomout_options(*cmd, *zoomout);
   cmd->add_flag("-q,--quiet", *quiet, "No progress on stderr");
   cmd->add_flag("-v,--verbose", [opts](int64_t) {
@@ -214,8 +237,8 @@ void add_eval_dataset_command(CLI::App& app) {
     nlohmann::json rows = nlohmann::json::array();
     std::vector<double> dcs;
     int reflections_ok = 0, reflection_shapes = 0;
-    std::printf("%-14s %-8s %6s %5s %-12s %9s %9s %8s\n", "shape", "family", "verts", "syms",
-                "group", "d_C", "<=0.05", "time_s");
+    std::printf("%-14s %-8s %6s %5s %-12s %9s %9s %9s %8s\n", "shape", "family", "verts", "syms",
+                "group", "d_C", "<=0.05", "floor", "time_s");
     for (const Shape& shape : shapes) {
       if (!filter->empty() && shape.name.find(*filter) == std::string::npos) continue;
       if (!*quiet) std::fprintf(stderr, "eval-dataset: %s\n", shape.name.c_str());
@@ -232,24 +255,23 @@ void add_eval_dataset_command(CLI::App& app) {
         const GroundTruthPairs gt =
             read_ground_truth_pairs(shape.src_vts, shape.dst_vts, mesh.num_vertices(), 1);
         const ReflectionScore score = score_reflection(solver, r, gt, row);
+        const GroundTruthFloor floor = ground_truth_floor(solver, gt, r.diameter);
+        row["d_c_floor"] = floor.d_c_floor;
         const double dc = score.d_c, w05 = score.within_05;
         dcs.push_back(score.index > 0 ? dc : 1.0);  // a missing reflection counts as a failure
         if (score.meets_target()) ++reflections_ok;
-        std::printf("%-14s %-8s %6d %5zu %-12s %9.5f %9.3f %8.2f\n", shape.name.c_str(),
+        std::printf("%-14s %-8s %6d %5zu %-12s %9.5f %9.3f %9.5f %8.2f\n", shape.name.c_str(),
                     shape.family.c_str(), mesh.num_vertices(), r.symmetries.size(),
-                    r.group.name.c_str(), dc, w05, seconds);
+                    r.group.name.c_str(), dc, w05, floor.d_c_floor, seconds);
       } else {
         const LandmarkOrbits orbits = read_landmark_orbits(shape.landmarks, shape.orbits, mesh.num_vertices());
-        int orbit_maps = 0;
-        for (size_t k = 0; k < r.symmetries.size(); ++k) {
-          const LandmarkCheck check = check_landmark_orbits(solver, r.symmetries[k].map, orbits);
-          if (check.maps_orbits) ++orbit_maps;
-        }
-        row["orbit_preserving_maps"] = orbit_maps;
+        const LandmarkScore score = score_landmarks(solver, r, orbits, row);
         row["expected_order"] = shape.expected;
-        std::printf("%-14s %-8s %6d %5zu %-12s  orbit-preserving %d of %d expected\n",
+        std::printf("%-14s %-8s %6d %5zu %-12s  orbit-preserving %d, landmark permutations %d "
+                    "(identity included) of %d expected\n",
                     shape.name.c_str(), shape.family.c_str(), mesh.num_vertices(),
-                    r.symmetries.size(), r.group.name.c_str(), orbit_maps, shape.expected);
+                    r.symmetries.size(), r.group.name.c_str(), score.orbit_maps,
+                    score.permutations + 1, shape.expected);
       }
       std::fflush(stdout);
       rows.push_back(row);

@@ -44,6 +44,23 @@ CorrespondenceError evaluate_map(const GeodesicSolver& solver, const std::vector
                                  const GroundTruthPairs& truth, double diameter,
                                  const CorrespondenceOptions& options = {});
 
+/// What the ground truth itself allows. TOSCA's symmetric pairs list some sources with two or
+/// more different targets (michael0: 273 of 3920 sources); a map has one image per vertex, so
+/// for such a source x with targets t_1..t_m, Σ_j d(g(x), t_j) >= Σ_{j<k} d(t_j, t_k) / (m - 1)
+/// (triangle inequality). Summed over the sources, that bounds d_C from below for every map;
+/// for m = 2 the bound is attained (g(x) = t_1), so it is the exact floor when no source has
+/// three targets.
+struct GroundTruthFloor {
+  int pairs = 0;
+  int sources = 0;            ///< distinct sources
+  int repeated_sources = 0;   ///< sources with two or more distinct targets
+  double d_c_floor = 0;       ///< no map scores a lower d_C on these pairs
+  bool exact = true;          ///< no source has three or more distinct targets
+};
+/// \throws InvalidInput when a pair is out of range or the diameter is not positive.
+GroundTruthFloor ground_truth_floor(const GeodesicSolver& solver, const GroundTruthPairs& truth,
+                                    double diameter);
+
 /// SHREC'07 landmarks: vertex ids (0-based) and the orbits of the symmetry group
 /// (`<class>.sym.info`: one orbit per line; single landmarks after the blank line are fixed).
 struct LandmarkOrbits {
@@ -63,6 +80,9 @@ struct LandmarkCheck {
   int in_orbit = 0;     ///< landmarks whose image's nearest landmark is in the same orbit
   std::vector<int> image_landmark;  ///< nearest landmark to each image
   bool maps_orbits = false;         ///< in_orbit == landmarks
+  /// image_landmark is a permutation (no two landmarks go to the same one). A symmetry of the
+  /// landmarks must permute them; a map can keep every orbit yet fold two legs onto one.
+  bool permutes = false;
   bool is_identity = false;         ///< every landmark's image is nearest to itself
 };
 /// Checks that `map` sends every landmark to (near) a landmark of its own orbit.

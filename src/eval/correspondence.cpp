@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -157,6 +158,61 @@ CorrespondenceError evaluate_map(const GeodesicSolver& solver, const std::vector
   }
   result.errors = std::move(errors);
   return result;
+}
+
+GroundTruthFloor ground_truth_floor(const GeodesicSolver& solver, const GroundTruthPairs& truth,
+                                    double diameter) {
+  const int n = solver.mesh().num_vertices();
+  if (truth.src.size() != truth.dst.size())
+    throw InvalidInput("ground_truth_floor: " + std::to_string(truth.src.size()) + " sources but " +
+                       std::to_string(truth.dst.size()) + " targets");
+  if (truth.src.empty()) throw InvalidInput("ground_truth_floor: no ground-truth pairs");
+  if (!(diameter > 0) || !std::isfinite(diameter))
+    throw InvalidInput("ground_truth_floor: diameter must be positive, got " + std::to_string(diameter));
+  std::map<int, std::vector<int>> targets;  // distinct targets per source, ordered: deterministic
+  for (size_t k = 0; k < truth.src.size(); ++k) {
+    if (truth.src[k] < 0 || truth.src[k] >= n || truth.dst[k] < 0 || truth.dst[k] >= n)
+      throw InvalidInput("ground_truth_floor: pair " + std::to_string(k) + " out of range [0, " +
+                         std::to_string(n) + ")");
+    targets[truth.src[k]].push_back(truth.dst[k]);
+  }
+  GroundTruthFloor floor;
+  floor.pairs = static_cast<int>(truth.src.size());
+  floor.sources = static_cast<int>(targets.size());
+  // Each pair (x, t) counts once in d_C, so a source's bound uses the multiset of its targets
+  // (a target listed twice weighs twice); only distinct targets need distance maps.
+  std::vector<const std::vector<int>*> repeated;
+  std::vector<int> from;
+  for (auto& [x, t] : targets) {
+    std::vector<int> distinct = t;
+    std::sort(distinct.begin(), distinct.end());
+    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+    if (distinct.size() < 2) continue;
+    ++floor.repeated_sources;
+    floor.exact = floor.exact && t.size() == 2;
+    repeated.push_back(&t);
+    for (size_t j = 0; j + 1 < t.size(); ++j) from.push_back(t[j]);
+  }
+  std::sort(from.begin(), from.end());
+  from.erase(std::unique(from.begin(), from.end()), from.end());
+  double sum = 0;
+  const size_t chunk = 256;  // bounded memory: 256 distance maps at a time
+  std::vector<double> bound(repeated.size(), 0.0);
+  for (size_t c0 = 0; c0 < from.size(); c0 += chunk) {
+    const std::vector<int> part(from.begin() + c0, from.begin() + std::min(from.size(), c0 + chunk));
+    const MatrixXfR D = solver.distance_matrix(part);
+    for (size_t r = 0; r < repeated.size(); ++r) {
+      const std::vector<int>& t = *repeated[r];
+      for (size_t j = 0; j + 1 < t.size(); ++j) {
+        const auto it = std::lower_bound(part.begin(), part.end(), t[j]);
+        if (it == part.end() || *it != t[j]) continue;
+        for (size_t k = j + 1; k < t.size(); ++k) bound[r] += D(it - part.begin(), t[k]);
+      }
+    }
+  }
+  for (size_t r = 0; r < repeated.size(); ++r) sum += bound[r] / double(repeated[r]->size() - 1);
+  floor.d_c_floor = sum / floor.pairs / diameter;
+  return floor;
 }
 
 }  // namespace isosym

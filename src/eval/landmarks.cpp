@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MPL-2.0
 // SHREC'07 landmark orbits (Kim et al.'s symmetry benchmark): does a map send every landmark
 // near a landmark of its own orbit?
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cstdlib>
@@ -164,6 +165,9 @@ LandmarkCheck check_landmark_orbits(const GeodesicSolver& solver, const std::vec
     if (best != m) check.is_identity = false;
   }
   check.maps_orbits = check.in_orbit == L;
+  std::vector<int> hit(L, 0);
+  for (int b : check.image_landmark) ++hit[b];
+  check.permutes = std::all_of(hit.begin(), hit.end(), [](int h) { return h == 1; });
   return check;
 }
 
