@@ -80,6 +80,19 @@ TEST(Space, ClosedCurveCheckTellsACircleFromALine) {
     }
   EXPECT_TRUE(is_closed_curve(circle, dc));
   EXPECT_FALSE(is_closed_curve(line, dl));
+  // A circle in the plane whose metric says the points come in another order is no curve of
+  // d-neighbours: every step of point i = 7k mod 24 is long.
+  Eigen::MatrixXd shuffled(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) shuffled(i, j) = dc((7 * i) % n, (7 * j) % n);
+  EXPECT_FALSE(is_closed_curve(circle, shuffled));
+  // Points 3 and 5 swapped in the metric: two long steps (2 -> 3 and 5 -> 6), more than 5%
+  // of 24, tolerated only when a fifth of the steps may be long.
+  Eigen::MatrixXd swapped = dc;
+  for (int j = 0; j < n; ++j) std::swap(swapped(3, j), swapped(5, j));
+  for (int i = 0; i < n; ++i) std::swap(swapped(i, 3), swapped(i, 5));
+  EXPECT_FALSE(is_closed_curve(circle, swapped));
+  EXPECT_TRUE(is_closed_curve(circle, swapped, 1.0, 0.5, 0.2));
 }
 
 TEST(Space, PentapusGivesTenClusters) {

@@ -112,8 +112,10 @@ std::vector<int> single_linkage(const Eigen::MatrixXd& d, const std::vector<char
 /// True when the 2-D points go once around their centroid as a closed curve: sorted by angle
 /// around the centroid, every angular gap is below `max_gap` (radians), and consecutive
 /// points are close in the metric `d` (each step at most `max_step_ratio` times the median
-/// distance of all pairs). Used to check a continuous symmetry family (torus knot, Fig. 16).
+/// distance of all pairs, except at most `max_long_steps` of the steps: maps that differ from
+/// their neighbours in one or two samples, which the max form of d_Π weighs fully, swap places
+/// in angle). Used to check a continuous symmetry family (torus knot, Fig. 16).
 bool is_closed_curve(const Eigen::MatrixXd& X2, const Eigen::MatrixXd& d, double max_gap = 1.0,
-                     double max_step_ratio = 0.5);
+                     double max_step_ratio = 0.5, double max_long_steps = 0.05);
 
 }  // namespace isosym

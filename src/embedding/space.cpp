@@ -118,7 +118,7 @@ std::vector<int> single_linkage(const Eigen::MatrixXd& d, const std::vector<char
 }
 
 bool is_closed_curve(const Eigen::MatrixXd& X2, const Eigen::MatrixXd& d, double max_gap,
-                     double max_step_ratio) {
+                     double max_step_ratio, double max_long_steps) {
   const int n = static_cast<int>(X2.rows());
   if (n < 6 || X2.cols() < 2) return false;
   const Eigen::RowVectorXd c = X2.leftCols(2).colwise().mean();
@@ -131,15 +131,16 @@ bool is_closed_curve(const Eigen::MatrixXd& X2, const Eigen::MatrixXd& d, double
     for (int j = 0; j < i; ++j) all.push_back(d(i, j));
   std::nth_element(all.begin(), all.begin() + all.size() / 2, all.end());
   const double median = all[all.size() / 2];
+  int long_steps = 0;
   for (int k = 0; k < n; ++k) {
     const auto& a = by_angle[k];
     const auto& b = by_angle[(k + 1) % n];
     double gap = b.first - a.first;
     if (k + 1 == n) gap += 2 * M_PI;
     if (gap > max_gap) return false;
-    if (d(a.second, b.second) > max_step_ratio * median) return false;
+    long_steps += d(a.second, b.second) > max_step_ratio * median;
   }
-  return true;
+  return long_steps <= max_long_steps * n;
 }
 
 SymmetrySpace symmetry_space(const TriMesh& mesh, const std::vector<std::vector<int>>& known,
