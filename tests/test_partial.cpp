@@ -206,8 +206,6 @@ TEST(PartialRealData, ToscaHumanWithAFootRemoved) {
     if (whole.V()(v, 2) < whole.V()(foot, 2)) foot = v;
   const CutMesh cut = cut_geodesic_ball(whole, foot, 0.1);
   const TriMesh mesh(cut.V, cut.F);
-  std::vector<int> old_to_new(whole.num_vertices(), -1);
-  for (size_t k = 0; k < cut.new_to_old.size(); ++k) old_to_new[cut.new_to_old[k]] = static_cast<int>(k);
 
   SymmetryOptions so;
   so.accept_cap = 0.05;
@@ -221,43 +219,14 @@ TEST(PartialRealData, ToscaHumanWithAFootRemoved) {
   const PartialSymmetrySolver solver(mesh, full, best);
   const PartialResult r = solver.solve({});
 
-  // Ground truth on the cut mesh: 1 = the mirror image was removed (ideal drop), 2 = kept.
-  std::vector<int> state(mesh.num_vertices(), 0);
-  GroundTruthPairs inside;
-  for (size_t k = 0; k < gt.src.size(); ++k) {
-    const int s = old_to_new[gt.src[k]], d = old_to_new[gt.dst[k]];
-    if (s < 0) continue;
-    if (d < 0) {
-      state[s] = 1;
-    } else {
-      if (state[s] == 0) state[s] = 2;
-      if (r.membership[s] >= 0.5) {
-        inside.src.push_back(s);
-        inside.dst.push_back(d);
-      }
-    }
-  }
-  int inter = 0, uni = 0, kept = 0, keepable = 0;
-  for (int v = 0; v < mesh.num_vertices(); ++v) {
-    if (!state[v]) continue;
-    const bool dropped = r.membership[v] < 0.5, ideal = state[v] == 1;
-    inter += dropped && ideal;
-    uni += dropped || ideal;
-    if (!ideal) {
-      ++keepable;
-      kept += !dropped;
-    }
-  }
   const GeodesicSolver geodesics(mesh);
-  const CorrespondenceError e = evaluate_map(geodesics, r.full_map, inside, full.diameter);
-  const double iou = uni ? double(inter) / uni : 0.0;
+  const CutPartScore score = score_part_on_cut(geodesics, cut, whole.num_vertices(), gt, r, full.diameter);
   std::printf("michael0 minus a foot: IoU %.3f, kept %.3f, d_C in part %.4f, distortion %.4f (full %.4f), %.2f s\n",
-              iou, double(kept) / keepable, e.d_c, r.distortion_mean, r.full_distortion_mean,
+              score.iou, score.kept, score.d_c, r.distortion_mean, r.full_distortion_mean,
               r.timings_s.at("total"));
-  // Target IoU >= 0.7 is not met yet (0.65 measured): this pins the level reached.
-  EXPECT_GE(iou, 0.6);
-  EXPECT_GE(double(kept) / keepable, 0.9);
-  EXPECT_LE(e.d_c, 0.01);
+  EXPECT_GE(score.iou, 0.7);  // issue 4 targets
+  EXPECT_GE(score.kept, 0.9);
+  EXPECT_LE(score.d_c, 0.01);
   EXPECT_LT(r.distortion_mean, r.full_distortion_mean);
 
   // Trends (Figs. 20-24): a tighter partiality bound keeps more; a larger η a shorter boundary.

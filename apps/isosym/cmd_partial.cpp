@@ -57,6 +57,8 @@ nlohmann::json point_json(const PartialSweepPoint& p, int index) {
           {"boundary_length_over_sqrt_area", r.boundary_length_relative},
           {"distortion_max", r.distortion_max},
           {"distortion_mean", r.distortion_mean},
+          {"tolerance_over_diameter", r.tolerance},
+          {"start_asymmetry_median_over_diameter", r.start_asymmetry_median},
           {"full_distortion_max", r.full_distortion_max},
           {"full_distortion_mean", r.full_distortion_mean},
           {"iterations", r.iterations},
@@ -89,7 +91,14 @@ void add_partial_commands(CLI::App& app) {
     cmd->add_option("--eta", po->eta, "η: weight of the boundary length (units of sqrt(area))")
         ->capture_default_str();
     cmd->add_option("--tolerance", po->tolerance,
-                    "τ: RMS distortion (fraction of the diameter) above which a vertex is dropped")
+                    "τ: RMS distortion (fraction of the diameter) above which a vertex is dropped; "
+                    "0: --tolerance-factor × the full map's median RMS distortion")
+        ->capture_default_str();
+    cmd->add_option("--tolerance-factor", po->tolerance_factor,
+                    "With --tolerance 0: τ as a multiple of the full map's median RMS distortion")
+        ->capture_default_str();
+    cmd->add_option("--smoothing", po->asymmetry_smoothing,
+                    "1-ring averaging passes of the signed distortions before they are squared")
         ->capture_default_str();
     cmd->add_option("--outer-iterations", po->outer_iterations, "Alternations of the u- and g-steps")
         ->capture_default_str();
@@ -159,7 +168,9 @@ void add_partial_commands(CLI::App& app) {
       report["parameters"] = {{"partiality", po->partiality},
                               {"eta", po->eta},
                               {"tolerance_over_diameter", po->tolerance},
-                              {"tolerance", po->tolerance * full.diameter},
+                              {"tolerance_factor", po->tolerance_factor},
+                              {"asymmetry_smoothing", po->asymmetry_smoothing},
+                              {"restart_membership", po->restart_membership},
                               {"bump_width", po->bump_width},
                               {"outer_iterations", po->outer_iterations},
                               {"u_iterations", po->u_iterations},

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "isosym/common.hpp"
+#include "isosym/eval.hpp"
 #include "isosym/geodesic.hpp"
 #include "isosym/mesh.hpp"
 #include "isosym/symmetry.hpp"
@@ -26,12 +27,36 @@ struct PartialOptions {
   /// τ, as a fraction of the diameter: a vertex is worth dropping when its RMS distortion
   /// against the part exceeds τ. Eq. 28 alone always spends the whole budget λ0 (dropping any
   /// area lowers the distortion); a price per dropped area, τ², makes the part drop only what
-  /// is asymmetric, so λ0 is an upper bound and not the answer. Measured on michael0 with a
-  /// foot removed: 0.01 keeps every vertex whose mirror survived; 0.03 drops only the toes.
-  double tolerance = 0.01;
+  /// is asymmetric, so λ0 is an upper bound and not the answer. 0 (the default): τ is set from
+  /// the start map, tolerance_factor × its noise level. A fixed τ fits one map quality only:
+  /// on TOSCA shapes with a foot cut off (bench_partial) the best fixed τ ranged from 0.003 to
+  /// 0.0075, 0.003 dropped a quarter of the symmetric part of michael1 and cat1 (maps twice as
+  /// distorted as michael0's), and the generated humanoid without a leg needs τ <= 0.02.
+  double tolerance = 0;
+  /// With tolerance = 0: τ = this factor × the start map's noise level, the area-weighted
+  /// median over the vertices of the median over the samples of |e_jv| (Eq. 31). Medians both
+  /// ways, since an asymmetric part spoils a row (its samples' images) and a column (its
+  /// vertices' images) of e. 3: IoU 0.85-0.94 on michael0, david0, victoria0, cat0, horse0
+  /// with a foot cut off; 2 and 2.5 drop parts of the worse maps, 4 keeps the humanoid's
+  /// partner leg (its start map is compromised by the missing leg).
+  double tolerance_factor = 3.0;
   /// Width of the bump h around 0.5 (Eq. 31): a narrow bump sampled at vertices lets a crisp u
   /// hide its boundary (h(0) = h(1) ≈ 0), so the default is wide, h(0)/h(0.5) = e^-1.
   double bump_width = 0.5;
+  /// Passes of area-weighted 1-ring averaging of the signed distortions e_jv (Eq. 31) before
+  /// they are squared: the dense map is vertex-valued, so its errors carry a ± half-edge
+  /// rounding that cancels in the mean while a genuine asymmetry (a smooth displacement)
+  /// survives. Thins the upper tail of the symmetric part's distortion (michael0: 99.9th
+  /// percentile of the vertex-to-vertex RMS 0.0118 -> 0.0086 of the diameter after 8 passes),
+  /// so τ can be lower without false drops (without it, τ = 0.003 dropped 2-5% of michael0's,
+  /// victoria0's and cat0's symmetric part; with 4 passes, under 0.3%).
+  int asymmetry_smoothing = 4;
+  /// After each g-step, also restart the u-step from the new map's asymmetry and keep the
+  /// lower objective. The boundary term makes every crisp part a local minimum of the u-step
+  /// (raising a dropped vertex next to kept ones lifts h and |∇u| at once), so without it a
+  /// region dropped for an error of the first map stays dropped after the g-step has mended
+  /// the map (david0: 44 vertices of the shoulder, final distortion 0.0008 of the diameter).
+  bool restart_membership = true;
   int outer_iterations = 4;      ///< alternations u-step / g-step
   int u_iterations = 150;        ///< projected-gradient steps per u-step
   double u_tolerance = 1e-7;     ///< stop a u-step when the relative objective decrease is below
@@ -49,10 +74,18 @@ struct PartialResult {
   double fuzzy_partiality = 0;             ///< p(u) = Σ (1 - u_i) a_i
   double boundary_length = 0;              ///< length of the level set u = 0.5, absolute
   double boundary_length_relative = 0;     ///< the same / sqrt(area)
+  double tolerance = 0;                    ///< τ used (fraction of the diameter)
+  double start_asymmetry_median = 0;       ///< median RMS distortion of the start map, / diameter
   double distortion_max = 0;               ///< over sample pairs inside the part, / diameter
   double distortion_mean = 0;
   double full_distortion_max = 0;          ///< the starting full map over all sample pairs
   double full_distortion_mean = 0;
+  /// Per vertex: RMS distortion of the final map against the part's samples (the e_jv of
+  /// Eq. 31 weighted by the samples' areas and memberships), fraction of the diameter.
+  Eigen::VectorXd part_asymmetry;
+  /// Per vertex: the same for the sample whose Voronoi cell holds it, as the source of the
+  /// pairs (its image against the part's vertices).
+  Eigen::VectorXd cell_asymmetry;
   std::vector<double> objective;           ///< after every accepted step (non-increasing)
   int iterations = 0;                      ///< projected-gradient steps in all
   std::map<std::string, double> timings_s;
@@ -113,5 +146,19 @@ struct CutMesh {
 /// keeps the largest remaining component. \throws InvalidInput on a bad vertex or radius, or
 /// when nothing would remain.
 CutMesh cut_geodesic_ball(const TriMesh& mesh, int vertex, double radius_relative);
+
+/// A partial symmetry scored against the ground truth of a cut shape (issue 4's targets).
+struct CutPartScore {
+  double iou = 0;   ///< of the dropped region {u < 0.5} with the ideal one (mirror removed)
+  double kept = 0;  ///< fraction kept of the vertices whose mirror survived
+  double d_c = 0;   ///< of the full map on the ground-truth pairs inside the part
+  /// Per vertex of the cut mesh: 0 no ground truth, 1 its mirror was removed, 2 it survived.
+  std::vector<int> state;
+};
+
+/// Scores `part` on `cut` (made from a mesh with `truth`, the 0-based mirror pairs of the
+/// whole mesh); `geodesics` is the cut mesh's solver, `diameter` its diameter.
+CutPartScore score_part_on_cut(const GeodesicSolver& geodesics, const CutMesh& cut, int whole_vertices,
+                               const GroundTruthPairs& truth, const PartialResult& part, double diameter);
 
 }  // namespace isosym

@@ -82,4 +82,43 @@ CutMesh cut_geodesic_ball(const TriMesh& mesh, int vertex, double radius_relativ
   return out;
 }
 
+CutPartScore score_part_on_cut(const GeodesicSolver& geodesics, const CutMesh& cut, int whole_vertices,
+                               const GroundTruthPairs& truth, const PartialResult& part, double diameter) {
+  const int n = static_cast<int>(cut.new_to_old.size());
+  if (part.membership.size() != n) throw InvalidInput("score_part_on_cut: the part is not on the cut mesh");
+  std::vector<int> old_to_new(whole_vertices, -1);
+  for (int k = 0; k < n; ++k) old_to_new.at(cut.new_to_old[k]) = k;
+  CutPartScore score;
+  score.state.assign(n, 0);
+  GroundTruthPairs inside;
+  for (size_t k = 0; k < truth.src.size(); ++k) {
+    const int s = old_to_new.at(truth.src[k]), d = old_to_new.at(truth.dst[k]);
+    if (s < 0) continue;
+    if (d < 0) {
+      score.state[s] = 1;
+    } else {
+      if (score.state[s] == 0) score.state[s] = 2;
+      if (part.membership[s] >= 0.5) {
+        inside.src.push_back(s);
+        inside.dst.push_back(d);
+      }
+    }
+  }
+  int inter = 0, uni = 0, kept = 0, keepable = 0;
+  for (int v = 0; v < n; ++v) {
+    if (!score.state[v]) continue;
+    const bool dropped = part.membership[v] < 0.5, ideal = score.state[v] == 1;
+    inter += dropped && ideal;
+    uni += dropped || ideal;
+    if (!ideal) {
+      ++keepable;
+      kept += !dropped;
+    }
+  }
+  score.iou = uni ? double(inter) / uni : 0.0;
+  score.kept = keepable ? double(kept) / keepable : 1.0;
+  score.d_c = inside.src.empty() ? 0.0 : evaluate_map(geodesics, part.full_map, inside, diameter).d_c;
+  return score;
+}
+
 }  // namespace isosym

@@ -114,7 +114,8 @@ std::vector<int> masked_dense_map(const MatrixXfR& S, const MatrixXfR& I, const 
 }
 
 FixedMap fix_map(const TriMesh& mesh, DistanceMapCache& cache, const MatrixXfR& S, double R,
-                 double diameter, std::vector<SurfacePoint> images, const std::vector<char>& in_part) {
+                 double diameter, std::vector<SurfacePoint> images, const std::vector<char>& in_part,
+                 int smoothing) {
   FixedMap f;
   f.images = std::move(images);
   f.I = image_maps(cache, f.images);
@@ -124,10 +125,33 @@ FixedMap fix_map(const TriMesh& mesh, DistanceMapCache& cache, const MatrixXfR& 
   const float inv = static_cast<float>(1.0 / diameter);
 #pragma omp parallel for schedule(static)
   for (int j = 0; j < M; ++j)
+    for (int v = 0; v < n; ++v) f.E2(j, v) = (S(j, v) - f.I(j, f.map[v])) * inv;
+  // Signed errors averaged over 1-rings (area-weighted, `smoothing` passes) before squaring:
+  // the dense map is vertex-valued, so its error carries a ± half-edge rounding that flips
+  // sign between neighbours and cancels in the mean, while a missing partner (a smooth
+  // displacement field) survives it.
+  if (smoothing > 0) {
+    const Eigen::VectorXf area = mesh.vertex_areas().cast<float>();
+    const auto& off = mesh.vv_offsets();
+    const auto& nb = mesh.vertex_neighbors();
+    Eigen::VectorXf norm(n);
     for (int v = 0; v < n; ++v) {
-      const float e = (S(j, v) - f.I(j, f.map[v])) * inv;
-      f.E2(j, v) = e * e;
+      norm[v] = area[v];
+      for (int k = off[v]; k < off[v + 1]; ++k) norm[v] += area[nb[k]];
     }
+    MatrixXfR next(M, n);
+    for (int pass = 0; pass < smoothing; ++pass) {
+#pragma omp parallel for schedule(static)
+      for (int j = 0; j < M; ++j)
+        for (int v = 0; v < n; ++v) {
+          float acc = area[v] * f.E2(j, v);
+          for (int k = off[v]; k < off[v + 1]; ++k) acc += area[nb[k]] * f.E2(j, nb[k]);
+          next(j, v) = acc / norm[v];
+        }
+      f.E2.swap(next);
+    }
+  }
+  f.E2 = f.E2.array().square().matrix();
   return f;
 }
 
@@ -216,6 +240,29 @@ class Objective {
   double bump_norm_ = 1, price_ = 1;
 };
 
+// The map's noise level: the area-weighted median over the vertices of the median over the
+// samples of |e_jv|. Medians both ways, because an asymmetric part spoils both: its samples'
+// images are wrong for every vertex (an RMS over the samples would carry them everywhere),
+// and its vertices' images for every sample.
+double median_asymmetry(const MatrixXfR& E2, const Eigen::VectorXd& a) {
+  const int M = static_cast<int>(E2.rows()), n = static_cast<int>(E2.cols());
+  std::vector<double> e(n);
+  std::vector<float> column(M);
+  for (int v = 0; v < n; ++v) {
+    for (int j = 0; j < M; ++j) column[j] = E2(j, v);
+    std::nth_element(column.begin(), column.begin() + M / 2, column.end());
+    e[v] = std::sqrt(std::max(0.0f, column[M / 2]));
+  }
+  std::vector<int> order(n);
+  for (int v = 0; v < n; ++v) order[v] = v;
+  std::sort(order.begin(), order.end(), [&](int p, int q) { return e[p] < e[q] || (e[p] == e[q] && p < q); });
+  const double half = 0.5 * a.sum();
+  double acc = 0;
+  for (int v : order)
+    if ((acc += a[v]) >= half) return e[v];
+  return n ? e[order.back()] : 0.0;
+}
+
 // Projected gradient in the area-weighted metric with Armijo backtracking, so every accepted
 // step lowers the objective. Returns the steps taken.
 int minimise_membership(const Objective& f, const MatrixXfR& E2, const Eigen::VectorXd& a, double keep,
@@ -253,35 +300,66 @@ int minimise_membership(const Objective& f, const MatrixXfR& E2, const Eigen::Ve
 
 }  // namespace
 
-PartialResult PartialSymmetrySolver::solve(const PartialOptions& o) const {
-  if (!(o.partiality >= 0 && o.partiality < 1)) throw InvalidInput("partial: partiality must be in [0, 1)");
-  if (!(o.eta >= 0) || !std::isfinite(o.eta)) throw InvalidInput("partial: eta must be non-negative");
-  if (!(o.tolerance > 0)) throw InvalidInput("partial: tolerance must be positive");
+PartialResult PartialSymmetrySolver::solve(const PartialOptions& given) const {
+  if (!(given.partiality >= 0 && given.partiality < 1))
+    throw InvalidInput("partial: partiality must be in [0, 1)");
+  if (!(given.eta >= 0) || !std::isfinite(given.eta)) throw InvalidInput("partial: eta must be non-negative");
+  if (!(given.tolerance > 0) && !(given.tolerance_factor > 0))
+    throw InvalidInput("partial: tolerance or its factor must be positive");
   const State& s = *state_;
   const TriMesh& mesh = *s.mesh;
   const auto t_all = Clock::now();
   PartialResult result;
   const int M = static_cast<int>(s.samples.size()), n = mesh.num_vertices();
-  const double keep = 1.0 - o.partiality;
-  const Objective f(mesh, s.cell, s.a, s.b, s.inverse_metric, o);
+  const double keep = 1.0 - given.partiality;
 
   auto t = Clock::now();
-  FixedMap g = fix_map(mesh, s.cache, s.S, s.R, s.diameter, s.initial_images, std::vector<char>(M, 1));
+  FixedMap g = fix_map(mesh, s.cache, s.S, s.R, s.diameter, s.initial_images, std::vector<char>(M, 1),
+                       given.asymmetry_smoothing);
   result.timings_s["map"] += seconds_since(t);
+  result.start_asymmetry_median = median_asymmetry(g.E2, s.a);
+  PartialOptions o = given;
+  if (!(o.tolerance > 0)) o.tolerance = o.tolerance_factor * result.start_asymmetry_median;
+  if (!(o.tolerance > 0)) throw InvalidInput("partial: the full map has no distortion to set a tolerance from");
+  result.tolerance = o.tolerance;
+  const Objective f(mesh, s.cell, s.a, s.b, s.inverse_metric, o);
 
   // u starts from the local asymmetry of the full candidate (Sec. 6.4), in its RMS form over
   // samples: u = exp(-(rms / τ)²).
   Eigen::VectorXd u(n);
-  {
-    const Eigen::VectorXd e = (g.E2.transpose() * s.b.cast<float>()).cast<double>();
-    for (int v = 0; v < n; ++v) u[v] = std::exp(-e[v] / (o.tolerance * o.tolerance));
-    u = project_box_halfspace(u, s.a, keep);
-  }
+  // `w`: the samples' weights (their areas, times their memberships after the first round).
+  auto start = [&](const FixedMap& map, const Eigen::VectorXd& w) {
+    const Eigen::VectorXd e = (map.E2.transpose() * w.cast<float>()).cast<double>() / std::max(w.sum(), 1e-300);
+    Eigen::VectorXd u0(n);
+    for (int v = 0; v < n; ++v) u0[v] = std::exp(-e[v] / (o.tolerance * o.tolerance));
+    return project_box_halfspace(u0, s.a, keep);
+  };
+  u = start(g, s.b);
   result.objective.push_back(f.evaluate(g.E2, u, nullptr));
 
   for (int outer = 0; outer < o.outer_iterations; ++outer) {
     t = Clock::now();
-    const int steps = minimise_membership(f, g.E2, s.a, keep, o, u, result.objective);
+    int steps = 0;
+    if (outer > 0 && o.restart_membership) {
+      // A crisp part is a local minimum of the u-step (PartialOptions::restart_membership): a
+      // second start from the new map's asymmetry competes with the current part; the lower
+      // objective wins, so the recorded objective still never increases.
+      Eigen::VectorXd fresh = start(g, s.b.cwiseProduct(f.sample_membership(u)));
+      std::vector<double> fresh_history = {f.evaluate(g.E2, fresh, nullptr)};
+      const int fresh_steps = minimise_membership(f, g.E2, s.a, keep, o, fresh, fresh_history);
+      std::vector<double> history;
+      steps = minimise_membership(f, g.E2, s.a, keep, o, u, history);
+      const double current = history.empty() ? result.objective.back() : history.back();
+      if (fresh_history.back() < current) {
+        u = std::move(fresh);
+        result.objective.push_back(fresh_history.back());
+        steps = std::max(steps, fresh_steps);
+      } else {
+        result.objective.insert(result.objective.end(), history.begin(), history.end());
+      }
+    } else {
+      steps = minimise_membership(f, g.E2, s.a, keep, o, u, result.objective);
+    }
     result.iterations += steps;
     result.timings_s["membership"] += seconds_since(t);
     if (outer + 1 == o.outer_iterations) break;
@@ -308,7 +386,8 @@ PartialResult PartialSymmetrySolver::solve(const PartialOptions& o) const {
     GmdsOptions go;
     go.max_iterations = o.gmds_iterations;
     images = refine_gmds(s.cache, s.D, images, W, go).images;
-    FixedMap next = fix_map(mesh, s.cache, s.S, s.R, s.diameter, std::move(images), in_part);
+    FixedMap next = fix_map(mesh, s.cache, s.S, s.R, s.diameter, std::move(images), in_part,
+                                 o.asymmetry_smoothing);
     const double before = result.objective.back(), after = f.evaluate(next.E2, u, nullptr);
     result.timings_s["map"] += seconds_since(t);
     if (!(after < before)) break;  // keep the objective monotone: the old map stays
@@ -349,6 +428,15 @@ PartialResult PartialSymmetrySolver::solve(const PartialOptions& o) const {
     }
   }
   result.distortion_mean = pairs ? sum / pairs : 0;
+  {
+    const Eigen::VectorXd w = s.b.cwiseProduct(us);
+    result.part_asymmetry =
+        ((g.E2.transpose() * w.cast<float>()).cast<double>() / std::max(w.sum(), 1e-300)).cwiseSqrt();
+    const Eigen::VectorXf au = (s.a.array() * u.array()).cast<float>().matrix();
+    const Eigen::VectorXd t = (g.E2 * au).cast<double>() / std::max(double(au.sum()), 1e-300);
+    result.cell_asymmetry.resize(n);
+    for (int v = 0; v < n; ++v) result.cell_asymmetry[v] = std::sqrt(t[s.cell[v]]);
+  }
   result.full_distortion_max = s.full_max;
   result.full_distortion_mean = s.full_mean;
   result.timings_s["total"] = seconds_since(t_all);
