@@ -36,9 +36,9 @@ struct PartialOptions {
   /// With tolerance = 0: τ = this factor × the start map's noise level, the area-weighted
   /// median over the vertices of the median over the samples of |e_jv| (Eq. 31). Medians both
   /// ways, since an asymmetric part spoils a row (its samples' images) and a column (its
-  /// vertices' images) of e. 3: IoU 0.85-0.94 on michael0, david0, victoria0, cat0, horse0
-  /// with a foot cut off; 2 and 2.5 drop parts of the worse maps, 4 keeps the humanoid's
-  /// partner leg (its start map is compromised by the missing leg).
+  /// vertices' images) of e. 3: IoU 0.83-0.96 on michael0, david0, victoria0, cat0, horse0,
+  /// centaur0 with a foot cut off (2.5 and 3.5 score alike on average); at 4 the generated
+  /// humanoid without a leg keeps its other leg (its start map is compromised by the cut).
   double tolerance_factor = 3.0;
   /// Width of the bump h around 0.5 (Eq. 31): a narrow bump sampled at vertices lets a crisp u
   /// hide its boundary (h(0) = h(1) ≈ 0), so the default is wide, h(0)/h(0.5) = e^-1.
@@ -51,11 +51,12 @@ struct PartialOptions {
   /// so τ can be lower without false drops (without it, τ = 0.003 dropped 2-5% of michael0's,
   /// victoria0's and cat0's symmetric part; with 4 passes, under 0.3%).
   int asymmetry_smoothing = 4;
-  /// After each g-step, also restart the u-step from the new map's asymmetry and keep the
-  /// lower objective. The boundary term makes every crisp part a local minimum of the u-step
-  /// (raising a dropped vertex next to kept ones lifts h and |∇u| at once), so without it a
-  /// region dropped for an error of the first map stays dropped after the g-step has mended
-  /// the map (david0: 44 vertices of the shoulder, final distortion 0.0008 of the diameter).
+  /// After each g-step, also restart the u-step from the new map's asymmetry, and from its
+  /// union with the current part, and keep the lowest objective. The boundary term makes
+  /// every crisp part a local minimum of the u-step (raising a dropped vertex next to kept
+  /// ones lifts h and |∇u| at once), so without it a region dropped for an error of the first
+  /// map stays dropped after the g-step has mended the map (david0: 44 vertices of the
+  /// shoulder, final distortion 0.0008 of the diameter; centaur0: the face, 0.001).
   bool restart_membership = true;
   int outer_iterations = 4;      ///< alternations u-step / g-step
   int u_iterations = 150;        ///< projected-gradient steps per u-step

@@ -341,22 +341,27 @@ PartialResult PartialSymmetrySolver::solve(const PartialOptions& given) const {
     t = Clock::now();
     int steps = 0;
     if (outer > 0 && o.restart_membership) {
-      // A crisp part is a local minimum of the u-step (PartialOptions::restart_membership): a
-      // second start from the new map's asymmetry competes with the current part; the lower
-      // objective wins, so the recorded objective still never increases.
-      Eigen::VectorXd fresh = start(g, s.b.cwiseProduct(f.sample_membership(u)));
-      std::vector<double> fresh_history = {f.evaluate(g.E2, fresh, nullptr)};
-      const int fresh_steps = minimise_membership(f, g.E2, s.a, keep, o, fresh, fresh_history);
+      // A crisp part is a local minimum of the u-step (PartialOptions::restart_membership):
+      // other starts compete with the current part; the lowest objective wins, so the
+      // recorded objective still never increases.
+      const Eigen::VectorXd fresh = start(g, s.b.cwiseProduct(f.sample_membership(u)));
       std::vector<double> history;
       steps = minimise_membership(f, g.E2, s.a, keep, o, u, history);
-      const double current = history.empty() ? result.objective.back() : history.back();
-      if (fresh_history.back() < current) {
-        u = std::move(fresh);
-        result.objective.push_back(fresh_history.back());
-        steps = std::max(steps, fresh_steps);
-      } else {
-        result.objective.insert(result.objective.end(), history.begin(), history.end());
+      double best = history.empty() ? result.objective.back() : history.back();
+      // Candidates: the fresh start, and its union with the current part (which lets a region
+      // that the new map finds symmetric come back without giving up the current drops).
+      for (const Eigen::VectorXd& c0 : {fresh, project_box_halfspace(fresh.cwiseMax(u), s.a, keep)}) {
+        Eigen::VectorXd c = c0;
+        std::vector<double> c_history = {f.evaluate(g.E2, c, nullptr)};
+        const int c_steps = minimise_membership(f, g.E2, s.a, keep, o, c, c_history);
+        if (c_history.back() < best) {
+          best = c_history.back();
+          u = std::move(c);
+          history = {best};
+          steps = std::max(steps, c_steps);
+        }
       }
+      result.objective.insert(result.objective.end(), history.begin(), history.end());
     } else {
       steps = minimise_membership(f, g.E2, s.a, keep, o, u, result.objective);
     }
