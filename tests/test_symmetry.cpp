@@ -197,3 +197,83 @@ TEST(SymmetryRealData, FaustReflectionFound) {
   EXPECT_LE(e.d_c, 0.02);
   EXPECT_GE(e.within[2], 0.9);
 }
+
+namespace {
+
+// The SHREC'07 octopus 121 and what each found map does to its 18 landmarks (8 legs of two
+// landmarks, legs numbered in order round the body, and two fixed ones): the leg permutation
+// p(l) = image leg of leg l's tip, -1 when the map is not a permutation of the landmarks
+// that keeps the orbits.
+struct OctopusMaps {
+  SymmetryResult r;
+  std::vector<std::vector<int>> legs;  // per symmetry
+};
+OctopusMaps octopus_maps(const SymmetryOptions& options) {
+  const std::string dir = shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/");
+  const TriMesh mesh = read_mesh(dir + "Meshes/121.off");
+  const GeodesicSolver solver(mesh);
+  const LandmarkOrbits orbits =
+      read_landmark_orbits(dir + "Corrs/121.vts", dir + "Corrs/7.sym.info", mesh.num_vertices());
+  OctopusMaps out;
+  out.r = detect_symmetries(mesh, options);
+  for (const auto& s : out.r.symmetries) {
+    const LandmarkCheck c = check_landmark_orbits(solver, s.map, orbits);
+    std::vector<int> p(8, -1);
+    if (c.maps_orbits && c.permutes)
+      for (int l = 0; l < 8; ++l) p[l] = (c.image_landmark[2 * l + 1] - 1) / 2;
+    out.legs.push_back(p);
+  }
+  return out;
+}
+// The dihedral element a leg permutation is: "r<j>" for l -> l + j, "s<j>" for l -> j - l,
+// "" for none (or not a permutation).
+std::string dihedral_element(const std::vector<int>& p) {
+  bool rot = p[0] >= 0, ref = p[0] >= 0;
+  for (int l = 0; l < 8; ++l) {
+    rot = rot && p[l] == (p[0] + l) % 8;
+    ref = ref && p[l] == (p[0] - l + 8) % 8;
+  }
+  if (!rot && !ref) return "";
+  std::string e(1, rot ? 'r' : 's');  // (not "r" + ...: GCC 12 warns -Wrestrict on that)
+  e += std::to_string(p[0]);
+  return e;
+}
+
+}  // namespace
+
+// Issue 3: the octopus' rotations. The mesh is far from 8-fold symmetric: maps interpolated
+// from the landmarks and refined by GMDS have mean distortion 0.0086-0.0097 for the half turn
+// r4 and the reflections s1, s5, but 0.027-0.045 for the other 12 elements of D8 (see the
+// notes), so those are not approximate isometries of this shape. With 32 candidates per
+// anchor (an anchor on one of eight look-alike arms has too many look-alike candidates for the
+// default 16) the reflection s5 is found; with the acceptance widened to 0.03 of the diameter
+// the half turn r4 and the reflection s1 are found too, each permuting the legs as a whole.
+TEST(SymmetryRealData, OctopusDihedralElementsPermuteTheLegs) {
+  ISOSYM_REQUIRE_SHARED(shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/Meshes/121.off"));
+  const auto found = [](const OctopusMaps& m) {
+    std::set<std::string> elements;
+    for (size_t k = 0; k < m.legs.size(); ++k) {
+      const std::string e = dihedral_element(m.legs[k]);
+      std::printf("  map %zu: %s, mean distortion %.4f, legs %s\n", k, m.r.symmetries[k].kind.c_str(),
+                  m.r.symmetries[k].distortion_mean / m.r.diameter, e.empty() ? "-" : e.c_str());
+      if (!e.empty()) elements.insert(e);
+      // A reflection of the legs reverses orientation, a rotation keeps it.
+      if (!e.empty() && k > 0) {
+        EXPECT_EQ(e[0] == 's', m.r.symmetries[k].orientation_reversing) << e;
+      }
+    }
+    return elements;
+  };
+  SymmetryOptions more_candidates;
+  more_candidates.candidates = 32;
+  const std::set<std::string> defaults = found(octopus_maps(more_candidates));
+  EXPECT_TRUE(defaults.count("r0"));  // the identity
+  EXPECT_TRUE(defaults.count("s5"));
+  SymmetryOptions wide = more_candidates;
+  wide.accept_cap = 0.03;
+  wide.accept_relative = 3;
+  const std::set<std::string> more = found(octopus_maps(wide));
+  EXPECT_TRUE(more.count("r4"));
+  EXPECT_TRUE(more.count("s5"));
+  EXPECT_TRUE(more.count("s1"));
+}
