@@ -70,6 +70,28 @@ set_property(SOURCE ${CMAKE_SOURCE_DIR}/src/viz/report.cpp APPEND PROPERTY COMPI
   "ISOSYM_WEB_BUILD_DIR=\"${ISOSYM_WEB_BUILD_DIR}\""
   "ISOSYM_WEB_INSTALL_DIR=\"${CMAKE_INSTALL_PREFIX}/share/isosym/web\"")
 
+# Python bindings (python/): the module `isosym` in build/python/, over the same library.
+option(ISOSYM_BUILD_PYTHON "Build the Python module (pybind11)" ON)
+if(ISOSYM_BUILD_PYTHON)
+  # Debian's interpreter: scripts/install-deps.sh gives it numpy (python3-numpy); a python3
+  # earlier on PATH (pyenv, a venv) may have none. -DPython3_EXECUTABLE=... overrides.
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development)
+  find_package(pybind11 CONFIG)
+  if(pybind11_FOUND AND Python3_FOUND)
+    # NO_EXTRAS: no LTO (its serial-compilation warning) and no stripping.
+    pybind11_add_module(isosym_python NO_EXTRAS ${CMAKE_SOURCE_DIR}/python/isosym_module.cpp)
+    set_target_properties(isosym_python PROPERTIES OUTPUT_NAME isosym
+      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+    target_link_libraries(isosym_python PRIVATE isosym)
+    target_compile_options(isosym_python PRIVATE -Wall -Wextra)
+  else()
+    message(STATUS "isosym: pybind11 or Python 3 not found, no Python module")
+  endif()
+endif()
+
 if(ISOSYM_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
@@ -96,6 +118,13 @@ if(ISOSYM_BUILD_TESTS)
       COMMAND sh -c "echo 'SKIPPED: node or the isosym CLI is not built'; exit 77")
   endif()
   set_tests_properties(browser.report_demo PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+  # The Python module, used as a script would use it (tests/python/).
+  if(TARGET isosym_python)
+    add_test(NAME python.bindings
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/python/test_bindings.py
+        --module-dir ${CMAKE_BINARY_DIR}/python --shared ${ISOSYM_SHARED_DIR})
+    set_tests_properties(python.bindings PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+  endif()
 endif()
 
 if(ISOSYM_BUILD_BENCH)

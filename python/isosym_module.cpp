@@ -1,0 +1,151 @@
+// SPDX-License-Identifier: MPL-2.0
+// Python bindings over the same API as the CLI: meshes cross as numpy arrays V (n×3 float64)
+// and F (m×3 int32), results come back as dicts of plain values and arrays.
+#include "isosym/baselines.hpp"
+#include "isosym/eval.hpp"
+#include "isosym/geodesic.hpp"
+#include "isosym/io.hpp"
+#include "isosym/sampling.hpp"
+#include "isosym/shapes.hpp"
+#include "isosym/symmetry.hpp"
+
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+namespace py = pybind11;
+using namespace isosym;
+
+namespace {
+
+TriMesh mesh_of(const MatrixV& V, const MatrixF& F) { return TriMesh(V, F); }
+
+py::array_t<int> int_array(const std::vector<int>& v) { return py::array_t<int>(v.size(), v.data()); }
+
+py::dict result_dict(const SymmetryResult& r) {
+  py::list syms;
+  for (const Symmetry& s : r.symmetries) {
+    py::dict d;
+    d["kind"] = s.kind;
+    d["order"] = s.order;
+    d["orientation_reversing"] = s.orientation_reversing;
+    d["distortion_max"] = s.distortion_max / r.diameter;  // normalised, as report.json
+    d["distortion_mean"] = s.distortion_mean / r.diameter;
+    d["map"] = int_array(s.map);
+    d["local_asymmetry"] = Eigen::VectorXd(s.local_asymmetry);
+    d["global_asymmetry"] = s.global_asymmetry;
+    syms.append(d);
+  }
+  py::dict group;
+  group["name"] = r.group.name;
+  group["order"] = r.group.order;
+  group["generators"] = r.group.generators;
+  group["cayley"] = r.group.cayley;
+  group["element_orders"] = r.group.element_orders;
+  py::dict out;
+  out["symmetries"] = syms;
+  out["group"] = group;
+  out["samples"] = int_array(r.samples);
+  out["diameter"] = r.diameter;
+  out["covering_radius"] = r.covering_radius;
+  out["timings_s"] = r.timings_s;
+  return out;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(isosym, m) {
+  m.doc() = "isosym: full and partial intrinsic symmetries of non-rigid shapes (Raviv et al.)";
+  // Bad input raises ValueError, unreadable files OSError, other failures RuntimeError; the
+  // message names the file and the problem, as the CLI's one-line errors do.
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InvalidInput& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const IOError& e) {
+      PyErr_SetString(PyExc_OSError, e.what());
+    }
+  });
+
+  m.def("read_mesh", [](const std::string& path) {
+    const TriMesh mesh = read_mesh(path);
+    return py::make_tuple(mesh.V(), mesh.F());
+  }, py::arg("path"), "Reads and validates an OFF, PLY or OBJ mesh: returns (V, F).");
+
+  m.def("write_mesh", [](const std::string& path, const MatrixV& V, const MatrixF& F) { write_mesh(path, V, F); },
+        py::arg("path"), py::arg("V"), py::arg("F"), "Writes a mesh (format from the extension).");
+
+  m.def("shape_names", &shape_names, "Names of the built-in generated shapes.");
+  m.def("make_shape", [](const std::string& name) {
+    const GeneratedShape s = make_shape(name);
+    py::list maps;
+    for (const auto& map : s.symmetries) maps.append(int_array(map));
+    return py::make_tuple(s.V, s.F, maps);
+  }, py::arg("name"), "A built-in shape: (V, F, its exact symmetries as vertex maps).");
+
+  m.def("geodesic_distances", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& sources) {
+    py::gil_scoped_release release;
+    return geodesic_distances_from(V, F, sources);
+  }, py::arg("V"), py::arg("F"), py::arg("sources"),
+        "Fast-marching geodesic distance from the nearest of the source vertices, per vertex.");
+
+  m.def("farthest_point_samples", [](const MatrixV& V, const MatrixF& F, int count) {
+    const TriMesh mesh = mesh_of(V, F);
+    FarthestPointSamples f;
+    {
+      py::gil_scoped_release release;
+      const GeodesicSolver solver(mesh);
+      f = farthest_point_samples(solver, count);
+    }
+    return py::make_tuple(int_array(f.samples), f.D, f.covering_radius);
+  }, py::arg("V"), py::arg("F"), py::arg("count"),
+        "Farthest-point samples: (indices, their M×M geodesic distances, covering radius).");
+
+  m.def("method_names", &method_names, "Names accepted by detect(method=...).");
+  m.def("detect", [](const MatrixV& V, const MatrixF& F, const std::string& method, int samples,
+                     int candidates, double accept_cap, double accept_relative, unsigned seed) {
+    const TriMesh mesh = mesh_of(V, F);
+    MethodOptions mo;
+    mo.isosym.samples = samples;
+    mo.isosym.candidates = candidates;
+    mo.isosym.accept_cap = accept_cap;
+    mo.isosym.accept_relative = accept_relative;
+    mo.isosym.seed = seed;
+    SymmetryResult r;
+    {
+      py::gil_scoped_release release;
+      r = detect_symmetries_with(method, mesh, mo);
+    }
+    return result_dict(r);
+  }, py::arg("V"), py::arg("F"), py::arg("method") = "isosym", py::arg("samples") = SymmetryOptions{}.samples,
+        py::arg("candidates") = SymmetryOptions{}.candidates, py::arg("accept_cap") = SymmetryOptions{}.accept_cap,
+        py::arg("accept_relative") = SymmetryOptions{}.accept_relative, py::arg("seed") = 0u,
+        "Finds the intrinsic symmetries and their group, as `isosym detect`: a dict with "
+        "'symmetries' (identity first; kind, order, distortions / diameter, dense 'map', "
+        "'local_asymmetry'), 'group' (name, order, generators, cayley), 'diameter', 'timings_s'.");
+
+  m.def("evaluate_map", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& map,
+                           const std::vector<int>& src, const std::vector<int>& dst, double diameter) {
+    const TriMesh mesh = mesh_of(V, F);
+    GroundTruthPairs truth{src, dst};
+    CorrespondenceError e;
+    GroundTruthFloor floor;
+    {
+      py::gil_scoped_release release;
+      const GeodesicSolver solver(mesh);
+      e = evaluate_map(solver, map, truth, diameter);
+      floor = ground_truth_floor(solver, truth, diameter);
+    }
+    py::dict d;
+    d["d_c"] = e.d_c;
+    d["mean_err_sqrt_area"] = e.mean_err_sqrt_area;
+    d["thresholds"] = e.thresholds;
+    d["within"] = e.within;
+    d["d_c_floor"] = floor.d_c_floor;
+    return d;
+  }, py::arg("V"), py::arg("F"), py::arg("map"), py::arg("src"), py::arg("dst"), py::arg("diameter"),
+        "Correspondence error of a vertex map against 0-based ground-truth pairs (SPEC §9), "
+        "with the least d_C any map can score on them.");
+}

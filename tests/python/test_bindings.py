@@ -1,0 +1,101 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MPL-2.0
+"""The Python module as a user's script calls it: generated shapes, a real TOSCA mesh when
+../shared is there (skipped with a message otherwise), errors as Python exceptions."""
+import argparse
+import os
+import sys
+import tempfile
+
+parser = argparse.ArgumentParser()
+parser.add_argument("--module-dir", required=True)
+parser.add_argument("--shared", default="")
+args = parser.parse_args()
+sys.path.insert(0, args.module_dir)
+
+import numpy as np  # noqa: E402
+import isosym  # noqa: E402
+
+failures = []
+
+
+def check(cond, what):
+    print(("ok   " if cond else "FAIL ") + what)
+    if not cond:
+        failures.append(what)
+
+
+# The pentapus: all ten elements of D5, each map close to one of the exact symmetries.
+V, F, exact = isosym.make_shape("pentapus")
+check(V.shape[1] == 3 and F.shape[1] == 3 and V.dtype == np.float64, "make_shape gives n×3 V and m×3 F")
+r = isosym.detect(V, F)
+check(r["group"]["name"] == "D5", "pentapus group is D5 (got %s)" % r["group"]["name"])
+check(len(r["symmetries"]) == 10, "pentapus has 10 symmetries (got %d)" % len(r["symmetries"]))
+check(r["symmetries"][0]["kind"] == "identity", "identity first")
+n = V.shape[0]
+for s in r["symmetries"]:
+    m = s["map"]
+    check(m.shape == (n,) and m.min() >= 0 and m.max() < n, "map of %s is a vertex map" % s["kind"])
+    # the share of vertices that land exactly on some exact symmetry's image, best match
+    best = max(np.mean(m == np.asarray(e)) for e in exact)
+    check(best > 0.5, "%s agrees with an exact symmetry on %.0f%% of vertices" % (s["kind"], 100 * best))
+kinds = sorted(s["kind"] for s in r["symmetries"])
+check(kinds.count("reflection") == 5 and kinds.count("rotation") == 4, "5 reflections, 4 rotations: %s" % kinds)
+
+# Same input, same output.
+r2 = isosym.detect(V, F)
+check(all(np.array_equal(a["map"], b["map"]) for a, b in zip(r["symmetries"], r2["symmetries"])), "deterministic")
+
+# Geodesics and sampling.
+d = isosym.geodesic_distances(V, F, [0])
+check(d.shape == (n,) and d[0] == 0 and np.all(d >= 0), "geodesic distances from a vertex")
+samples, D, R = isosym.farthest_point_samples(V, F, 16)
+check(len(samples) == 16 and D.shape == (16, 16) and np.allclose(D, D.T, atol=1e-6 * D.max()), "FPS and its distance matrix")
+check(abs(D[0, 1] - d[samples[1]]) < 1e-6 * D.max() if samples[0] == 0 else True, "FPS distances match geodesics")
+
+# Evaluation: the exact reflection against itself scores 0.
+refl = np.asarray(exact[1])
+e = isosym.evaluate_map(V, F, refl, list(range(n)), list(refl), float(D.max()))
+check(e["d_c"] == 0 and e["within"][0] == 1 and e["d_c_floor"] == 0, "exact map scores d_C 0")
+
+# Files: write, read back, and a clear error for a bad file.
+with tempfile.TemporaryDirectory() as tmp:
+    path = os.path.join(tmp, "p.off")
+    isosym.write_mesh(path, V, F)
+    V2, F2 = isosym.read_mesh(path)
+    check(np.allclose(V, V2, atol=1e-6) and np.array_equal(F, F2), "write_mesh / read_mesh round trip")
+    bad = os.path.join(tmp, "bad.off")
+    with open(bad, "w") as f:
+        f.write("OFF\n3 1 0\n0 0 0\n1 0 0\n")
+    try:
+        isosym.read_mesh(bad)
+        check(False, "a truncated OFF raises")
+    except ValueError as err:
+        check("bad.off" in str(err), "a truncated OFF raises ValueError naming the file: %s" % err)
+try:
+    isosym.detect(V, F, method="nope")
+    check(False, "an unknown method raises")
+except ValueError as err:
+    check("nope" in str(err), "an unknown method raises ValueError")
+
+# Real data: the TOSCA michael0 reflection against its ground truth.
+off = os.path.join(args.shared, "data/tosca_r_bcicp/Dataset/TOSCA_Isometric/vtx_5k/michael0.off")
+if args.shared and os.path.exists(off):
+    V, F = isosym.read_mesh(off)
+    r = isosym.detect(V, F)
+    refl = [s for s in r["symmetries"] if s["kind"] == "reflection"]
+    check(len(refl) == 1, "michael0: one reflection")
+    corres = os.path.dirname(off) + "/corres/michael0"
+    src = np.loadtxt(corres + ".vts", dtype=int) - 1
+    dst = np.loadtxt(corres + ".sym.vts", dtype=int) - 1
+    if refl:
+        e = isosym.evaluate_map(V, F, refl[0]["map"], src, dst, r["diameter"])
+        check(e["d_c"] <= 0.009, "michael0 reflection d_C %.4f <= 0.009" % e["d_c"])
+        check(e["d_c_floor"] < e["d_c"], "ground-truth floor %.5f below it" % e["d_c_floor"])
+else:
+    print("SKIPPED real-data part: ../shared/data not found")
+
+if failures:
+    print("%d check(s) failed" % len(failures))
+    sys.exit(1)
+print("all checks passed")
