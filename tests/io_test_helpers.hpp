@@ -6,9 +6,11 @@
 #include "isosym/common.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cctype>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -76,6 +78,24 @@ void expect_error(Fn&& fn, std::initializer_list<std::string> needles) {
   } catch (const std::exception& e) {
     ADD_FAILURE() << "wrong exception type: " << e.what();
   }
+}
+
+/// Exit code, stdout and stderr of one run of the CLI (ISOSYM_CLI_PATH) with `args`; stderr
+/// goes through `dir`/err.txt.
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+inline CliRun run_cli(const std::string& args, const TempDir& dir) {
+  CliRun r;
+  const std::string command = std::string(ISOSYM_CLI_PATH) + " " + args + " 2>" + dir.file("err.txt");
+  FILE* p = popen(command.c_str(), "r");
+  char buf[4096];
+  for (size_t got; (got = fread(buf, 1, sizeof buf, p)) > 0;) r.out.append(buf, got);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = read_raw(dir.file("err.txt"));
+  return r;
 }
 
 }  // namespace isosym::iotest

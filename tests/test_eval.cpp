@@ -388,3 +388,41 @@ TEST(EvalCli, ScoresAMapAndRejectsBadFiles) {
   EXPECT_EQ(k["is_identity"], true);
   EXPECT_EQ(k["maps_orbits"], true);
 }
+
+// `isosym eval-dataset` on one TOSCA shape and one SHREC'07 octopus: the rows, the
+// ground-truth floor, the landmark counts and the summary, in the table and the JSON.
+TEST(EvalDatasetCli, RowsFloorAndSummary) {
+  if (std::string(ISOSYM_CLI_PATH).empty()) GTEST_SKIP() << "CLI not built";
+  const std::string data = shared_data("");
+  ISOSYM_REQUIRE_SHARED(tosca("michael0"));
+  TempDir dir;
+  const iotest::CliRun run = iotest::run_cli(
+      "eval-dataset --data " + data + " --only michael0 -q --json " + dir.file("m.json"), dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_TRUE(run.err.empty()) << "quiet run printed: " << run.err;
+  EXPECT_NE(run.out.find("summary isosym"), std::string::npos) << run.out;
+  const nlohmann::json j = nlohmann::json::parse(iotest::read_raw(dir.file("m.json")));
+  ASSERT_EQ(j["rows"].size(), 1u);
+  const auto& row = j["rows"][0];
+  EXPECT_EQ(row["shape"], "michael0");
+  const double d_c = row["isosym"]["d_c"].get<double>(), floor = row["d_c_floor"].get<double>();
+  EXPECT_LE(d_c, 0.009);
+  EXPECT_GT(floor, 0.0);
+  EXPECT_LT(floor, d_c);
+  EXPECT_EQ(j["summary"]["isosym"]["reflections_ok"], 1);
+
+  const iotest::CliRun oct = iotest::run_cli("eval-dataset --data " + data +
+                                                 " --only shrec121 --methods isosym-gmds -q --json " +
+                                                 dir.file("o.json"),
+                                             dir);
+  ASSERT_EQ(oct.code, 0) << oct.err;
+  const nlohmann::json o = nlohmann::json::parse(iotest::read_raw(dir.file("o.json")));
+  ASSERT_EQ(o["rows"].size(), 1u);
+  const auto& cell = o["rows"][0]["isosym-gmds"];
+  EXPECT_GE(cell["orbit_preserving_maps"].get<int>(), 1);  // the identity at least
+  EXPECT_LT(cell["landmark_permutations"].get<int>(), cell["orbit_preserving_maps"].get<int>());
+
+  const iotest::CliRun bad = iotest::run_cli("eval-dataset --data " + data + " --methods nope -q", dir);
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.err.find("unknown method 'nope'"), std::string::npos) << bad.err;
+}

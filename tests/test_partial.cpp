@@ -243,26 +243,8 @@ TEST(PartialRealData, ToscaHumanWithAFootRemoved) {
   EXPECT_LT(r.boundary_length_relative, z.boundary_length_relative);
 }
 
-namespace {
-
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-CliRun run_cli(const std::string& args, const iotest::TempDir& dir) {
-  CliRun r;
-  const std::string command = std::string(ISOSYM_CLI_PATH) + " " + args + " 2>" + dir.file("err.txt");
-  FILE* p = popen(command.c_str(), "r");
-  char buf[4096];
-  for (size_t got; (got = fread(buf, 1, sizeof buf, p)) > 0;) r.out.append(buf, got);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = iotest::read_raw(dir.file("err.txt"));
-  return r;
-}
-
-}  // namespace
+using iotest::CliRun;
+using iotest::run_cli;
 
 TEST(PartialCli, CutAndPartialWriteTheirFilesAndRejectBadInput) {
   if (std::string(ISOSYM_CLI_PATH).empty()) GTEST_SKIP() << "CLI not built";

@@ -203,7 +203,7 @@ void add_eval_dataset_command(CLI::App& app) {
   cmd->add_option("--data", *data, "Data folder (the shared/data layout)")->capture_default_str();
   cmd->add_option("--methods", *methods,
                   "Compare methods in one table: 'all' or a comma list of isosym, isosym-gmds, "
-                  "ovsjanikov, canonical, canonical3, zoomout");
+                  "ovsjanikov, canonical, canonical3, zoomout (default: isosym)");
   cmd->add_option("--only", *filter, "Only shapes whose name contains this");
   cmd->add_option("--json", *json_out, "Also write all rows as JSON here");
   add_symmetry_options(*cmd, *opts);
@@ -218,72 +218,21 @@ void add_eval_dataset_command(CLI::App& app) {
     MethodOptions mo;
     mo.isosym = *opts;
     mo.zoomout = *zoomout;
-    if (!methods->empty()) {
-      std::vector<std::string> list;
-      if (*methods == "all") {
-        list = method_names();
-      } else {
-        std::stringstream ss(*methods);
-        for (std::string m; std::getline(ss, m, ',');) {
-          const auto names = method_names();
-          if (std::find(names.begin(), names.end(), m) == names.end())
-            throw ExitError(kFailure, "eval-dataset: unknown method '" + m + "'");
-          list.push_back(m);
-        }
+    // One table for one method or several: without --methods, the default pipeline alone.
+    std::vector<std::string> list{"isosym"};
+    if (*methods == "all") {
+      list = method_names();
+    } else if (!methods->empty()) {
+      list.clear();
+      const auto names = method_names();
+      std::stringstream ss(*methods);
+      for (std::string m; std::getline(ss, m, ',');) {
+        if (std::find(names.begin(), names.end(), m) == names.end())
+          throw ExitError(kFailure, "eval-dataset: unknown method '" + m + "'");
+        list.push_back(m);
       }
-      run_methods_table(shapes, list, *filter, mo, *quiet, *json_out);
-      return;
     }
-    nlohmann::json rows = nlohmann::json::array();
-    std::vector<double> dcs;
-    int reflections_ok = 0, reflection_shapes = 0;
-    std::printf("%-14s %-8s %6s %5s %-12s %9s %9s %9s %8s\n", "shape", "family", "verts", "syms",
-                "group", "d_C", "<=0.05", "floor", "time_s");
-    for (const Shape& shape : shapes) {
-      if (!filter->empty() && shape.name.find(*filter) == std::string::npos) continue;
-      if (!*quiet) std::fprintf(stderr, "eval-dataset: %s\n", shape.name.c_str());
-      const TriMesh mesh = read_mesh(shape.mesh);
-      const auto t0 = std::chrono::steady_clock::now();
-      const SymmetryResult r = detect_symmetries_with("isosym", mesh, mo);
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const GeodesicSolver solver(mesh);
-      nlohmann::json row = {{"shape", shape.name}, {"family", shape.family},
-                            {"vertices", mesh.num_vertices()}, {"symmetries", r.symmetries.size()},
-                            {"group", r.group.name}, {"time_s", seconds}};
-      if (!shape.src_vts.empty()) {
-        ++reflection_shapes;
-        const GroundTruthPairs gt =
-            read_ground_truth_pairs(shape.src_vts, shape.dst_vts, mesh.num_vertices(), 1);
-        const ReflectionScore score = score_reflection(solver, r, gt, row);
-        const GroundTruthFloor floor = ground_truth_floor(solver, gt, r.diameter);
-        row["d_c_floor"] = floor.d_c_floor;
-        const double dc = score.d_c, w05 = score.within_05;
-        dcs.push_back(score.index > 0 ? dc : 1.0);  // a missing reflection counts as a failure
-        if (score.meets_target()) ++reflections_ok;
-        std::printf("%-14s %-8s %6d %5zu %-12s %9.5f %9.3f %9.5f %8.2f\n", shape.name.c_str(),
-                    shape.family.c_str(), mesh.num_vertices(), r.symmetries.size(),
-                    r.group.name.c_str(), dc, w05, floor.d_c_floor, seconds);
-      } else {
-        const LandmarkOrbits orbits = read_landmark_orbits(shape.landmarks, shape.orbits, mesh.num_vertices());
-        const LandmarkScore score = score_landmarks(solver, r, orbits, row);
-        row["expected_order"] = shape.expected;
-        std::printf("%-14s %-8s %6d %5zu %-12s  orbit-preserving %d, landmark permutations %d "
-                    "(identity included) of %d expected\n",
-                    shape.name.c_str(), shape.family.c_str(), mesh.num_vertices(),
-                    r.symmetries.size(), r.group.name.c_str(), score.orbit_maps,
-                    score.permutations + 1, shape.expected);
-      }
-      std::fflush(stdout);
-      rows.push_back(row);
-    }
-    std::printf("summary: reflections with d_C <= 0.009 and >= 95%% within 0.05: %d of %d; "
-                "median d_C %.5f\n",
-                reflections_ok, reflection_shapes, median(dcs));
-    if (!json_out->empty()) {
-      nlohmann::json j = {{"rows", rows}, {"median_d_c", median(dcs)},
-                          {"reflections_ok", reflections_ok}, {"reflection_shapes", reflection_shapes}};
-      write_text_file(*json_out, j.dump(2) + "\n");
-    }
+    run_methods_table(shapes, list, *filter, mo, *quiet, *json_out);
   });
 }
 

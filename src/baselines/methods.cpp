@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MPL-2.0
 // One interface over isosym's detector and the baselines.
+#include "../detail/stage_log.hpp"
 #include "isosym/baselines.hpp"
 
-#include <chrono>
 #include <future>
 
 namespace isosym {
@@ -17,27 +17,27 @@ SymmetryResult detect_symmetries_with(const std::string& method, const TriMesh& 
   if (method == "isosym") {
     // The eigenbasis does not depend on the detection, so a second thread computes it
     // meanwhile (on a 5k-vertex mesh it takes about as long as the detection itself).
-    using Clock = std::chrono::steady_clock;
-    const auto seconds = [](Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); };
+    using detail::Clock;
+    using detail::seconds_since;
     const auto t_all = Clock::now();
     double t_eigen = 0;
     std::future<LaplaceEigenbasis> basis = std::async(
         std::launch::async, [&mesh, &t_eigen, eo = spectral_refinement_eigen_options(mesh, options.zoomout)] {
           const auto t = Clock::now();
           LaplaceEigenbasis b = laplace_eigenbasis(mesh, eo);
-          t_eigen = std::chrono::duration<double>(Clock::now() - t).count();
+          t_eigen = seconds_since(t);
           return b;
         });
     const SymmetryResult detected = detect_symmetries(mesh, options.isosym, progress);
     const auto t_wait = Clock::now();
     report_progress(progress, "eigenbasis", 0);
     const LaplaceEigenbasis b = basis.get();
-    const double waited = seconds(t_wait);
+    const double waited = seconds_since(t_wait);
     SymmetryResult r = refine_symmetries_spectrally(mesh, detected, b, options.zoomout, progress);
     r.timings_s["spectral_eigenbasis"] = t_eigen;  // on the second thread, beside the detection
     r.timings_s["spectral_eigenbasis_wait"] = waited;
     r.timings_s["spectral_refinement"] += waited;
-    r.timings_s["total"] = seconds(t_all);
+    r.timings_s["total"] = seconds_since(t_all);
     return r;
   }
   if (method == "ovsjanikov") return ovsjanikov_symmetries(mesh, options.ovsjanikov, progress);
