@@ -67,7 +67,8 @@ struct PartialOptions {
   /// 0.91 / 0.93 / 0.89 / 0.83, victoria0 0.87 / 0.86 / 0.92 / 0.88; at 1.0 the humanoid
   /// keeps its fold (part 0.68 of the area instead of 0.88).
   double trusted_fraction = 0.65;
-  int outer_iterations = 4;      ///< alternations u-step / g-step
+  int outer_iterations = 8;      ///< alternations u-step / g-step, at most
+  double outer_tolerance = 0.03; ///< stop when an alternation lowers the objective by less (relative)
   int u_iterations = 150;        ///< projected-gradient steps per u-step
   double u_tolerance = 1e-7;     ///< stop a u-step when the relative objective decrease is below
   int gmds_iterations = 12;      ///< weighted GMDS steps per g-step (Eq. 30)

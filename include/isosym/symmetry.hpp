@@ -47,7 +47,7 @@ struct SymmetryOptions {
   /// A candidate whose mean distortion is above probe_factor × accept_cap after
   /// gmds_probe_iterations is dropped without full refinement.
   double probe_factor = 1.5;
-  int max_refined = 32;        ///< at most this many candidates go through GMDS
+  int max_refined = 32;        ///< at most this many candidates go through GMDS, per stage
   int max_rejections = 12;      ///< stop refining coarse candidates after this many rejected in a
                                ///< row (they come best first; completion finds the rest)
   int max_finite_order = 12;   ///< an element of higher order means a continuous family
@@ -93,6 +93,8 @@ struct BranchAndBoundOptions {
   int candidates = 16;          ///< k images tried per anchor, by descriptor similarity
   int branch_depth = 4;         ///< anchors branched on exhaustively; the rest placed greedily
   double epsilon = 0;           ///< absolute distortion bound
+  int completion_beam = 2;      ///< beyond branch_depth: candidates tried per anchor, best first
+  size_t completion_nodes = 64; ///< and at most this many placements per branched prefix
   size_t max_solutions = 20000; ///< stop collecting beyond this
   size_t max_nodes = 4000000;   ///< stop searching beyond this
 };

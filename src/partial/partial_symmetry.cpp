@@ -340,7 +340,10 @@ PartialResult PartialSymmetrySolver::solve(const PartialOptions& given) const {
   u = start(g, s.b);
   result.objective.push_back(f.evaluate(g.E2, u, nullptr));
 
+  double outer_start = result.objective.back();
   for (int outer = 0; outer < o.outer_iterations; ++outer) {
+    if (outer > 1 && outer_start - result.objective.back() <= o.outer_tolerance * std::abs(outer_start)) break;
+    outer_start = result.objective.back();
     t = Clock::now();
     int steps = 0;
     if (outer > 0 && o.restart_membership) {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numeric>
 
 namespace isosym {
@@ -75,38 +76,43 @@ std::vector<CoarseMap> branch_and_bound(const Eigen::MatrixXd& D,
       // The first anchors fix the map up to the sampling: the rest are placed greedily (the
       // candidate adding the least distortion), which avoids enumerating the k^A variants of
       // one symmetry that differ only by neighbouring samples.
-      std::vector<int> placed;
-      double dis_all = distortion[a];
-      bool ok = true;
-      for (int g = a; g < A && ok; ++g) {
-        double best = std::numeric_limits<double>::infinity();
-        int best_s = -1;
-        for (int cand : candidates[g]) {
+      // Greedy with a little backtracking: at each level the candidates within ε are tried
+      // least distortion first, at most `completion_beam` of them, so one early greedy choice
+      // that dead-ends later (on an octopus, a leg tip given its neighbour's image) does not
+      // lose the prefix.
+      size_t budget = options.completion_nodes;
+      std::vector<double> dis_at(A + 1, 0);
+      dis_at[a] = distortion[a];
+      const std::function<bool(int)> complete = [&](int g) -> bool {
+        if (g == A) return true;
+        std::vector<std::pair<double, int>> fits;
+        for (int cand = 0; cand < M; ++cand) {
           if (used[cand]) continue;
-          double e = 0;
-          for (int b = 0; b < g && e < best; ++b) e = std::max(e, std::abs(D(g, b) - D(cand, assignment[b])));
-          if (e < best) {
-            best = e;
-            best_s = cand;
-          }
+          double e = dis_at[g];
+          for (int b = 0; b < g && e <= options.epsilon; ++b)
+            e = std::max(e, std::abs(D(g, b) - D(cand, assignment[b])));
+          if (e <= options.epsilon) fits.emplace_back(e, cand);
         }
-        if (best_s < 0 || std::max(dis_all, best) > options.epsilon) {
-          ok = false;
-          break;
+        const size_t tries = std::min(fits.size(), size_t(std::max(1, options.completion_beam)));
+        std::partial_sort(fits.begin(), fits.begin() + tries, fits.end());
+        for (size_t t = 0; t < tries && budget > 0; ++t) {
+          --budget;
+          assignment[g] = fits[t].second;
+          used[fits[t].second] = 1;
+          dis_at[g + 1] = fits[t].first;
+          const bool done = complete(g + 1);
+          used[fits[t].second] = 0;
+          if (done) return true;
         }
-        dis_all = std::max(dis_all, best);
-        assignment[g] = best_s;
-        used[best_s] = 1;
-        placed.push_back(best_s);
-      }
-      if (ok) {
+        return false;
+      };
+      if (complete(a)) {
         CoarseMap m;
         m.images.assign(M, -1);
         for (int i = 0; i < A; ++i) m.images[i] = assignment[i];
-        m.distortion = dis_all;
+        m.distortion = dis_at[A];
         solutions.push_back(std::move(m));
       }
-      for (int p : placed) used[p] = 0;
       if (solutions.size() >= options.max_solutions) break;
       // Back to the last branching level.
       --a;

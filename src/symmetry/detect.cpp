@@ -357,8 +357,11 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
     }
     return true;
   };
+  // Each stage (candidates, then completion) may refine up to max_refined maps: a shape with
+  // many look-alike parts spends the first budget on copies (pentapus: 24 of 32 probes).
+  int stage_start = 0;
   const auto room = [&] {
-    return syms.size() < size_t(options.max_symmetries) && refined_count < options.max_refined;
+    return syms.size() < size_t(options.max_symmetries) && refined_count - stage_start < options.max_refined;
   };
   int rejections_in_a_row = 0;
   for (size_t m = 0; m < extended.size() && room() && rejections_in_a_row < options.max_rejections;
@@ -405,6 +408,7 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
   // and kept when their distortion is acceptable, until nothing new appears.
   t = Clock::now();
   if (options.complete) {
+    stage_start = refined_count;
     bool added = true;
     for (int round = 0; added && round < 8; ++round) {
       added = false;
