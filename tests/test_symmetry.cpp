@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <set>
 
@@ -245,38 +246,28 @@ std::string dihedral_element(const std::vector<int>& p) {
 // Issue 3: the octopus' rotations. The mesh is far from 8-fold symmetric: maps interpolated
 // from the landmarks and refined by GMDS have mean distortion 0.0086-0.0097 for the half turn
 // r4 and the reflections s1, s5, but 0.027-0.045 for the other 12 elements of D8 (see the
-// notes), so those are not approximate isometries of this shape. With 32 candidates per
-// anchor (an anchor on one of eight look-alike arms has too many look-alike candidates for the
-// default 16) the reflection s5 is found; with the acceptance widened to 0.03 of the diameter
-// the half turn r4 and the reflection s1 are found too, each permuting the legs as a whole.
+// notes), so those are not approximate isometries of this shape. At the defaults all four
+// that it supports are found, each permuting the legs as a whole. (The half turn needs the
+// branch and bound's any-sample completion: two of its anchors' images are not among their
+// 16 descriptor candidates; s1 then comes by composition.)
 TEST(SymmetryRealData, OctopusDihedralElementsPermuteTheLegs) {
   ISOSYM_REQUIRE_SHARED(shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/Meshes/121.off"));
-  const auto found = [](const OctopusMaps& m) {
-    std::set<std::string> elements;
-    for (size_t k = 0; k < m.legs.size(); ++k) {
-      const std::string e = dihedral_element(m.legs[k]);
-      std::printf("  map %zu: %s, mean distortion %.4f, legs %s\n", k, m.r.symmetries[k].kind.c_str(),
-                  m.r.symmetries[k].distortion_mean / m.r.diameter, e.empty() ? "-" : e.c_str());
-      if (!e.empty()) elements.insert(e);
-      // A reflection of the legs reverses orientation, a rotation keeps it.
-      if (!e.empty() && k > 0) {
-        EXPECT_EQ(e[0] == 's', m.r.symmetries[k].orientation_reversing) << e;
-      }
+  const OctopusMaps m = octopus_maps(SymmetryOptions{});
+  std::set<std::string> elements;
+  for (size_t k = 0; k < m.legs.size(); ++k) {
+    const std::string e = dihedral_element(m.legs[k]);
+    std::printf("  map %zu: %s, mean distortion %.4f, legs %s\n", k, m.r.symmetries[k].kind.c_str(),
+                m.r.symmetries[k].distortion_mean / m.r.diameter, e.empty() ? "-" : e.c_str());
+    if (!e.empty()) elements.insert(e);
+    // A reflection of the legs reverses orientation, a rotation keeps it.
+    if (!e.empty() && k > 0) {
+      EXPECT_EQ(e[0] == 's', m.r.symmetries[k].orientation_reversing) << e;
     }
-    return elements;
-  };
-  SymmetryOptions more_candidates;
-  more_candidates.candidates = 32;
-  const std::set<std::string> defaults = found(octopus_maps(more_candidates));
-  EXPECT_TRUE(defaults.count("r0"));  // the identity
-  EXPECT_TRUE(defaults.count("s5"));
-  SymmetryOptions wide = more_candidates;
-  wide.accept_cap = 0.03;
-  wide.accept_relative = 3;
-  const std::set<std::string> more = found(octopus_maps(wide));
-  EXPECT_TRUE(more.count("r4"));
-  EXPECT_TRUE(more.count("s5"));
-  EXPECT_TRUE(more.count("s1"));
+  }
+  EXPECT_TRUE(elements.count("r0"));  // the identity
+  EXPECT_TRUE(elements.count("r4"));
+  EXPECT_TRUE(elements.count("s1"));
+  EXPECT_TRUE(elements.count("s5"));
 }
 
 TEST(OrientationRepair, RestoresAReflectionFoldedOntoTheIdentity) {
@@ -326,4 +317,34 @@ TEST(OrientationRepair, RestoresAReflectionFoldedOntoTheIdentity) {
   const OrientationRepairResult none = repair_map_orientation(solver, anchors, exact, true);
   EXPECT_EQ(none.regions, 0);
   EXPECT_EQ(exact, mirror);
+}
+
+// Branch and bound: when an anchor's true image is not among its descriptor candidates (as on
+// the octopus), the greedy completion dead-ends; the any-sample completion still finds the map.
+TEST(BranchAndBound, AnySampleCompletionRecoversAnImageMissingFromTheCandidates) {
+  // 24 points on a curved line (no symmetry but the identity), exact distances.
+  const int M = 24;
+  Eigen::MatrixXd D(M, M);
+  for (int i = 0; i < M; ++i)
+    for (int j = 0; j < M; ++j) D(i, j) = std::abs(std::pow(i, 1.3) - std::pow(j, 1.3));
+  // Descriptors that rank every sample first for itself, except anchor 6, whose own image
+  // ranks last.
+  Eigen::MatrixXd E = D;
+  E(6, 6) = 1e9;
+  BranchAndBoundOptions o;
+  o.anchors = 8;
+  o.candidates = 4;
+  o.branch_depth = 2;
+  o.epsilon = 0.5;
+  const auto finds_identity = [&](bool any_sample) {
+    o.completion_any_sample = any_sample;
+    for (const CoarseMap& m : branch_and_bound(D, E, o)) {
+      bool identity = true;
+      for (int a = 0; a < o.anchors; ++a) identity = identity && m.images[a] == a;
+      if (identity) return true;
+    }
+    return false;
+  };
+  EXPECT_FALSE(finds_identity(false));
+  EXPECT_TRUE(finds_identity(true));
 }

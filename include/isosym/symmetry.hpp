@@ -93,8 +93,13 @@ struct BranchAndBoundOptions {
   int candidates = 16;          ///< k images tried per anchor, by descriptor similarity
   int branch_depth = 4;         ///< anchors branched on exhaustively; the rest placed greedily
   double epsilon = 0;           ///< absolute distortion bound
-  int completion_beam = 2;      ///< beyond branch_depth: candidates tried per anchor, best first
-  size_t completion_nodes = 64; ///< and at most this many placements per branched prefix
+  /// Beyond branch_depth the anchors are placed greedily among their descriptor candidates;
+  /// when that dead-ends, a second try (if completion_any_sample) takes any sample and
+  /// backtracks over the completion_beam least distorting choices per anchor, at most
+  /// completion_nodes placements per branched prefix.
+  bool completion_any_sample = true;
+  int completion_beam = 2;
+  size_t completion_nodes = 64;
   size_t max_solutions = 20000; ///< stop collecting beyond this
   size_t max_nodes = 4000000;   ///< stop searching beyond this
 };

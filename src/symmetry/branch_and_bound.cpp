@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <tuple>
 #include <numeric>
 
 namespace isosym {
@@ -75,38 +76,56 @@ std::vector<CoarseMap> branch_and_bound(const Eigen::MatrixXd& D,
     if (a == branch_depth && a < A) {
       // The first anchors fix the map up to the sampling: the rest are placed greedily (the
       // candidate adding the least distortion), which avoids enumerating the k^A variants of
-      // one symmetry that differ only by neighbouring samples.
-      // Greedy with a little backtracking: at each level the candidates within ε are tried
-      // least distortion first, at most `completion_beam` of them, so one early greedy choice
-      // that dead-ends later (on an octopus, a leg tip given its neighbour's image) does not
-      // lose the prefix.
-      size_t budget = options.completion_nodes;
+      // one symmetry that differ only by neighbouring samples. When the greedy choice among
+      // the descriptor candidates dead-ends, a second try takes any sample and backtracks a
+      // little (the `completion_beam` least distorting choices per anchor): on an octopus a
+      // leg tip's true image may not be among its candidates, or an early choice (a leg tip
+      // given its neighbour's image) may rule out the rest.
+      size_t budget = 0;
+      int beam = 1;
+      bool any_sample = false;
       std::vector<double> dis_at(A + 1, 0);
       dis_at[a] = distortion[a];
+      std::vector<std::tuple<double, int, int>> fits;  // (added distortion, rank, sample)
       const std::function<bool(int)> complete = [&](int g) -> bool {
         if (g == A) return true;
-        std::vector<std::pair<double, int>> fits;
-        for (int cand = 0; cand < M; ++cand) {
-          if (used[cand]) continue;
-          double e = dis_at[g];
+        fits.clear();
+        const auto consider = [&](int cand) {
+          if (used[cand]) return;
+          // Ranked by the distortion this anchor adds (ties keep the descriptor order).
+          double e = 0;
           for (int b = 0; b < g && e <= options.epsilon; ++b)
             e = std::max(e, std::abs(D(g, b) - D(cand, assignment[b])));
-          if (e <= options.epsilon) fits.emplace_back(e, cand);
-        }
-        const size_t tries = std::min(fits.size(), size_t(std::max(1, options.completion_beam)));
+          if (e <= options.epsilon) fits.emplace_back(e, static_cast<int>(fits.size()), cand);
+        };
+        if (any_sample)
+          for (int cand = 0; cand < M; ++cand) consider(cand);
+        else
+          for (int cand : candidates[g]) consider(cand);
+        const size_t tries = std::min(fits.size(), size_t(beam));
         std::partial_sort(fits.begin(), fits.begin() + tries, fits.end());
-        for (size_t t = 0; t < tries && budget > 0; ++t) {
+        const std::vector<std::tuple<double, int, int>> best(fits.begin(), fits.begin() + tries);
+        for (const auto& [e, rank, cand] : best) {
+          if (budget == 0) break;
           --budget;
-          assignment[g] = fits[t].second;
-          used[fits[t].second] = 1;
-          dis_at[g + 1] = fits[t].first;
+          assignment[g] = cand;
+          used[cand] = 1;
+          dis_at[g + 1] = std::max(dis_at[g], e);
           const bool done = complete(g + 1);
-          used[fits[t].second] = 0;
+          used[cand] = 0;
           if (done) return true;
         }
         return false;
       };
-      if (complete(a)) {
+      budget = A;
+      bool completed = complete(a);
+      if (!completed && options.completion_any_sample) {
+        any_sample = true;
+        beam = std::max(1, options.completion_beam);
+        budget = options.completion_nodes;
+        completed = complete(a);
+      }
+      if (completed) {
         CoarseMap m;
         m.images.assign(M, -1);
         for (int i = 0; i < A; ++i) m.images[i] = assignment[i];

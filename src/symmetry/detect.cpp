@@ -330,25 +330,45 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
   // reflection), but after the probe they lie within 0.2-0.3 δ of each other, while distinct
   // symmetries are more than δ apart: a probed map within δ/2 of a refined one is a copy, and
   // its full refinement is skipped (michael0: 12 of 13, the refinement 2.0 s -> 1.0 s).
+  // A copy whose probe is already less distorted than the refined map it copies is refined
+  // in full and replaces it when it ends lower: GMDS from different coarse maps of one
+  // symmetry stops in different local minima (horse0: 0.0014 or 0.0025 of the diameter).
+  int better_copy_of = -1;
   const auto is_duplicate = [&](const std::vector<SurfacePoint>& probe) {
     const std::vector<int> v = vertices_of(probe);
     double d_kept = std::numeric_limits<double>::infinity(), d_pool = d_kept;
     nearest_symmetry(c, v, syms, d_kept);
-    if (!pool.empty()) nearest_symmetry(c, v, pool, d_pool);
+    const int p = pool.empty() ? -1 : nearest_symmetry(c, v, pool, d_pool);
     logf(options.log, "  probe: d_Pi to kept %.3f R, to refined %.3f R", d_kept / R, d_pool / R);
-    return d_kept <= result.delta || d_pool <= 0.5 * result.delta;
+    if (d_kept <= result.delta) return true;
+    if (d_pool > 0.5 * result.delta) return false;
+    if (mean_image_distortion(cache, fps.D, probe) < pool[p].distortion_mean) {
+      better_copy_of = p;
+      return false;
+    }
+    return true;
   };
+  bool last_was_copy = false;
   const auto refine_candidate = [&](const std::vector<int>& imgs, Symmetry& s) {
     if (near_any(imgs, syms, result.delta) || near_any(imgs, pool, 0.25 * result.delta) ||
         near_any(imgs, rejected, 0.25 * result.delta))
       return false;
     ++refined_count;
+    better_copy_of = -1;
     const Built built = build_symmetry(c, imgs, options.probe_factor * cap, is_duplicate, s);
     const bool probe_ok = built == Built::kRefined;
+    last_was_copy = built == Built::kDuplicate || better_copy_of >= 0;
     logf(options.log, "candidate %d: %s, mean distortion %.5f of the diameter", refined_count,
-         probe_ok ? "refined" : built == Built::kDuplicate ? "a copy after the probe" : "rejected by the probe",
+         better_copy_of >= 0 ? "a better-started copy, refined"
+         : probe_ok          ? "refined"
+         : built == Built::kDuplicate ? "a copy after the probe" : "rejected by the probe",
          (probe_ok ? s.distortion_mean : mean_image_distortion(cache, fps.D, s.sample_images)) /
              result.diameter);
+    if (probe_ok && better_copy_of >= 0) {
+      if (s.distortion_mean < pool[better_copy_of].distortion_mean) std::swap(s, pool[better_copy_of]);
+      rejected.push_back(std::move(s));
+      return false;
+    }
     const std::vector<int> refined = vertices_of(s.sample_images);
     if (!probe_ok || s.distortion_mean > cap || near_any(refined, syms, result.delta) ||
         near_any(refined, pool, 0.25 * result.delta)) {
@@ -374,7 +394,9 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
     if (refine_candidate(imgs, s)) {
       pool.push_back(std::move(s));
       rejections_in_a_row = 0;
-    } else if (refined_count > before) {
+    } else if (refined_count > before && !last_was_copy) {
+      // Copies of a found map say nothing about the candidates left (a table: 12 copies of
+      // its first reflection came before its other symmetries); they only use up the budget.
       ++rejections_in_a_row;
     }
   }
