@@ -394,9 +394,7 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
     if (refine_candidate(imgs, s)) {
       pool.push_back(std::move(s));
       rejections_in_a_row = 0;
-    } else if (refined_count > before && !last_was_copy) {
-      // Copies of a found map say nothing about the candidates left (a table: 12 copies of
-      // its first reflection came before its other symmetries); they only use up the budget.
+    } else if (refined_count > before) {
       ++rejections_in_a_row;
     }
   }
