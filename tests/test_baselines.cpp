@@ -13,6 +13,7 @@
 
 #include <cstdio>
 #include <numeric>
+#include <set>
 
 namespace isosym {
 namespace {
@@ -301,4 +302,59 @@ TEST(BaselineMethods, DispatchesByNameAndRejectsUnknown) {
 }
 
 }  // namespace
+}  // namespace isosym
+
+namespace isosym {
+namespace {
+// How many of the shape's exact symmetries a method recovers: a detected map counts for the
+// exact symmetry nearest to it when its mean Euclidean error against it is at most
+// `tolerance` of the bounding-box diagonal (as Symmetry.BentPentapusKeepsD5Intrinsically).
+int recovered_symmetries(const TriMesh& mesh, const SymmetryResult& r,
+                         const std::vector<std::vector<int>>& exact, double tolerance,
+                         std::vector<double>* errors = nullptr) {
+  std::set<size_t> recovered;
+  for (const auto& s : r.symmetries) {
+    double best = 1e9;
+    size_t k_best = 0;
+    for (size_t k = 0; k < exact.size(); ++k) {
+      double sum = 0;
+      for (int v = 0; v < mesh.num_vertices(); ++v) sum += (mesh.V().row(s.map[v]) - mesh.V().row(exact[k][v])).norm();
+      const double e = sum / mesh.num_vertices() / mesh.bounding_box_diagonal();
+      if (e < best) {
+        best = e;
+        k_best = k;
+      }
+    }
+    if (errors) errors->push_back(best);
+    if (best <= tolerance) recovered.insert(k_best);
+  }
+  return static_cast<int>(recovered.size());
+}
+}  // namespace
+
+// Issue 6: all ten elements of D5 on the bent pentapus (the same intrinsic shape as the flat
+// one), each within 0.02 of the diagonal of the exact symmetry, come from isosym only.
+// Canonical forms in R^2 do name the group D5, but their maps are coarse (mean error
+// 0.046-0.052 of the diagonal against the exact maps, geodesic d_C 0.07-0.09; isosym at most
+// 0.006): the nearest-neighbour pull-back from an embedding with stress inherits its
+// distortion.
+TEST(BaselineMethods, OnlyIsosymRecoversAllTenPentapusSymmetries) {
+  PentapusOptions po;
+  po.bend = 0.6;
+  const GeneratedShape g = make_pentapus(po);
+  const TriMesh mesh(g.V, g.F);
+  for (const std::string method : {"isosym", "canonical", "canonical3", "ovsjanikov", "zoomout"}) {
+    const SymmetryResult r = detect_symmetries_with(method, mesh, MethodOptions{});
+    std::vector<double> errors;
+    const int recovered = recovered_symmetries(mesh, r, g.symmetries, 0.02, &errors);
+    std::printf("bent pentapus, %s: %zu maps, group %s, %d of 10 within 0.02; errors:", method.c_str(),
+                r.symmetries.size(), r.group.name.c_str(), recovered);
+    for (double e : errors) std::printf(" %.4f", e);
+    std::printf("\n");
+    if (method == "isosym")
+      EXPECT_EQ(recovered, 10);
+    else
+      EXPECT_LT(recovered, 10) << method;
+  }
+}
 }  // namespace isosym

@@ -421,17 +421,18 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
     for (int x : fps.samples) images0.push_back(T0[x]);
     const MatrixXfR I0 = solver.distance_matrix(images0);
     const double before = mean_distortion(I0, images0, fps.D, detected.diameter);
-    double moved = 0;
+    double moved = 0, moved_max = 0;
     bool identity = true;
     for (size_t j = 0; j < fps.samples.size(); ++j) {
       moved += I0(j, T[fps.samples[j]]);
+      moved_max = std::max(moved_max, double(I0(j, T[fps.samples[j]])));
       identity = identity && T[fps.samples[j]] == fps.samples[j];
     }
     moved /= std::max<size_t>(1, fps.samples.size());
     const bool keep = !identity && moved <= detected.delta;
     logf(options.log,
-         "spectral refinement: symmetry %zu: moved %.4f (delta %.4f), mean distortion before %.5f of the diameter%s",
-         k, moved, detected.delta, before, keep ? "" : " (kept the original)");
+         "spectral refinement: symmetry %zu: moved %.4f (delta %.4f), at most %.2f delta, mean distortion before %.5f of the diameter%s",
+         k, moved, detected.delta, moved_max / detected.delta, before, keep ? "" : " (kept the original)");
     std::vector<int> final_map = keep ? T : T0;
     if (options.repair_orientation) {
       const auto t_repair = Clock::now();
