@@ -358,3 +358,30 @@ TEST(BaselineMethods, OnlyIsosymRecoversAllTenPentapusSymmetries) {
   }
 }
 }  // namespace isosym
+
+namespace isosym {
+// The polish drops a detected map that is no homeomorphism: on TOSCA victoria1 the detection
+// also keeps a half-reflection (0.0105 of the diameter, within its acceptance), which ZoomOut
+// turns into a map at 0.052 against 0.013 for the reflection; without the drop the group is
+// inconsistent.
+TEST(BaselineHybridRealData, PolishDropsAMapThatIsNoHomeomorphism) {
+  const std::string path = test::tosca("victoria1");
+  ISOSYM_REQUIRE_SHARED(path);
+  const TriMesh mesh = read_mesh(path);
+  const SymmetryResult detected = detect_symmetries(mesh);
+  ASSERT_EQ(detected.symmetries.size(), 3u);
+  const SymmetryResult polished = refine_symmetries_spectrally(mesh, detected);
+  EXPECT_EQ(polished.group.name, "C2");
+  ASSERT_EQ(polished.symmetries.size(), 2u);
+  EXPECT_TRUE(polished.symmetries[1].orientation_reversing);
+  ZoomOutOptions keep_all;
+  keep_all.polish_drop_relative = 1e9;
+  const SymmetryResult all = refine_symmetries_spectrally(mesh, detected, keep_all);
+  ASSERT_EQ(all.symmetries.size(), 3u);
+  const double least = std::min(all.symmetries[1].distortion_mean, all.symmetries[2].distortion_mean);
+  const double most = std::max(all.symmetries[1].distortion_mean, all.symmetries[2].distortion_mean);
+  std::printf("victoria1 polished maps: mean distortion %.4f and %.4f of the diameter\n", least / all.diameter,
+              most / all.diameter);
+  EXPECT_GT(most, 2.5 * least);
+}
+}  // namespace isosym

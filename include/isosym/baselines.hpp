@@ -113,6 +113,12 @@ inline EigenOptions zoomout_eigen_options() {
 
 struct ZoomOutOptions {
   std::function<void(const std::string&)> log;
+  /// refine_symmetries_spectrally drops a polished map whose mean distortion exceeds
+  /// max(polish_drop_relative × the least polished distortion, polish_drop_floor × the
+  /// detection's acceptance threshold): ZoomOut turns a map that is no homeomorphism into a
+  /// far more distorted one.
+  double polish_drop_relative = 2.5;
+  double polish_drop_floor = 2.0;
   int k_init = 20;   ///< size of the initial diagonal ±1 functional map
   /// ZoomOut upsamples to this many eigenfunctions. Median d_C over the 23 TOSCA and FAUST
   /// shapes (isosym / zoomout): 0.0073 / 0.0076 at 100 in steps of 4 without the involutive

@@ -450,6 +450,25 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
   const double t_zoomout = seconds_since(t);
   t = Clock::now();
   SymmetryResult r = measure_symmetries(solver, fps, maps, options.measure);
+  // A functional map represents smooth maps: a detected map that is no homeomorphism (a fold,
+  // a half-reflection) comes back from ZoomOut far more distorted than the symmetries do
+  // (victoria1: 0.052 of the diameter against 0.013 for its reflection), and is dropped.
+  if (r.symmetries.size() > 2) {
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t k = 1; k < r.symmetries.size(); ++k) best = std::min(best, r.symmetries[k].distortion_mean);
+    const double limit = std::max(options.polish_drop_relative * best,
+                                  options.polish_drop_floor * detected.accept_distortion);
+    std::vector<std::vector<int>> kept;
+    for (size_t k = 1; k < r.symmetries.size(); ++k) {
+      if (r.symmetries[k].distortion_mean <= limit) {
+        kept.push_back(r.symmetries[k].map);
+      } else {
+        logf(options.log, "spectral refinement: a map at mean distortion %.5f of the diameter dropped (limit %.5f)",
+             r.symmetries[k].distortion_mean / r.diameter, limit / r.diameter);
+      }
+    }
+    if (kept.size() + 1 < r.symmetries.size()) r = measure_symmetries(solver, fps, kept, options.measure);
+  }
   r.timings_s = detected.timings_s;
   r.timings_s["spectral_zoomout"] = t_zoomout - t_orientation;
   r.timings_s["spectral_orientation_repair"] = t_orientation;
