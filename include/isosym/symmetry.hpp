@@ -47,7 +47,7 @@ struct SymmetryOptions {
   /// A candidate whose mean distortion is above probe_factor × accept_cap after
   /// gmds_probe_iterations is dropped without full refinement.
   double probe_factor = 1.5;
-  int max_refined = 32;        ///< at most this many candidates go through GMDS, per stage
+  int max_refined = 32;        ///< at most this many candidates go through GMDS
   int max_rejections = 12;      ///< stop refining coarse candidates after this many rejected in a
                                ///< row (they come best first; completion finds the rest)
   int max_finite_order = 12;   ///< an element of higher order means a continuous family

@@ -86,10 +86,9 @@ std::vector<CoarseMap> branch_and_bound(const Eigen::MatrixXd& D,
       bool any_sample = false;
       std::vector<double> dis_at(A + 1, 0);
       dis_at[a] = distortion[a];
-      std::vector<std::tuple<double, int, int>> fits;  // (added distortion, rank, sample)
       const std::function<bool(int)> complete = [&](int g) -> bool {
         if (g == A) return true;
-        fits.clear();
+        std::vector<std::tuple<double, int, int>> fits;  // (added distortion, rank, sample)
         const auto consider = [&](int cand) {
           if (used[cand]) return;
           // Ranked by the distortion this anchor adds (ties keep the descriptor order).
@@ -104,9 +103,8 @@ std::vector<CoarseMap> branch_and_bound(const Eigen::MatrixXd& D,
           for (int cand : candidates[g]) consider(cand);
         const size_t tries = std::min(fits.size(), size_t(beam));
         std::partial_sort(fits.begin(), fits.begin() + tries, fits.end());
-        const std::vector<std::tuple<double, int, int>> best(fits.begin(), fits.begin() + tries);
-        for (const auto& [e, rank, cand] : best) {
-          if (budget == 0) break;
+        for (size_t t = 0; t < tries && budget > 0; ++t) {
+          const auto [e, rank, cand] = fits[t];
           --budget;
           assignment[g] = cand;
           used[cand] = 1;

@@ -163,7 +163,8 @@ enum class Built { kRefined, kRejectedByProbe, kDuplicate };
 // From initial sample images (vertices) to a refined, dense, measured symmetry. A short GMDS
 // probe comes first: a candidate whose distortion stays above `reject_above` after it, or
 // that `is_duplicate` recognises as a map already found, is dropped before the full
-// refinement and the dense map are paid for.
+// refinement and the dense map are paid for; `s` then holds the probe's images and mean
+// distortion.
 Built build_symmetry(Context& c, const std::vector<int>& image_vertices, double reject_above,
                      const std::function<bool(const std::vector<SurfacePoint>&)>& is_duplicate,
                      Symmetry& s) {
@@ -177,13 +178,11 @@ Built build_symmetry(Context& c, const std::vector<int>& image_vertices, double 
     GmdsOptions go;
     go.max_iterations = std::min(c.options.gmds_probe_iterations, c.options.gmds_iterations);
     images = refine_gmds(c.cache, c.fps.D, images, W, go).images;
-    if (mean_image_distortion(c.cache, c.fps.D, images) > reject_above) {
+    const double probe_distortion = mean_image_distortion(c.cache, c.fps.D, images);
+    if (probe_distortion > reject_above || (is_duplicate && is_duplicate(images))) {
       s.sample_images = images;
-      return Built::kRejectedByProbe;
-    }
-    if (is_duplicate && is_duplicate(images)) {
-      s.sample_images = images;
-      return Built::kDuplicate;
+      s.distortion_mean = probe_distortion;
+      return probe_distortion > reject_above ? Built::kRejectedByProbe : Built::kDuplicate;
     }
     go.max_iterations = c.options.gmds_iterations - go.max_iterations;
     if (go.max_iterations > 0) images = refine_gmds(c.cache, c.fps.D, images, W, go).images;
@@ -330,45 +329,24 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
   // reflection), but after the probe they lie within 0.2-0.3 δ of each other, while distinct
   // symmetries are more than δ apart: a probed map within δ/2 of a refined one is a copy, and
   // its full refinement is skipped (michael0: 12 of 13, the refinement 2.0 s -> 1.0 s).
-  // A copy whose probe is already less distorted than the refined map it copies is refined
-  // in full and replaces it when it ends lower: GMDS from different coarse maps of one
-  // symmetry stops in different local minima (horse0: 0.0014 or 0.0025 of the diameter).
-  int better_copy_of = -1;
   const auto is_duplicate = [&](const std::vector<SurfacePoint>& probe) {
     const std::vector<int> v = vertices_of(probe);
     double d_kept = std::numeric_limits<double>::infinity(), d_pool = d_kept;
     nearest_symmetry(c, v, syms, d_kept);
-    const int p = pool.empty() ? -1 : nearest_symmetry(c, v, pool, d_pool);
+    if (!pool.empty()) nearest_symmetry(c, v, pool, d_pool);
     logf(options.log, "  probe: d_Pi to kept %.3f R, to refined %.3f R", d_kept / R, d_pool / R);
-    if (d_kept <= result.delta) return true;
-    if (d_pool > 0.5 * result.delta) return false;
-    if (mean_image_distortion(cache, fps.D, probe) < pool[p].distortion_mean) {
-      better_copy_of = p;
-      return false;
-    }
-    return true;
+    return d_kept <= result.delta || d_pool <= 0.5 * result.delta;
   };
-  bool last_was_copy = false;
   const auto refine_candidate = [&](const std::vector<int>& imgs, Symmetry& s) {
     if (near_any(imgs, syms, result.delta) || near_any(imgs, pool, 0.25 * result.delta) ||
         near_any(imgs, rejected, 0.25 * result.delta))
       return false;
     ++refined_count;
-    better_copy_of = -1;
     const Built built = build_symmetry(c, imgs, options.probe_factor * cap, is_duplicate, s);
     const bool probe_ok = built == Built::kRefined;
-    last_was_copy = built == Built::kDuplicate || better_copy_of >= 0;
     logf(options.log, "candidate %d: %s, mean distortion %.5f of the diameter", refined_count,
-         better_copy_of >= 0 ? "a better-started copy, refined"
-         : probe_ok          ? "refined"
-         : built == Built::kDuplicate ? "a copy after the probe" : "rejected by the probe",
-         (probe_ok ? s.distortion_mean : mean_image_distortion(cache, fps.D, s.sample_images)) /
-             result.diameter);
-    if (probe_ok && better_copy_of >= 0) {
-      if (s.distortion_mean < pool[better_copy_of].distortion_mean) std::swap(s, pool[better_copy_of]);
-      rejected.push_back(std::move(s));
-      return false;
-    }
+         probe_ok ? "refined" : built == Built::kDuplicate ? "a copy after the probe" : "rejected by the probe",
+         s.distortion_mean / result.diameter);
     const std::vector<int> refined = vertices_of(s.sample_images);
     if (!probe_ok || s.distortion_mean > cap || near_any(refined, syms, result.delta) ||
         near_any(refined, pool, 0.25 * result.delta)) {
@@ -377,11 +355,8 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
     }
     return true;
   };
-  // Each stage (candidates, then completion) may refine up to max_refined maps: a shape with
-  // many look-alike parts spends the first budget on copies (pentapus: 24 of 32 probes).
-  int stage_start = 0;
   const auto room = [&] {
-    return syms.size() < size_t(options.max_symmetries) && refined_count - stage_start < options.max_refined;
+    return syms.size() < size_t(options.max_symmetries) && refined_count < options.max_refined;
   };
   int rejections_in_a_row = 0;
   for (size_t m = 0; m < extended.size() && room() && rejections_in_a_row < options.max_rejections;
@@ -428,7 +403,6 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
   // and kept when their distortion is acceptable, until nothing new appears.
   t = Clock::now();
   if (options.complete) {
-    stage_start = refined_count;
     bool added = true;
     for (int round = 0; added && round < 8; ++round) {
       added = false;
