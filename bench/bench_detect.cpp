@@ -3,9 +3,10 @@
 // per-stage seconds, d_C of the reflection against the ground truth, and the paper's figures
 // (Sec. 7.3: d_C ≈ 0.009 on samples, 30 / 70 / 260 s at N = 64 / 128 / 256) beside them.
 // Both the paper's pipeline (isosym-gmds) and the default one (isosym: + spectral polish) run
-// in the same process. `detect_subdivided` runs the default pipeline on the shape split 1-to-4
-// (20k vertices; the ground-truth pairs still apply, as the first vertices are the original
-// ones) on a simplified copy (the default) and at full resolution (--simplify-above 0).
+// in the same process. `detect_subdivided` runs the default pipeline on the shape
+// Loop-subdivided (20k vertices; the ground-truth pairs still apply, as the first vertices are
+// the original ones, smoothed) on a simplified copy (the default) and at full resolution
+// (--simplify-above 0).
 // Run: ./build/bench_detect [--shape michael0] [--benchmark_filter=subdivided]
 #include "isosym/baselines.hpp"
 #include "isosym/eval.hpp"
@@ -49,7 +50,7 @@ const TriMesh& subdivided() {
   static const TriMesh fine = [] {
     MatrixV V = loaded().mesh.V();
     MatrixF F = loaded().mesh.F();
-    subdivide_midpoint(V, F);
+    subdivide_loop(V, F);
     return TriMesh(V, F);
   }();
   return fine;
@@ -90,7 +91,7 @@ void BM_DetectSubdivided(benchmark::State& state, bool simplify) {
   state.counters["vertices"] = subdivided().num_vertices();
   state.counters["detected_on_vertices"] = r.detected_on_vertices > 0 ? r.detected_on_vertices : subdivided().num_vertices();
   state.counters["d_C"] = reflection_dc(r, subdivided());
-  state.SetLabel(g_shape + " split 1-to-4, " + (simplify ? "detected on a simplified copy" : "full resolution"));
+  state.SetLabel(g_shape + " Loop-subdivided, " + (simplify ? "detected on a simplified copy" : "full resolution"));
 }
 
 }  // namespace

@@ -147,21 +147,27 @@ PYBIND11_MODULE(isosym, m) {
         "Removes the geodesic ball of `radius` × sqrt(area) around `vertex`, as `isosym cut`: "
         "(V, F, new_to_old), so ground truth transfers to the cut mesh.");
 
-  m.def("partial", [](const MatrixV& V, const MatrixF& F, double partiality, double eta, int symmetry) {
+  m.def("partial", [](const MatrixV& V, const MatrixF& F, double partiality, double eta, int symmetry,
+                      int simplify_above, int simplified_vertices) {
     const TriMesh mesh = mesh_of(V, F);
     PartialOptions po;
     po.partiality = partiality;
     po.eta = eta;
     PartialResult r;
     int k = symmetry;
+    int detected_on = 0;
     {
       py::gil_scoped_release release;
-      const SymmetryResult full = detect_symmetries(mesh, partial_start_options());
+      const std::optional<TriMesh> coarse = simplified_copy(mesh, simplify_above, simplified_vertices);
+      const SymmetryResult full = detect_symmetries(coarse ? *coarse : mesh, partial_start_options());
       if (k < 0) k = least_distorted_symmetry(full);
       if (k <= 0 || k >= static_cast<int>(full.symmetries.size()))
         throw InvalidInput("partial: no such full-symmetry candidate (found " +
                            std::to_string(full.symmetries.size() - 1) + " besides the identity)");
-      r = PartialSymmetrySolver(mesh, full, k).solve(po);
+      const PartialSymmetrySolver solver =
+          coarse ? PartialSymmetrySolver(mesh, *coarse, full, k) : PartialSymmetrySolver(mesh, full, k);
+      r = solver.solve(po);
+      detected_on = coarse ? coarse->num_vertices() : 0;
     }
     py::dict d;
     d["symmetry"] = k;
@@ -174,13 +180,18 @@ PYBIND11_MODULE(isosym, m) {
     d["tolerance"] = r.tolerance;
     d["objective"] = r.objective;
     d["timings_s"] = r.timings_s;
+    d["detected_on_vertices"] = detected_on;
     return d;
   }, py::arg("V"), py::arg("F"), py::arg("partiality") = PartialOptions{}.partiality,
         py::arg("eta") = PartialOptions{}.eta, py::arg("symmetry") = -1,
+        py::arg("simplify_above") = MethodOptions{}.simplify_above,
+        py::arg("simplified_vertices") = MethodOptions{}.simplified_vertices,
         "Partial intrinsic symmetry, as `isosym partial`: the full candidate `symmetry` (default: "
         "the least distorted) starts the alternating minimisation; a dict with 'membership' (u per "
         "vertex), 'map' (-1 outside the part), 'area_fraction', 'boundary_length_relative', "
-        "distortions / diameter (the part's and the full map's), 'tolerance', 'objective'.");
+        "distortions / diameter (the part's and the full map's), 'tolerance', 'objective', "
+        "'detected_on_vertices' (a mesh above simplify_above vertices is solved on a simplified copy of "
+        "simplified_vertices and the results carried back; 0: solved on the mesh itself).");
 
   m.def("evaluate_map", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& map,
                            const std::vector<int>& src, const std::vector<int>& dst, double diameter) {

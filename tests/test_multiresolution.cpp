@@ -2,14 +2,17 @@
 // Large meshes: detection on a simplified copy, maps carried back to the full mesh.
 #include "isosym/baselines.hpp"
 #include "isosym/eval.hpp"
+#include "isosym/gmds.hpp"
 #include "isosym/io.hpp"
 #include "isosym/shapes.hpp"
+#include "isosym/spectral.hpp"
 #include "isosym/symmetry.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <random>
 
 using namespace isosym;
 
@@ -80,6 +83,72 @@ TEST(Multiresolution, TransferCarriesTheMirrorAndTheIdentityToTheFullMesh) {
   EXPECT_THROW(transfer(fine_identity), InvalidInput);
 }
 
+// ZoomOut's last step rounds each image to the vertex nearest Φ(x) C; precise_map_images
+// seeks the nearest surface point instead. On a simplified humanoid whose vertices are slid
+// along the surface at random (so the mirror of a vertex falls between vertices) the precise
+// images of the mirror lie nearer the exact mirror points, and carried to the full mesh they
+// stay nearer.
+TEST(Multiresolution, PreciseImagesUndoTheVertexRounding) {
+  const GeneratedShape shape = fine_humanoid();
+  const TriMesh fine(shape.V, shape.F);
+  const TriMesh symmetric = simplify_mesh(fine, 3000);
+  MatrixV slid = symmetric.V();
+  {
+    const Eigen::MatrixXd normals = area_weighted_vertex_normals(symmetric);
+    std::mt19937 rng(7);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    const double h0 = mean_edge_length(symmetric);
+    for (int v = 0; v < symmetric.num_vertices(); ++v) {
+      Eigen::RowVector3d d(noise(rng), noise(rng), noise(rng));
+      d -= d.dot(normals.row(v)) * normals.row(v);
+      slid.row(v) += 0.3 * h0 * d.normalized();
+    }
+  }
+  const TriMesh coarse(slid, symmetric.F());
+  Eigen::MatrixXd reflected = coarse.V();
+  reflected.col(0) *= -1;
+  EigenOptions eo;
+  eo.count = 100;
+  const LaplaceEigenbasis basis = laplace_eigenbasis(coarse, eo);
+  // The vertex map as ZoomOut leaves it: the nearest vertex in the spectral embedding to
+  // Φ(x) C, C the functional map of the mirror (here of its nearest-vertex version).
+  std::vector<int> coarse_mirror;
+  {
+    const std::vector<int> nearest = NearestRowSearch(coarse.V()).query(reflected);
+    Eigen::MatrixXd PhiT(coarse.num_vertices(), basis.eigenvectors.cols());
+    for (int v = 0; v < coarse.num_vertices(); ++v) PhiT.row(v) = basis.eigenvectors.row(nearest[v]);
+    const Eigen::MatrixXd C = basis.eigenvectors.transpose() * basis.mass.asDiagonal() * PhiT;
+    coarse_mirror = nearest_rows(basis.eigenvectors * C, basis.eigenvectors);
+  }
+  const std::vector<SurfacePoint> precise = precise_map_images(coarse, basis, coarse_mirror);
+  ASSERT_EQ(precise.size(), size_t(coarse.num_vertices()));
+  double rounded = 0, refined = 0;
+  for (int v = 0; v < coarse.num_vertices(); ++v) {
+    rounded += (coarse.V().row(coarse_mirror[v]) - reflected.row(v)).norm();
+    refined += (point_position(coarse, precise[v]).transpose() - reflected.row(v)).norm();
+  }
+  const double h = mean_edge_length(coarse);
+  rounded /= coarse.num_vertices() * h;
+  refined /= coarse.num_vertices() * h;
+  const SelfMapTransfer transfer(coarse, fine);
+  const double gap_rounded = mean_image_gap(fine, transfer(coarse_mirror), shape.symmetries[1]) / h;
+  const double gap_precise = mean_image_gap(fine, transfer(precise), shape.symmetries[1]) / h;
+  std::printf("mirror images from the exact mirror points: vertex map %.3f coarse edges, precise %.3f; carried "
+              "to the full mesh: %.3f and %.3f\n", rounded, refined, gap_rounded, gap_precise);
+  EXPECT_LT(refined, 0.85 * rounded);  // measured 0.74
+  EXPECT_LT(gap_precise, 0.9 * gap_rounded);  // measured 0.81
+  // Bad input: a map or basis of another mesh, an image out of range, a face out of range.
+  EXPECT_THROW(precise_map_images(fine, basis, shape.symmetries[1]), InvalidInput);
+  std::vector<int> bad = coarse_mirror;
+  bad[0] = coarse.num_vertices();
+  EXPECT_THROW(precise_map_images(coarse, basis, bad), InvalidInput);
+  std::vector<SurfacePoint> bad_points = precise;
+  bad_points[0].face = coarse.num_faces();
+  EXPECT_THROW(transfer(bad_points), InvalidInput);
+  bad_points.pop_back();
+  EXPECT_THROW(transfer(bad_points), InvalidInput);
+}
+
 TEST(Multiresolution, LargeMeshIsDetectedOnASimplifiedCopy) {
   const GeneratedShape shape = fine_humanoid();
   const TriMesh fine(shape.V, shape.F);
@@ -98,20 +167,16 @@ TEST(Multiresolution, LargeMeshIsDetectedOnASimplifiedCopy) {
   EXPECT_EQ(detect_symmetries_with("isosym-gmds", TriMesh(small.V, small.F), never).detected_on_vertices, 0);
 }
 
-// Real data: michael0 split 1-to-4 (20k vertices; its first 5000 vertices are the original
-// ones, so the ground-truth pairs still apply). Measured: d_C 0.0026 in 2.7 s and 114 MB on a
-// simplified copy, against 0.0027 in 21 s and 435 MB at full resolution.
+// Real data: michael0 Loop-subdivided (20k vertices; its first 5000 vertices are the original
+// ones, smoothed, so the ground-truth pairs still apply; a midpoint split would let the
+// simplification give back the original mesh exactly). Measured: d_C 0.0029 in 3.2 s and
+// 124 MB on a simplified copy, against 0.0028 in 20 s and 479 MB at full resolution.
 TEST(MultiresolutionRealData, SubdividedMichaelKeepsItsReflectionAccuracy) {
   const std::string path = test::tosca("michael0");
   ISOSYM_REQUIRE_SHARED(path);
-  const std::string corres = test::shared_data("tosca_r_bcicp/Dataset/TOSCA_Isometric/vtx_5k/corres/");
-  const TriMesh original = read_mesh(path);
-  MatrixV V = original.V();
-  MatrixF F = original.F();
-  subdivide_midpoint(V, F);
-  const TriMesh fine(V, F);
-  const GroundTruthPairs gt = read_ground_truth_pairs(corres + "michael0.vts", corres + "michael0.sym.vts",
-                                                      fine.num_vertices());
+  const test::SubdividedShape subdivided = test::loop_subdivided_tosca("michael0");
+  const TriMesh& fine = subdivided.mesh;
+  const GroundTruthPairs& gt = subdivided.truth;
   const SymmetryResult r = detect_symmetries_with("isosym", fine);
   int reflection = -1;
   for (size_t k = 1; k < r.symmetries.size(); ++k)

@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MPL-2.0
+#include "isosym/baselines.hpp"
 #include "isosym/eval.hpp"
+#include "isosym/gmds.hpp"
 #include "isosym/io.hpp"
 #include "isosym/partial.hpp"
 #include "isosym/shapes.hpp"
@@ -163,6 +165,45 @@ CutHumanoid cut_humanoid_leg() {
   return h;
 }
 
+// How a part of the cut humanoid compares with the truth. The rest includes the stump and the
+// other leg's upper part: the full map folds both legs onto themselves (the left leg has no
+// partner to go to), the part must mend that.
+struct HumanoidPartScore {
+  int partner = 0, partner_dropped = 0, upper = 0, upper_kept = 0, rest = 0, rest_kept = 0;
+  double map_error = 0;  // Euclidean, of the part's map against the mirror, / bounding-box diagonal
+};
+
+HumanoidPartScore score_humanoid_part(const CutHumanoid& h, const PartialResult& r) {
+  HumanoidPartScore s;
+  for (int v = 0; v < h.mesh.num_vertices(); ++v) {
+    const bool dropped = r.membership[v] < 0.5;
+    if (h.partner_removed[v]) {
+      ++s.partner;
+      s.partner_dropped += dropped;
+      continue;
+    }
+    ++s.rest;
+    s.rest_kept += !dropped;
+    if (!dropped) s.map_error += (h.mesh.V().row(r.map[v]) - h.mesh.V().row(h.mirror[v])).norm();
+    if (h.mesh.V()(v, 2) > 1.0) {  // above the hips: head, arms, chest
+      ++s.upper;
+      s.upper_kept += !dropped;
+    }
+  }
+  s.map_error /= std::max(1, s.rest_kept) * h.mesh.bounding_box_diagonal();
+  std::printf("partner region dropped %d of %d; the rest kept %d of %d (upper body %d of %d); area %.3f; "
+              "map error in the part %.4f of the diagonal\n",
+              s.partner_dropped, s.partner, s.rest_kept, s.rest, s.upper_kept, s.upper, r.area_fraction, s.map_error);
+  return s;
+}
+
+void expect_partner_leg_dropped(const HumanoidPartScore& s) {
+  EXPECT_GE(s.partner_dropped, 0.8 * s.partner);
+  EXPECT_GE(s.rest_kept, 0.95 * s.rest);
+  EXPECT_GE(s.upper_kept, 0.99 * s.upper);
+  EXPECT_LT(s.map_error, 0.01);
+}
+
 }  // namespace
 
 TEST(Partial, HumanoidWithALegRemovedDropsThePartnerLeg) {
@@ -173,35 +214,67 @@ TEST(Partial, HumanoidWithALegRemovedDropsThePartnerLeg) {
   // Objective recorded per step and never increasing.
   ASSERT_GE(r.objective.size(), 2u);
   for (size_t k = 1; k < r.objective.size(); ++k) EXPECT_LE(r.objective[k], r.objective[k - 1] + 1e-12);
-  int partner = 0, partner_dropped = 0, upper = 0, upper_kept = 0, rest = 0, rest_kept = 0;
-  double map_error = 0;  // Euclidean, of the part's map against the mirror
-  for (int v = 0; v < h.mesh.num_vertices(); ++v) {
-    const bool dropped = r.membership[v] < 0.5;
-    if (h.partner_removed[v]) {
-      ++partner;
-      partner_dropped += dropped;
-      continue;
-    }
-    // The rest includes the stump and the other leg's upper part: the full map folds both
-    // legs onto themselves (the left leg has no partner to go to), the part must mend that.
-    ++rest;
-    rest_kept += !dropped;
-    if (!dropped) map_error += (h.mesh.V().row(r.map[v]) - h.mesh.V().row(h.mirror[v])).norm();
-    if (h.mesh.V()(v, 2) > 1.0) {  // above the hips: head, arms, chest
-      ++upper;
-      upper_kept += !dropped;
-    }
-  }
-  map_error /= std::max(1, rest_kept) * h.mesh.bounding_box_diagonal();
-  std::printf("partner region dropped %d of %d; the rest kept %d of %d (upper body %d of %d); area %.3f; "
-              "map error in the part %.4f of the diagonal\n",
-              partner_dropped, partner, rest_kept, rest, upper_kept, upper, r.area_fraction, map_error);
-  EXPECT_GE(partner_dropped, 0.8 * partner);
-  EXPECT_GE(rest_kept, 0.95 * rest);
-  EXPECT_GE(upper_kept, 0.99 * upper);
-  EXPECT_LT(map_error, 0.01);
+  expect_partner_leg_dropped(score_humanoid_part(h, r));
   EXPECT_LT(r.distortion_mean, r.full_distortion_mean);
   EXPECT_LE(r.fuzzy_partiality, PartialOptions{}.partiality + 1e-9);
+}
+
+// A large mesh is solved on a simplified copy (isosym partial above --simplify-above): the
+// result on the copy, carried to the full mesh, with the part's measures taken there. (Its
+// quality on real data: PartialRealData.SubdividedHumanWithAFootRemovedIsSolvedOnASimplifiedCopy.)
+TEST(Partial, SimplifiedCopyResultIsCarriedToTheFullMesh) {
+  const CutHumanoid h = cut_humanoid_leg();
+  const int n = h.mesh.num_vertices();
+  const std::optional<TriMesh> coarse = simplified_copy(h.mesh, 1, n / 2);
+  ASSERT_TRUE(coarse.has_value());
+  const SymmetryResult full = detect_symmetries(*coarse, partial_start_options());
+  const int best = least_distorted_symmetry(full);
+  ASSERT_GT(best, 0);
+  const PartialSymmetrySolver on_copy(*coarse, full, best), carried(h.mesh, *coarse, full, best);
+  EXPECT_EQ(carried.working_vertices(), coarse->num_vertices());
+  const PartialResult c = on_copy.solve({}), r = carried.solve({});
+  ASSERT_EQ(r.membership.size(), n);
+  ASSERT_EQ(static_cast<int>(r.map.size()), n);
+  ASSERT_EQ(static_cast<int>(r.full_map.size()), n);
+  ASSERT_EQ(r.part_asymmetry.size(), n);
+  ASSERT_EQ(r.cell_asymmetry.size(), n);
+  ASSERT_EQ(r.sample_images.size(), c.sample_images.size());
+  EXPECT_GE(r.membership.minCoeff(), 0.0);
+  EXPECT_LE(r.membership.maxCoeff(), 1.0);
+  // The part's measures are the full mesh's own.
+  const Eigen::VectorXd a = h.mesh.vertex_areas() / h.mesh.total_area();
+  double kept = 0;
+  for (int v = 0; v < n; ++v) {
+    ASSERT_EQ(r.map[v] >= 0, r.membership[v] >= 0.5) << "vertex " << v;
+    if (r.map[v] >= 0) {
+      EXPECT_EQ(r.map[v], r.full_map[v]);
+      kept += a[v];
+    }
+  }
+  EXPECT_NEAR(r.area_fraction, kept, 1e-12);
+  EXPECT_NEAR(r.boundary_length, level_set_length(h.mesh, r.membership), 1e-9);
+  // ... and agree with the copy's: the same part, the same map, the same distortion.
+  std::printf("on the copy (%d vertices): area %.4f, boundary %.3f; carried to %d: area %.4f, boundary %.3f\n",
+              coarse->num_vertices(), c.area_fraction, c.boundary_length_relative, n, r.area_fraction,
+              r.boundary_length_relative);
+  EXPECT_NEAR(r.area_fraction, c.area_fraction, 0.01);
+  EXPECT_NEAR(r.fuzzy_partiality, c.fuzzy_partiality, 0.01);
+  EXPECT_NEAR(r.boundary_length_relative, c.boundary_length_relative, 0.1 * c.boundary_length_relative);
+  EXPECT_EQ(r.distortion_mean, c.distortion_mean);
+  // Each vertex's image lies near the copy's image of the copy's nearest vertex.
+  const std::vector<int> nearest = nearest_rows(h.mesh.V(), coarse->V());
+  const double edge = coarse->edge_lengths().mean();
+  double gap = 0;
+  for (int v = 0; v < n; ++v)
+    gap += (h.mesh.V().row(r.full_map[v]) - coarse->V().row(c.full_map[nearest[v]])).norm();
+  gap /= n * edge;
+  std::printf("carried map against the copy's: %.3f coarse edges on average\n", gap);
+  EXPECT_LT(gap, 1.0);
+  for (size_t j = 0; j < r.sample_images.size(); ++j) {
+    ASSERT_LT(r.sample_images[j].face, h.mesh.num_faces());
+    EXPECT_LT((point_position(h.mesh, r.sample_images[j]) - point_position(*coarse, c.sample_images[j])).norm(),
+              2 * edge);
+  }
 }
 
 // Issue 4 targets on a TOSCA human with a foot removed (ball of 0.1 sqrt(area)).
@@ -246,6 +319,38 @@ TEST(PartialRealData, ToscaHumanWithAFootRemoved) {
               z.boundary_length_relative, PartialOptions{}.eta, r.boundary_length_relative, tight.partiality,
               t.area_fraction);
   EXPECT_LT(r.boundary_length_relative, z.boundary_length_relative);
+}
+
+// The same on michael0 Loop-subdivided (20k vertices, the original ones first so the ground
+// truth still applies), solved on a 5000-vertex copy as `isosym partial` does above 10000.
+// Measured: IoU 0.864, kept 0.998, d_C in the part 0.0040 in 2.2 s (at 5k: 0.895, 1.0, 0.0028).
+TEST(PartialRealData, SubdividedHumanWithAFootRemovedIsSolvedOnASimplifiedCopy) {
+  const std::string path = tosca("michael0");
+  ISOSYM_REQUIRE_SHARED(path);
+  const SubdividedShape subdivided = loop_subdivided_tosca("michael0");
+  const TriMesh& whole = subdivided.mesh;
+  const GroundTruthPairs& gt = subdivided.truth;
+  int foot = 0;
+  for (int v = 0; v < whole.num_vertices(); ++v)
+    if (whole.V()(v, 2) < whole.V()(foot, 2)) foot = v;
+  const CutMesh cut = cut_geodesic_ball(whole, foot, 0.1);
+  const TriMesh mesh(cut.V, cut.F);
+  const MethodOptions defaults;
+  const std::optional<TriMesh> coarse = simplified_copy(mesh, defaults.simplify_above, defaults.simplified_vertices);
+  ASSERT_TRUE(coarse.has_value());
+  const SymmetryResult full = detect_symmetries(*coarse, partial_start_options());
+  const int best = least_distorted_symmetry(full);
+  ASSERT_GT(best, 0);
+  const PartialSymmetrySolver solver(mesh, *coarse, full, best);
+  const PartialResult r = solver.solve({});
+  const GeodesicSolver geodesics(mesh);
+  const CutPartScore score = score_part_on_cut(geodesics, cut, whole.num_vertices(), gt, r, full.diameter);
+  std::printf("michael0 at %d vertices minus a foot, solved on %d: IoU %.3f, kept %.3f, d_C in part %.4f, "
+              "%.2f s\n", mesh.num_vertices(), coarse->num_vertices(), score.iou, score.kept, score.d_c,
+              r.timings_s.at("total"));
+  EXPECT_GE(score.iou, 0.7);  // issue 4's targets, as at 5k vertices
+  EXPECT_GE(score.kept, 0.9);
+  EXPECT_LE(score.d_c, 0.01);
 }
 
 using iotest::CliRun;
@@ -298,4 +403,41 @@ TEST(PartialCli, CutAndPartialWriteTheirFilesAndRejectBadInput) {
     EXPECT_LE(p["fuzzy_partiality"].get<double>(), p["lambda"].get<double>() + 1e-9);
   }
   EXPECT_GE(pareto, 1);
+}
+
+TEST(PartialCli, LargeMeshIsSolvedOnASimplifiedCopy) {
+  if (std::string(ISOSYM_CLI_PATH).empty()) GTEST_SKIP() << "CLI not built";
+  iotest::TempDir dir;
+  const GeneratedShape shape = make_humanoid();
+  const std::string off = dir.file("h.off");
+  write_mesh(off, shape.V, shape.F);
+  const int n = static_cast<int>(shape.V.rows());
+  const CliRun part = run_cli("partial " + off + " --out " + dir.file("p") +
+                                  " --simplify-above 1000 --simplified-vertices 1500 -q", dir);
+  ASSERT_EQ(part.code, 0) << part.err;
+  const nlohmann::json report = nlohmann::json::parse(iotest::read_raw(dir.file("p/partial.json")));
+  const int on = report["parameters"]["detected_on_vertices"].get<int>();
+  EXPECT_GT(on, 1000);
+  EXPECT_LT(on, 2000);
+  EXPECT_EQ(report["mesh"]["vertices"].get<int>(), n);
+  const nlohmann::json& p = report["points"][0];
+  const std::vector<int> map = read_index_file(dir.file("p/" + p["map"].get<std::string>()));
+  ASSERT_EQ(static_cast<int>(map.size()), n);  // results on the mesh given, not on the copy
+  const TriMesh coloured = read_mesh(dir.file("p/" + p["ply"].get<std::string>()));
+  EXPECT_EQ(coloured.num_vertices(), n);
+  // Inside the part the map is the mirror, to within the copy's resolution. (The part itself is
+  // smaller than at full resolution, 0.86 of the area instead of 1: the copy's long thin
+  // triangles along the limbs round the map more than elsewhere.)
+  const TriMesh mesh(shape.V, shape.F);
+  double error = 0;
+  int kept = 0;
+  for (int v = 0; v < n; ++v)
+    if (map[v] >= 0) {
+      error += (mesh.V().row(map[v]) - mesh.V().row(shape.symmetries[1][v])).norm();
+      ++kept;
+    }
+  ASSERT_GT(kept, n / 2);
+  std::printf("part %.3f of the area, map error in it %.2f edge lengths\n", p["area_fraction"].get<double>(),
+              error / kept / mesh.edge_lengths().mean());
+  EXPECT_LT(error / kept, 2 * mesh.edge_lengths().mean());
 }

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MPL-2.0
 #include "test_support.hpp"
 
+#include "isosym/io.hpp"
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Surface_mesh_shortest_path.h>
@@ -8,6 +10,17 @@
 #include <vector>
 
 namespace isosym::test {
+
+SubdividedShape loop_subdivided_tosca(const std::string& name) {
+  const TriMesh original = read_mesh(tosca(name));
+  MatrixV V = original.V();
+  MatrixF F = original.F();
+  subdivide_loop(V, F);
+  SubdividedShape s{TriMesh(V, F), {}};
+  const std::string corres = shared_data("tosca_r_bcicp/Dataset/TOSCA_Isometric/vtx_5k/corres/");
+  s.truth = read_ground_truth_pairs(corres + name + ".vts", corres + name + ".sym.vts", s.mesh.num_vertices());
+  return s;
+}
 
 MatrixV grid_vertices(int nx, int ny, double w, double h) {
   MatrixV V((nx + 1) * (ny + 1), 3);

@@ -2,6 +2,7 @@
 // Helpers shared by the tests: paths to ../shared data, small analytic meshes.
 #pragma once
 
+#include "isosym/eval.hpp"
 #include "isosym/mesh.hpp"
 
 #include <filesystem>
@@ -22,6 +23,15 @@ inline std::string tosca(const std::string& name) {
   do {                                                                                       \
     if ((path).empty()) GTEST_SKIP() << "../shared/data not found: real-data test skipped"; \
   } while (0)
+
+/// A TOSCA shape Loop-subdivided once (a stand-in for a finer scan: 20k vertices from 5k) and
+/// its reflection ground truth, which still applies: the original vertices come first. Call
+/// after ISOSYM_REQUIRE_SHARED(tosca(name)).
+struct SubdividedShape {
+  TriMesh mesh;
+  GroundTruthPairs truth;
+};
+SubdividedShape loop_subdivided_tosca(const std::string& name);
 
 /// Flat grid on [0,w]x[0,h] with n x k cells, diagonals alternating (no preferred direction).
 MatrixV grid_vertices(int nx, int ny, double w, double h);

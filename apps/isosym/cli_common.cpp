@@ -94,7 +94,7 @@ void add_zoomout_options(CLI::App& cmd, ZoomOutOptions& options) {
 
 void add_simplify_options(CLI::App& cmd, MethodOptions& options) {
   cmd.add_option("--simplify-above", options.simplify_above,
-                 "Detect on a simplified copy (edge collapse) of a mesh with more vertices than this, "
+                 "Work on a simplified copy (edge collapse) of a mesh with more vertices than this, "
                  "then carry the maps back to the full mesh (0 = never)")
       ->capture_default_str();
   cmd.add_option("--simplified-vertices", options.simplified_vertices,

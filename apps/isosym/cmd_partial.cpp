@@ -70,6 +70,7 @@ void add_partial_commands(CLI::App& app) {
     auto lambdas = std::make_shared<std::string>("0.005,0.01,0.02,0.05,0.3");
     auto etas = std::make_shared<std::string>("0,0.02,0.1,0.5");
     auto symmetry = std::make_shared<int>(-1);
+    auto simplify = std::make_shared<MethodOptions>();
     *so = partial_start_options();
     in->add_to(*cmd);
     cmd->add_option("-o,--out", *out, "Output folder")->required();
@@ -100,17 +101,26 @@ void add_partial_commands(CLI::App& app) {
                     "Full candidates accepted up to this mean distortion (fraction of the diameter)")
         ->capture_default_str();
     cmd->add_option("--seed", so->seed, "Seed of every randomised step")->capture_default_str();
-    cmd->callback([in, out, po, so, sweep, lambdas, etas, symmetry] {
+    add_simplify_options(*cmd, *simplify);
+    cmd->callback([in, out, po, so, sweep, lambdas, etas, symmetry, simplify] {
       const TriMesh mesh = load_mesh(*in);
       ProgressBar bar(in->quiet);
-      const SymmetryResult full = detect_symmetries(mesh, *so, bar.callback());
+      // A large mesh: detection and minimisation on a simplified copy, results carried back.
+      std::string why;
+      const std::optional<TriMesh> coarse =
+          simplified_copy(mesh, simplify->simplify_above, simplify->simplified_vertices, &why);
+      if (!why.empty() && !in->quiet)
+        std::fprintf(stderr, "%s: simplification skipped (%s): working at full resolution\n", in->path.c_str(),
+                     why.c_str());
+      const SymmetryResult full = detect_symmetries(coarse ? *coarse : mesh, *so, bar.callback());
       const int k = *symmetry >= 0 ? *symmetry : least_distorted_symmetry(full);
       if (k < 0)
         throw ExitError(kNoSymmetry, in->path + ": no full-symmetry candidate to start a partial symmetry from");
       if (k >= static_cast<int>(full.symmetries.size()))
         throw ExitError(kInvalidInput, "--symmetry " + std::to_string(k) + ": only " +
                                            std::to_string(full.symmetries.size()) + " symmetries found");
-      const PartialSymmetrySolver solver(mesh, full, k);
+      const PartialSymmetrySolver solver =
+          coarse ? PartialSymmetrySolver(mesh, *coarse, full, k) : PartialSymmetrySolver(mesh, full, k);
       std::vector<PartialSweepPoint> points;
       if (*sweep) {
         points = partial_symmetry_sweep(solver, parse_grid(*lambdas, "--lambdas"), parse_grid(*etas, "--etas"),
@@ -129,7 +139,13 @@ void add_partial_commands(CLI::App& app) {
       fs::create_directories(*out, ec);
       if (ec) throw IOError(*out + ": cannot create the output folder (" + ec.message() + ")");
       const GeodesicSolver geodesics(mesh);
-      const Colours base = base_colours(geodesics, full.samples);
+      std::vector<int> colour_samples = full.samples;
+      if (coarse) {
+        Eigen::MatrixXd at(full.samples.size(), 3);
+        for (size_t j = 0; j < full.samples.size(); ++j) at.row(j) = coarse->V().row(full.samples[j]);
+        colour_samples = nearest_rows(at, mesh.V());
+      }
+      const Colours base = base_colours(geodesics, colour_samples);
       nlohmann::json list = nlohmann::json::array();
       for (size_t i = 0; i < points.size(); ++i) {
         const PartialResult& r = points[i].result;
@@ -167,7 +183,9 @@ void add_partial_commands(CLI::App& app) {
                               {"symmetry_kind", full.symmetries[k].kind},
                               {"samples", so->samples},
                               {"accept_cap_over_diameter", so->accept_cap},
-                              {"seed", so->seed}};
+                              {"seed", so->seed},
+                              {"simplify_above", simplify->simplify_above},
+                              {"detected_on_vertices", coarse ? coarse->num_vertices() : 0}};
       report["points"] = list;
       nlohmann::json timings(full.timings_s);
       report["timings_s"] = {{"detect", timings}};

@@ -202,6 +202,17 @@ std::vector<int> zoomout_subsample(const TriMesh& mesh, int count, int k_final);
 std::vector<int> zoomout_refine(const LaplaceEigenbasis& basis, const Eigen::MatrixXd& C0,
                                 const ZoomOutRefineOptions& options);
 
+/// Sub-vertex images of a vertex self-map ("precise maps", after Ezuz & Ben-Chen 2017): the
+/// map's functional map C = Φᵀ M Π Φ on the basis, then each vertex x goes to the point p of
+/// the faces round map[x] whose interpolated embedding Φ(p) is nearest to Φ(x) C: ZoomOut's
+/// own nearest-neighbour step without its rounding to a vertex. Carried to a finer mesh, that
+/// rounding (a fraction of a coarse edge) would stay. Michael0 Loop-subdivided to 20k vertices,
+/// detected on a 5k copy: d_C 0.0036 carried as a vertex map, 0.0029 with these (0.0028 at
+/// full resolution). On the 5k meshes themselves, snapping them back to vertices gains nothing.
+/// \throws InvalidInput when the map or the basis does not fit the mesh.
+std::vector<SurfacePoint> precise_map_images(const TriMesh& mesh, const LaplaceEigenbasis& basis,
+                                             const std::vector<int>& map);
+
 /// isosym's detection with each non-identity dense map then refined by ZoomOut, started from
 /// the map's own functional map on k_init eigenfunctions (so the signs, the rotations and the
 /// group come from isosym, the last digits of accuracy from the spectral refinement). A

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -108,9 +109,21 @@ Eigen::MatrixXd area_weighted_vertex_normals(const TriMesh& mesh);
 /// Splits every triangle into four at its edge midpoints (the surface is unchanged, so exact
 /// geodesics are too; used for refinement studies and benchmarks).
 void subdivide_midpoint(MatrixV& V, MatrixF& F);
+/// Loop subdivision (CGAL), one level: every triangle split into four and the surface smoothed,
+/// so unlike subdivide_midpoint a simplification cannot simply undo it (a stand-in for a finer
+/// scan of the same shape). The original vertices keep their indices, moved by the smoothing.
+/// \throws InvalidInput on a face CGAL cannot add (non-manifold).
+void subdivide_loop(MatrixV& V, MatrixF& F);
 /// Simplifies by edge collapse (CGAL, Lindstrom-Turk) to about `target_vertices` vertices; a
 /// mesh already that small is returned as it is. The topology (genus, boundary loops) is kept.
 /// \throws InvalidInput on a target below 4 or a face CGAL cannot add (non-manifold).
 TriMesh simplify_mesh(const TriMesh& mesh, int target_vertices);
+/// The simplified copy a large mesh is worked on (MethodOptions::simplify_above):
+/// simplify_mesh(mesh, target_vertices) when the mesh has more than `above` vertices (above > 0).
+/// Empty when it has not, or when no faithful copy can be made (CGAL refuses a face, or the
+/// copy has another number of components); `why` then says which, and the caller works at full
+/// resolution.
+std::optional<TriMesh> simplified_copy(const TriMesh& mesh, int above, int target_vertices,
+                                       std::string* why = nullptr);
 
 }  // namespace isosym

@@ -109,12 +109,23 @@ class PartialSymmetrySolver {
   /// `full`: a detection result on `mesh` (its samples are reused); `symmetry`: the index of
   /// the full-symmetry candidate whose local asymmetry initialises u.
   PartialSymmetrySolver(const TriMesh& mesh, const SymmetryResult& full, int symmetry);
+  /// For a large mesh: `full` was detected on `coarse`, a simplified copy of `mesh`
+  /// (simplified_copy). The minimisation runs on the copy; solve() carries each result to
+  /// `mesh`: u interpolated at each vertex's closest point on the copy, the map by
+  /// SelfMapTransfer, the part's area, partiality and boundary length measured on `mesh`, the
+  /// per-vertex asymmetries interpolated, the sample images moved to the nearest vertices of
+  /// `mesh`; the distortions stay those measured on the copy's samples. Both meshes must
+  /// outlive the solver.
+  PartialSymmetrySolver(const TriMesh& mesh, const TriMesh& coarse, const SymmetryResult& full, int symmetry);
   ~PartialSymmetrySolver();
   PartialResult solve(const PartialOptions& options) const;
+  /// Vertices of the mesh the minimisation runs on (the copy's, or the mesh's own).
+  int working_vertices() const;
 
  private:
   struct State;
   std::unique_ptr<State> state_;
+  PartialResult solve_on_working_mesh(const PartialOptions& options) const;
 };
 
 /// Detection settings for the full candidate a partial symmetry starts from: a cut shape's

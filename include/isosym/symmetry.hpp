@@ -164,8 +164,17 @@ class SelfMapTransfer {
   SelfMapTransfer& operator=(const SelfMapTransfer&) = delete;
   /// \throws InvalidInput when the map has not one image per coarse vertex, or one out of range.
   std::vector<int> operator()(const std::vector<int>& coarse_map) const;
+  /// The same for a map whose images are surface points of the coarse mesh (e.g.
+  /// precise_map_images): no image is rounded to a coarse vertex on the way.
+  std::vector<int> operator()(const std::vector<SurfacePoint>& coarse_images) const;
+  /// Per-vertex values of the coarse mesh, interpolated at each fine vertex's closest point.
+  /// \throws InvalidInput when there is not one value per coarse vertex.
+  Eigen::VectorXd interpolate(const Eigen::VectorXd& coarse_values) const;
+  /// The fine vertex nearest to each row of `points` (k by 3).
+  std::vector<int> nearest_fine_vertices(const Eigen::MatrixXd& points) const;
 
  private:
+  std::vector<int> carry_positions(const Eigen::MatrixXd& image_positions) const;
   const TriMesh* coarse_;
   std::vector<int> face_;                 // per fine vertex: its closest coarse face
   std::vector<Eigen::Vector3d> bary_;     // and the barycentric coordinates there

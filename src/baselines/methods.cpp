@@ -8,6 +8,47 @@
 
 namespace isosym {
 
+namespace {
+
+using detail::Clock;
+using detail::seconds_since;
+
+// The eigenbasis of the spectral refinement, computed on a second thread while the detection
+// runs (on a 5k-vertex mesh it takes about as long as the detection itself).
+struct TimedBasis {
+  LaplaceEigenbasis basis;
+  double seconds = 0;
+};
+std::shared_future<TimedBasis> eigenbasis_beside(const TriMesh& mesh, const ZoomOutOptions& options) {
+  return std::async(std::launch::async,
+                    [&mesh, eo = spectral_refinement_eigen_options(mesh, options)] {
+                      const auto t = Clock::now();
+                      TimedBasis b{laplace_eigenbasis(mesh, eo), 0};
+                      b.seconds = seconds_since(t);
+                      return b;
+                    })
+      .share();
+}
+
+// The default pipeline: detect_symmetries, then refine_symmetries_spectrally on `basis`.
+SymmetryResult isosym_pipeline(const TriMesh& mesh, const MethodOptions& options, const ProgressFn& progress,
+                               const std::shared_future<TimedBasis>& basis) {
+  const auto t_all = Clock::now();
+  const SymmetryResult detected = detect_symmetries(mesh, options.isosym, progress);
+  const auto t_wait = Clock::now();
+  report_progress(progress, "eigenbasis", 0);
+  const TimedBasis& b = basis.get();
+  const double waited = seconds_since(t_wait);
+  SymmetryResult r = refine_symmetries_spectrally(mesh, detected, b.basis, options.zoomout, progress);
+  r.timings_s["spectral_eigenbasis"] = b.seconds;  // on the second thread, beside the detection
+  r.timings_s["spectral_eigenbasis_wait"] = waited;
+  r.timings_s["spectral_refinement"] += waited;
+  r.timings_s["total"] = seconds_since(t_all);
+  return r;
+}
+
+}  // namespace
+
 std::vector<std::string> method_names() {
   return {"isosym", "isosym-gmds", "ovsjanikov", "canonical", "canonical3", "zoomout"};
 }
@@ -15,30 +56,32 @@ std::vector<std::string> method_names() {
 SymmetryResult detect_symmetries_with(const std::string& method, const TriMesh& mesh,
                                       const MethodOptions& options, const ProgressFn& progress) {
   if (options.simplify_above > 0 && mesh.num_vertices() > options.simplify_above) {
-    using detail::Clock;
-    using detail::seconds_since;
     const auto t_all = Clock::now();
     report_progress(progress, "simplify", 0);
     MethodOptions at_coarse = options;
     at_coarse.simplify_above = 0;
-    TriMesh coarse;
-    try {
-      coarse = simplify_mesh(mesh, options.simplified_vertices);
-      if (coarse.num_components() != mesh.num_components())
-        throw InvalidInput("the simplified copy has " + std::to_string(coarse.num_components()) + " components");
-    } catch (const InvalidInput& e) {
+    std::string why;
+    const std::optional<TriMesh> copy = simplified_copy(mesh, options.simplify_above, options.simplified_vertices, &why);
+    if (!copy) {
       // A mesh CGAL's Surface_mesh does not take (a non-manifold vertex) is still a mesh we
       // can detect on, only more slowly.
-      detail::logf(options.isosym.log, "simplification skipped (%s): detecting at full resolution", e.what());
+      detail::logf(options.isosym.log, "simplification skipped (%s): detecting at full resolution", why.c_str());
       return detect_symmetries_with(method, mesh, at_coarse, progress);
     }
+    const TriMesh& coarse = *copy;
     const double t_simplify = seconds_since(t_all);
-    const SymmetryResult found = detect_symmetries_with(method, coarse, at_coarse, progress);
+    // The copy's eigenbasis serves the default pipeline's refinement and, for every method,
+    // the sub-vertex images the maps are carried back with (precise_map_images).
+    const std::shared_future<TimedBasis> basis = eigenbasis_beside(coarse, options.zoomout);
+    const SymmetryResult found = method == "isosym" ? isosym_pipeline(coarse, at_coarse, progress, basis)
+                                                    : detect_symmetries_with(method, coarse, at_coarse, progress);
     const auto t = Clock::now();
     report_progress(progress, "transfer", 0);
+    const LaplaceEigenbasis& b = basis.get().basis;
     const SelfMapTransfer transfer(coarse, mesh);
     std::vector<std::vector<int>> maps;
-    for (size_t k = 1; k < found.symmetries.size(); ++k) maps.push_back(transfer(found.symmetries[k].map));
+    for (size_t k = 1; k < found.symmetries.size(); ++k)
+      maps.push_back(transfer(precise_map_images(coarse, b, found.symmetries[k].map)));
     SymmetryResult r = measure_symmetries(mesh, maps, options.zoomout.measure);
     r.timings_s = found.timings_s;
     r.timings_s["simplify"] = t_simplify;
@@ -52,32 +95,7 @@ SymmetryResult detect_symmetries_with(const std::string& method, const TriMesh& 
     return r;
   }
   if (method == "isosym-gmds") return detect_symmetries(mesh, options.isosym, progress);
-  if (method == "isosym") {
-    // The eigenbasis does not depend on the detection, so a second thread computes it
-    // meanwhile (on a 5k-vertex mesh it takes about as long as the detection itself).
-    using detail::Clock;
-    using detail::seconds_since;
-    const auto t_all = Clock::now();
-    double t_eigen = 0;
-    std::future<LaplaceEigenbasis> basis = std::async(
-        std::launch::async, [&mesh, &t_eigen, eo = spectral_refinement_eigen_options(mesh, options.zoomout)] {
-          const auto t = Clock::now();
-          LaplaceEigenbasis b = laplace_eigenbasis(mesh, eo);
-          t_eigen = seconds_since(t);
-          return b;
-        });
-    const SymmetryResult detected = detect_symmetries(mesh, options.isosym, progress);
-    const auto t_wait = Clock::now();
-    report_progress(progress, "eigenbasis", 0);
-    const LaplaceEigenbasis b = basis.get();
-    const double waited = seconds_since(t_wait);
-    SymmetryResult r = refine_symmetries_spectrally(mesh, detected, b, options.zoomout, progress);
-    r.timings_s["spectral_eigenbasis"] = t_eigen;  // on the second thread, beside the detection
-    r.timings_s["spectral_eigenbasis_wait"] = waited;
-    r.timings_s["spectral_refinement"] += waited;
-    r.timings_s["total"] = seconds_since(t_all);
-    return r;
-  }
+  if (method == "isosym") return isosym_pipeline(mesh, options, progress, eigenbasis_beside(mesh, options.zoomout));
   if (method == "ovsjanikov") return ovsjanikov_symmetries(mesh, options.ovsjanikov, progress);
   if (method == "zoomout") return zoomout_symmetries(mesh, options.zoomout, progress);
   if (method == "canonical" || method == "canonical3") {

@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MPL-2.0
 // Spectral self-symmetry baselines: Ovsjanikov et al. 2008 (sign signatures of the GPS
 // embedding) and functional maps refined by ZoomOut (Melzi et al. 2019).
+#include "../detail/closest_point.hpp"
 #include "../detail/stage_log.hpp"
 #include "isosym/baselines.hpp"
+#include "isosym/gmds.hpp"
 #include "isosym/sampling.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -206,6 +208,49 @@ std::vector<int> zoomout_subsample(const TriMesh& mesh, int count, int k_final) 
     dist.maxCoeff(&next);
   }
   return out;
+}
+
+std::vector<SurfacePoint> precise_map_images(const TriMesh& mesh, const LaplaceEigenbasis& basis,
+                                             const std::vector<int>& map) {
+  const int n = mesh.num_vertices();
+  const Eigen::MatrixXd& Phi = basis.eigenvectors;
+  if (Phi.rows() != n || basis.mass.size() != n || Phi.cols() < 1)
+    throw InvalidInput("precise_map_images: the eigenbasis has " + std::to_string(Phi.rows()) + " rows for " +
+                       std::to_string(n) + " vertices");
+  if (static_cast<int>(map.size()) != n)
+    throw InvalidInput("precise_map_images: " + std::to_string(map.size()) + " images for " + std::to_string(n) +
+                       " vertices");
+  for (int g : map)
+    if (g < 0 || g >= n) throw InvalidInput("precise_map_images: image " + std::to_string(g) + " out of range");
+  // C = Φᵀ M Π Φ, and Φ C: row x is the smooth image of Φ(x)'s point.
+  Eigen::MatrixXd PhiT(n, Phi.cols());
+  for (int x = 0; x < n; ++x) PhiT.row(x) = Phi.row(map[x]);
+  const Eigen::MatrixXd C = Phi.transpose() * basis.mass.asDiagonal() * PhiT;
+  const Eigen::MatrixXd target = Phi * C;
+  std::vector<SurfacePoint> images(n);
+#pragma omp parallel for schedule(static)
+  for (int x = 0; x < n; ++x) {
+    const Eigen::VectorXd t = target.row(x).transpose();
+    double best = std::numeric_limits<double>::infinity();
+    const int g = map[x];
+    for (int k = mesh.vf_offsets()[g]; k < mesh.vf_offsets()[g + 1]; ++k) {
+      const int f = mesh.vertex_faces()[k];
+      const Eigen::VectorXd a = Phi.row(mesh.F()(f, 0)).transpose(), b = Phi.row(mesh.F()(f, 1)).transpose(),
+                            c = Phi.row(mesh.F()(f, 2)).transpose();
+      const Eigen::Vector3d w = detail::closest_barycentric(t, a, b, c);
+      const double d = (w[0] * a + w[1] * b + w[2] * c - t).squaredNorm();
+      if (d < best) {
+        best = d;
+        images[x].face = f;
+        images[x].bary = w;
+      }
+    }
+    if (!(best < std::numeric_limits<double>::infinity())) images[x].face = -1;  // g has no face
+  }
+  for (int x = 0; x < n; ++x)
+    if (images[x].face < 0)
+      throw InvalidInput("precise_map_images: image vertex " + std::to_string(map[x]) + " is in no face");
+  return images;
 }
 
 std::vector<int> zoomout_refine(const LaplaceEigenbasis& basis, const Eigen::MatrixXd& C0,

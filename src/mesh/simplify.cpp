@@ -47,4 +47,18 @@ TriMesh simplify_mesh(const TriMesh& mesh, int target_vertices) {
   return TriMesh(std::move(V), std::move(F));
 }
 
+std::optional<TriMesh> simplified_copy(const TriMesh& mesh, int above, int target_vertices, std::string* why) {
+  if (above <= 0 || mesh.num_vertices() <= above) return std::nullopt;
+  try {
+    TriMesh coarse = simplify_mesh(mesh, target_vertices);
+    if (coarse.num_components() != mesh.num_components())
+      throw InvalidInput("the simplified copy has " + std::to_string(coarse.num_components()) + " components, the mesh " +
+                         std::to_string(mesh.num_components()));
+    return coarse;
+  } catch (const InvalidInput& e) {
+    if (why) *why = e.what();
+    return std::nullopt;
+  }
+}
+
 }  // namespace isosym

@@ -1,7 +1,12 @@
 // SPDX-License-Identifier: MPL-2.0
 #include "isosym/mesh.hpp"
 
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/subdivision_method_3.h>
+
 #include <map>
+#include <string>
 #include <vector>
 
 namespace isosym {
@@ -29,6 +34,34 @@ void subdivide_midpoint(MatrixV& V, MatrixF& F) {
   V.resize(pts.size(), 3);
   for (size_t i = 0; i < pts.size(); ++i) V.row(i) = pts[i];
   F = G;
+}
+
+void subdivide_loop(MatrixV& V, MatrixF& F) {
+  using Kernel = CGAL::Simple_cartesian<double>;
+  using Surface = CGAL::Surface_mesh<Kernel::Point_3>;
+  Surface sm;
+  std::vector<Surface::Vertex_index> vs;
+  vs.reserve(V.rows());
+  for (int v = 0; v < V.rows(); ++v) vs.push_back(sm.add_vertex(Kernel::Point_3(V(v, 0), V(v, 1), V(v, 2))));
+  for (int f = 0; f < F.rows(); ++f)
+    if (sm.add_face(vs[F(f, 0)], vs[F(f, 1)], vs[F(f, 2)]) == Surface::null_face())
+      throw InvalidInput("subdivide_loop: face " + std::to_string(f) + " is not manifold");
+  const int n = static_cast<int>(V.rows());
+  CGAL::Subdivision_method_3::Loop_subdivision(sm, CGAL::parameters::number_of_iterations(1));
+  // CGAL appends the edge vertices, so vertex v < n is still the original vertex v (moved).
+  V.resize(sm.number_of_vertices(), 3);
+  for (Surface::Vertex_index v : sm.vertices()) {
+    const Kernel::Point_3& p = sm.point(v);
+    V.row(static_cast<int>(v)) << p.x(), p.y(), p.z();
+  }
+  F.resize(sm.number_of_faces(), 3);
+  int f = 0;
+  for (Surface::Face_index face : sm.faces()) {
+    int k = 0;
+    for (Surface::Vertex_index v : CGAL::vertices_around_face(sm.halfedge(face), sm)) F(f, k++) = static_cast<int>(v);
+    ++f;
+  }
+  (void)n;
 }
 
 }  // namespace isosym

@@ -37,6 +37,10 @@ struct PartialSymmetrySolver::State {
   // scaled by 1/sqrt(area), so |∇u| is in units of 1/sqrt(area) (Eqs. 40-41).
   Eigen::MatrixXd inverse_metric;  // m by 3
 
+  // A solver on a simplified copy (mesh) carries its results to `fine` by `transfer`.
+  const TriMesh* fine = nullptr;
+  std::unique_ptr<SelfMapTransfer> transfer;
+
   explicit State(const TriMesh& m) : mesh(&m), solver(m), cache(solver) {}
 };
 
@@ -303,7 +307,49 @@ int minimise_membership(const Objective& f, const MatrixXfR& E2, const Eigen::Ve
 
 }  // namespace
 
-PartialResult PartialSymmetrySolver::solve(const PartialOptions& given) const {
+PartialSymmetrySolver::PartialSymmetrySolver(const TriMesh& mesh, const TriMesh& coarse, const SymmetryResult& full,
+                                             int symmetry)
+    : PartialSymmetrySolver(coarse, full, symmetry) {
+  state_->fine = &mesh;
+  state_->transfer = std::make_unique<SelfMapTransfer>(coarse, mesh);
+}
+
+int PartialSymmetrySolver::working_vertices() const { return state_->mesh->num_vertices(); }
+
+PartialResult PartialSymmetrySolver::solve(const PartialOptions& options) const {
+  PartialResult r = solve_on_working_mesh(options);
+  if (!state_->transfer) return r;
+  const auto t = Clock::now();
+  const TriMesh& fine = *state_->fine;
+  const TriMesh& coarse = *state_->mesh;
+  const SelfMapTransfer& transfer = *state_->transfer;
+  const int n = fine.num_vertices();
+  r.membership = transfer.interpolate(r.membership).cwiseMax(0.0).cwiseMin(1.0);
+  r.full_map = transfer(r.full_map);
+  r.part_asymmetry = transfer.interpolate(r.part_asymmetry);
+  r.cell_asymmetry = transfer.interpolate(r.cell_asymmetry);
+  const Eigen::VectorXd a = fine.vertex_areas() / fine.total_area();
+  r.map.assign(n, -1);
+  r.area_fraction = 0;
+  for (int v = 0; v < n; ++v)
+    if (r.membership[v] >= 0.5) {
+      r.map[v] = r.full_map[v];
+      r.area_fraction += a[v];
+    }
+  r.fuzzy_partiality = (a.array() * (1.0 - r.membership.array())).sum();
+  r.boundary_length = level_set_length(fine, r.membership, 0.5);
+  r.boundary_length_relative = r.boundary_length / std::sqrt(fine.total_area());
+  Eigen::MatrixXd positions(r.sample_images.size(), 3);
+  for (size_t j = 0; j < r.sample_images.size(); ++j)
+    positions.row(j) = point_position(coarse, r.sample_images[j]).transpose();
+  const std::vector<int> nearest = transfer.nearest_fine_vertices(positions);
+  for (size_t j = 0; j < nearest.size(); ++j) r.sample_images[j] = vertex_point(fine, nearest[j]);
+  r.timings_s["transfer"] = seconds_since(t);
+  r.timings_s["total"] += r.timings_s["transfer"];
+  return r;
+}
+
+PartialResult PartialSymmetrySolver::solve_on_working_mesh(const PartialOptions& given) const {
   if (!(given.partiality >= 0 && given.partiality < 1))
     throw InvalidInput("partial: partiality must be in [0, 1)");
   if (!(given.eta >= 0) || !std::isfinite(given.eta)) throw InvalidInput("partial: eta must be non-negative");

@@ -1,49 +1,15 @@
 // SPDX-License-Identifier: MPL-2.0
 // Carrying self-maps from a simplified mesh back to the full one.
+#include "../detail/closest_point.hpp"
 #include "isosym/baselines.hpp"
+#include "isosym/gmds.hpp"
 #include "isosym/symmetry.hpp"
 
 #include <string>
 
 namespace isosym {
 
-namespace {
-
-// Closest point of triangle (a, b, c) to p, as barycentric coordinates (Ericson, Real-Time
-// Collision Detection, 5.1.5: the Voronoi regions of the corners, then of the edges).
-Eigen::Vector3d closest_barycentric(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                    const Eigen::Vector3d& c) {
-  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return {1, 0, 0};
-  const Eigen::Vector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return {0, 1, 0};
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-    const double v = d1 / (d1 - d3);
-    return {1 - v, v, 0};
-  }
-  const Eigen::Vector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return {0, 0, 1};
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-    const double w = d2 / (d2 - d6);
-    return {1 - w, 0, w};
-  }
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-    return {0, 1 - w, w};
-  }
-  const double denom = 1 / (va + vb + vc);
-  if (!std::isfinite(denom)) return {1, 0, 0};  // degenerate triangle
-  const double v = vb * denom, w = vc * denom;
-  return {1 - v - w, v, w};
-}
-
-}  // namespace
+using detail::closest_barycentric;
 
 SelfMapTransfer::SelfMapTransfer(const TriMesh& coarse, const TriMesh& fine) : coarse_(&coarse) {
   const int n = fine.num_vertices();
@@ -87,16 +53,56 @@ std::vector<int> SelfMapTransfer::operator()(const std::vector<int>& coarse_map)
   for (int g : coarse_map)
     if (g < 0 || g >= coarse.num_vertices())
       throw InvalidInput("transfer of a self-map: image " + std::to_string(g) + " out of range");
+  Eigen::MatrixXd positions(coarse.num_vertices(), 3);
+  for (int u = 0; u < coarse.num_vertices(); ++u) positions.row(u) = coarse.V().row(coarse_map[u]);
+  return carry_positions(positions);
+}
+
+std::vector<int> SelfMapTransfer::operator()(const std::vector<SurfacePoint>& coarse_images) const {
+  const TriMesh& coarse = *coarse_;
+  if (static_cast<int>(coarse_images.size()) != coarse.num_vertices())
+    throw InvalidInput("transfer of a self-map: " + std::to_string(coarse_images.size()) + " images for " +
+                       std::to_string(coarse.num_vertices()) + " coarse vertices");
+  Eigen::MatrixXd positions(coarse.num_vertices(), 3);
+  for (int u = 0; u < coarse.num_vertices(); ++u) {
+    if (coarse_images[u].face < 0 || coarse_images[u].face >= coarse.num_faces())
+      throw InvalidInput("transfer of a self-map: image face " + std::to_string(coarse_images[u].face) + " out of range");
+    positions.row(u) = point_position(coarse, coarse_images[u]).transpose();
+  }
+  return carry_positions(positions);
+}
+
+std::vector<int> SelfMapTransfer::carry_positions(const Eigen::MatrixXd& image_positions) const {
   // The image of a fine vertex: the blend, with its barycentric coordinates, of the images of
   // its coarse face's corners, then the nearest fine vertex to that point.
+  const TriMesh& coarse = *coarse_;
   const int n = static_cast<int>(face_.size());
   Eigen::MatrixXd target(n, 3);
   for (int v = 0; v < n; ++v) {
     Eigen::RowVector3d x = Eigen::RowVector3d::Zero();
-    for (int k = 0; k < 3; ++k) x += bary_[v][k] * coarse.V().row(coarse_map[coarse.F()(face_[v], k)]);
+    for (int k = 0; k < 3; ++k) x += bary_[v][k] * image_positions.row(coarse.F()(face_[v], k));
     target.row(v) = x;
   }
   return fine_vertices_->query(target);
+}
+
+Eigen::VectorXd SelfMapTransfer::interpolate(const Eigen::VectorXd& coarse_values) const {
+  const TriMesh& coarse = *coarse_;
+  if (coarse_values.size() != coarse.num_vertices())
+    throw InvalidInput("interpolation from the simplified mesh: " + std::to_string(coarse_values.size()) +
+                       " values for " + std::to_string(coarse.num_vertices()) + " coarse vertices");
+  const int n = static_cast<int>(face_.size());
+  Eigen::VectorXd out(n);
+  for (int v = 0; v < n; ++v) {
+    double x = 0;
+    for (int k = 0; k < 3; ++k) x += bary_[v][k] * coarse_values[coarse.F()(face_[v], k)];
+    out[v] = x;
+  }
+  return out;
+}
+
+std::vector<int> SelfMapTransfer::nearest_fine_vertices(const Eigen::MatrixXd& points) const {
+  return fine_vertices_->query(points);
 }
 
 }  // namespace isosym

@@ -107,6 +107,12 @@ check((~dropped[partner >= 0]).mean() >= 0.95,
 kept = (~dropped) & (partner >= 0)
 check(np.mean(p["map"][kept] == partner[kept]) > 0.9, "partial: the part's map is the mirror")
 check(all(b <= a + 1e-12 for a, b in zip(p["objective"], p["objective"][1:])), "partial: objective never increases")
+check(p["detected_on_vertices"] == 0, "partial: a small mesh is solved on itself")
+# Forced onto a simplified copy: the results still come on the mesh given.
+q = isosym.partial(Vc, Fc, simplify_above=1000, simplified_vertices=2000)
+check(1500 < q["detected_on_vertices"] < 2500, "partial: solved on a copy of %d vertices" % q["detected_on_vertices"])
+check(len(q["membership"]) == len(Vc) and len(q["map"]) == len(Vc), "partial: the copy's results carried to the mesh")
+check(np.all((q["map"] >= 0) == (q["membership"] >= 0.5)), "partial: the map is defined exactly on the part")
 try:
     isosym.cut_geodesic_ball(V, F, -1, 0.1)
     check(False, "a bad cut vertex raises")
