@@ -219,6 +219,16 @@ TEST(Space, CliReadsADetectReportAndWritesJsonCsvAndPage) {
   EXPECT_EQ(csv.rfind("index,x,y,distortion_max,distortion_mean,cluster,symmetry,source\n", 0), 0u);
   EXPECT_GT(std::count(csv.begin(), csv.end(), '\n'), 100);
   EXPECT_TRUE(fs::is_regular_file(dir / "index.html"));
+  EXPECT_NE(json.find("\"detected_on_vertices\": 0"), std::string::npos);
+  // Forced onto a simplified copy: the report's maps are carried onto it, and the space still
+  // holds the eight symmetries.
+  const std::string on_copy = cli + " space " + mesh + " --out " + dir.string() +
+                              " --simplify-above 1000 --simplified-vertices 1000 -q > " +
+                              (dir / "out.json").string() + " 2>&1";
+  ASSERT_EQ(std::system(on_copy.c_str()), 0) << slurp(dir / "out.json");
+  const std::string copy_json = slurp(dir / "space.json");
+  EXPECT_NE(copy_json.find("\"symmetry_clusters\": 8"), std::string::npos) << slurp(dir / "out.json");
+  EXPECT_EQ(copy_json.find("\"detected_on_vertices\": 0"), std::string::npos);
   fs::remove_all(dir);
 }
 

@@ -52,6 +52,14 @@ nlohmann::json run_space(const TriMesh& mesh, const std::string& mesh_path, cons
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw IOError(out + ": cannot create the output folder (" + ec.message() + ")");
+  // A large mesh: the space of maps of a simplified copy (the space is measured on samples, so
+  // nothing per vertex has to come back).
+  std::string why;
+  const std::optional<TriMesh> copy = simplified_copy(mesh, run.simplify_above, run.simplified_vertices, &why);
+  if (!why.empty() && !run.quiet)
+    std::fprintf(stderr, "%s: simplification skipped (%s): working at full resolution\n", mesh_path.c_str(),
+                 why.c_str());
+  const TriMesh& work = copy ? *copy : mesh;
   std::vector<std::vector<int>> maps;
   std::vector<std::string> names;
   std::string known_from = "detect report " + (fs::path(run.detect_dir.empty() ? out : run.detect_dir) / "report.json").string();
@@ -62,15 +70,19 @@ nlohmann::json run_space(const TriMesh& mesh, const std::string& mesh_path, cons
     names.clear();
     known_from = "detect_symmetries (default options)";
     ProgressBar bar(run.quiet);
-    const SymmetryResult r = detect_symmetries(mesh, {}, bar.callback());
+    const SymmetryResult r = detect_symmetries(work, {}, bar.callback());
     bar.finish();
     for (const auto& s : r.symmetries) {
       maps.push_back(s.map);
       names.push_back(s.kind == "identity" ? s.kind : s.kind + " (order " + std::to_string(s.order) + ")");
     }
+  } else if (copy) {
+    // The report's maps live on the mesh; carried onto the copy the same way maps come back.
+    const SelfMapTransfer onto_copy(mesh, *copy);
+    for (auto& m : maps) m = onto_copy(m);
   }
   ProgressBar bar(run.quiet);
-  const SymmetrySpace sp = symmetry_space(mesh, maps, options, bar.callback());
+  const SymmetrySpace sp = symmetry_space(work, maps, options, bar.callback());
   bar.finish();
   const double diam = sp.diameter, R = sp.covering_radius;
 
@@ -92,7 +104,9 @@ nlohmann::json run_space(const TriMesh& mesh, const std::string& mesh_path, cons
                      {"compositions", options.compositions},
                      {"metric", options.metric},
                      {"dim", options.dim},
-                     {"seed", options.seed}};
+                     {"seed", options.seed},
+                     {"simplify_above", run.simplify_above},
+                     {"detected_on_vertices", copy ? copy->num_vertices() : 0}};
   j["covering_radius"] = R;
   j["covering_radius_over_diameter"] = R / diam;
   j["diameter"] = diam;
@@ -204,6 +218,15 @@ void add_space_command(CLI::App& app) {
                   "Folder of an `isosym detect` run on this mesh whose symmetries to use "
                   "(default: --out when it holds a report.json)");
   cmd->add_flag("--redetect", run->redetect, "Run the detection even if a report exists");
+  {
+    cmd->add_option("--simplify-above", run->simplify_above,
+                    "Explore a simplified copy (edge collapse) of a mesh with more vertices than this "
+                    "(0 = never)")
+        ->capture_default_str();
+    cmd->add_option("--simplified-vertices", run->simplified_vertices, "Vertices of that simplified copy")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+  }
   cmd->add_flag("--report", *report, "Also write DIR/index.html (isosym report)");
   cmd->callback([in, out, opts, run, sweep, report] {
     const TriMesh mesh = load_mesh(*in);

@@ -16,6 +16,10 @@ struct SpaceRunOptions {
   std::string detect_dir;  ///< folder with a detect report.json; empty: the output folder
   bool redetect = false;   ///< run detect_symmetries even when a report is there
   bool quiet = false;      ///< no progress bar
+  /// A mesh with more vertices than this is explored on a copy simplified to
+  /// `simplified_vertices` (simplified_copy; the known maps are carried onto it). 0: never.
+  int simplify_above = 10000;
+  int simplified_vertices = 5000;
 };
 
 /// Computes the symmetry space of `mesh` around the symmetries of a detect report (or a new

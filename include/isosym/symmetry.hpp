@@ -155,7 +155,8 @@ class NearestRowSearch;
 /// Carries self-maps of a simplified mesh (`coarse`, see simplify_mesh) over to the full one
 /// (`fine`): each fine vertex is projected once to its closest point on the coarse surface; a
 /// map then sends it to the fine vertex nearest the blend, with the projection's barycentric
-/// coordinates, of the images of that coarse face's corners. Both meshes must outlive it.
+/// coordinates, of the images of that coarse face's corners. Both meshes must outlive it. It
+/// works the other way too, from a mesh onto its simplified copy (`isosym space` does so).
 class SelfMapTransfer {
  public:
   SelfMapTransfer(const TriMesh& coarse, const TriMesh& fine);
