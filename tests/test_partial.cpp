@@ -323,7 +323,7 @@ TEST(PartialRealData, ToscaHumanWithAFootRemoved) {
 
 // The same on michael0 Loop-subdivided (20k vertices, the original ones first so the ground
 // truth still applies), solved on a 5000-vertex copy as `isosym partial` does above 10000.
-// Measured: IoU 0.864, kept 0.998, d_C in the part 0.0040 in 2.2 s (at 5k: 0.895, 1.0, 0.0028).
+// Measured: IoU 0.864, kept 0.998, d_C in the part 0.0034 in 2.1 s (at 5k: 0.895, 1.0, 0.0028).
 TEST(PartialRealData, SubdividedHumanWithAFootRemovedIsSolvedOnASimplifiedCopy) {
   const std::string path = tosca("michael0");
   ISOSYM_REQUIRE_SHARED(path);

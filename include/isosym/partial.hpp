@@ -112,7 +112,8 @@ class PartialSymmetrySolver {
   /// For a large mesh: `full` was detected on `coarse`, a simplified copy of `mesh`
   /// (simplified_copy). The minimisation runs on the copy; solve() carries each result to
   /// `mesh`: u interpolated at each vertex's closest point on the copy, the map by
-  /// SelfMapTransfer, the part's area, partiality and boundary length measured on `mesh`, the
+  /// SelfMapTransfer with sub-vertex images (precise_map_images on the copy's eigenbasis,
+  /// computed here: michael0 at 20k without a foot, d_C in the part 0.0040 -> 0.0034), the part's area, partiality and boundary length measured on `mesh`, the
   /// per-vertex asymmetries interpolated, the sample images moved to the nearest vertices of
   /// `mesh`; the distortions stay those measured on the copy's samples. Both meshes must
   /// outlive the solver.

@@ -3,12 +3,14 @@
 // for fixed u, weighted GMDS for the map (Eq. 30); for fixed map, projected gradient for u
 // under the box and partiality constraints (Eq. 31).
 #include "../detail/stage_log.hpp"
+#include "isosym/baselines.hpp"
 #include "isosym/gmds.hpp"
 #include "isosym/partial.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <future>
 
 namespace isosym {
 
@@ -37,9 +39,11 @@ struct PartialSymmetrySolver::State {
   // scaled by 1/sqrt(area), so |∇u| is in units of 1/sqrt(area) (Eqs. 40-41).
   Eigen::MatrixXd inverse_metric;  // m by 3
 
-  // A solver on a simplified copy (mesh) carries its results to `fine` by `transfer`.
+  // A solver on a simplified copy (mesh) carries its results to `fine` by `transfer`, the map
+  // with sub-vertex images on the copy's eigenbasis (as detect_symmetries_with carries its maps).
   const TriMesh* fine = nullptr;
   std::unique_ptr<SelfMapTransfer> transfer;
+  std::shared_future<LaplaceEigenbasis> coarse_basis;  // computed beside the first solve
 
   explicit State(const TriMesh& m) : mesh(&m), solver(m), cache(solver) {}
 };
@@ -312,6 +316,9 @@ PartialSymmetrySolver::PartialSymmetrySolver(const TriMesh& mesh, const TriMesh&
     : PartialSymmetrySolver(coarse, full, symmetry) {
   state_->fine = &mesh;
   state_->transfer = std::make_unique<SelfMapTransfer>(coarse, mesh);
+  state_->coarse_basis = std::async(std::launch::async, [&coarse] {
+                           return laplace_eigenbasis(coarse, spectral_refinement_eigen_options(coarse, ZoomOutOptions{}));
+                         }).share();
 }
 
 int PartialSymmetrySolver::working_vertices() const { return state_->mesh->num_vertices(); }
@@ -325,7 +332,7 @@ PartialResult PartialSymmetrySolver::solve(const PartialOptions& options) const 
   const SelfMapTransfer& transfer = *state_->transfer;
   const int n = fine.num_vertices();
   r.membership = transfer.interpolate(r.membership).cwiseMax(0.0).cwiseMin(1.0);
-  r.full_map = transfer(r.full_map);
+  r.full_map = transfer(precise_map_images(coarse, state_->coarse_basis.get(), r.full_map));
   r.part_asymmetry = transfer.interpolate(r.part_asymmetry);
   r.cell_asymmetry = transfer.interpolate(r.cell_asymmetry);
   const Eigen::VectorXd a = fine.vertex_areas() / fine.total_area();
