@@ -10,11 +10,15 @@
 //      FACTOR × the start map's noise level; missing fields keep their defaults)
 //      [--dump DIR] (per vertex: u, ideal state, position and asymmetries, one CSV per
 //      shape and setting). --spectral starts from refine_symmetries_spectrally's map.
+//      --subdivided: each shape Loop-subdivided first (20k vertices), then solved on a
+//      simplified copy (as `isosym partial` does above 10000 vertices) and at full resolution,
+//      both in this process: wall time, IoU, kept, d_C and the time ratio.
 #include "isosym/baselines.hpp"
 #include "isosym/eval.hpp"
 #include "isosym/io.hpp"
 #include "isosym/partial.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -45,7 +49,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> shapes = {"michael0", "david0", "victoria0", "cat0", "dog0"};
   std::vector<PartialOptions> settings;
   std::string dump;
-  bool spectral = false;
+  bool spectral = false, subdivided = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--shapes" && i + 1 < argc) {
@@ -63,15 +67,61 @@ int main(int argc, char** argv) {
       settings.push_back(o);
     } else if (arg == "--spectral") {
       spectral = true;
+    } else if (arg == "--subdivided") {
+      subdivided = true;
     } else if (arg == "--dump" && i + 1 < argc) {
       dump = argv[++i];
     } else {
-      std::fprintf(stderr, "usage: %s [--shapes A,B] [--spectral] [--set TOL,ETA,BUMP,SM,OUTER,RESTART,FACTOR]... [--dump DIR]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--shapes A,B] [--spectral] [--set TOL,ETA,BUMP,SM,OUTER,RESTART,FACTOR]... [--dump DIR] [--subdivided]\n", argv[0]);
       return 2;
     }
   }
   if (settings.empty()) settings.push_back({});
   const std::string dir = tosca_dir();
+  if (subdivided) {
+    std::printf("%-10s %7s %-16s %7s %6s %6s %7s %6s\n", "shape", "vertices", "solved on", "time s", "IoU", "kept",
+                "d_C", "ratio");
+    for (const std::string& name : shapes) {
+      const TriMesh original = read_mesh(dir + "/" + name + ".off");
+      MatrixV V = original.V();
+      MatrixF F = original.F();
+      subdivide_loop(V, F);
+      const TriMesh whole(V, F);
+      const GroundTruthPairs gt = read_ground_truth_pairs(dir + "/corres/" + name + ".vts",
+                                                          dir + "/corres/" + name + ".sym.vts", whole.num_vertices());
+      int foot = 0;
+      for (int v = 0; v < whole.num_vertices(); ++v)
+        if (whole.V()(v, 2) < whole.V()(foot, 2)) foot = v;
+      const CutMesh cut = cut_geodesic_ball(whole, foot, 0.1);
+      const TriMesh mesh(cut.V, cut.F);
+      const GeodesicSolver geodesics(mesh);
+      double copy_seconds = 0;
+      for (const bool on_copy : {true, false}) {
+        const auto t = std::chrono::steady_clock::now();
+        const MethodOptions defaults;
+        const std::optional<TriMesh> coarse =
+            on_copy ? simplified_copy(mesh, defaults.simplify_above, defaults.simplified_vertices) : std::nullopt;
+        const SymmetryResult full = detect_symmetries(coarse ? *coarse : mesh, partial_start_options());
+        const int best = least_distorted_symmetry(full);
+        if (best < 0) {
+          std::printf("%-10s no full candidate\n", name.c_str());
+          continue;
+        }
+        const PartialSymmetrySolver solver =
+            coarse ? PartialSymmetrySolver(mesh, *coarse, full, best) : PartialSymmetrySolver(mesh, full, best);
+        const PartialResult r = solver.solve(settings[0]);
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+        if (on_copy) copy_seconds = seconds;
+        const CutPartScore score = score_part_on_cut(geodesics, cut, whole.num_vertices(), gt, r, full.diameter);
+        std::printf("%-10s %7d %-16s %7.2f %6.3f %6.3f %7.4f %6s\n", name.c_str(), mesh.num_vertices(),
+                    coarse ? ("copy of " + std::to_string(coarse->num_vertices())).c_str() : "full resolution",
+                    seconds, score.iou, score.kept, score.d_c,
+                    on_copy ? "" : std::to_string(copy_seconds / seconds).substr(0, 5).c_str());
+        std::fflush(stdout);
+      }
+    }
+    return 0;
+  }
   std::printf("%-10s %8s %24s %6s %5s %3s %2s %2s | %6s %6s %7s %7s %7s %6s\n", "shape", "tol", "(used, median)", "eta", "bump", "sm", "it", "rs", "IoU", "kept",
               "d_C", "dist", "full", "s");
   for (const std::string& name : shapes) {
