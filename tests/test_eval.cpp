@@ -452,3 +452,24 @@ TEST(EvalDatasetCli, RowsFloorAndSummary) {
   EXPECT_NE(bad.code, 0);
   EXPECT_NE(bad.err.find("unknown method 'nope'"), std::string::npos) << bad.err;
 }
+
+// `--loop-subdivide 1`: the same shape at 20k vertices, detected on a simplified copy; the
+// ground-truth columns, which describe the original mesh, are left out.
+TEST(EvalDatasetCli, LoopSubdividedShapesAreDetectedOnACopy) {
+  if (std::string(ISOSYM_CLI_PATH).empty()) GTEST_SKIP() << "CLI not built";
+  const std::string data = shared_data("");
+  ISOSYM_REQUIRE_SHARED(tosca("michael0"));
+  TempDir dir;
+  const iotest::CliRun run = iotest::run_cli(
+      "eval-dataset --data " + data + " --only michael0 --loop-subdivide 1 -q --json " + dir.file("m.json"), dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  const nlohmann::json j = nlohmann::json::parse(iotest::read_raw(dir.file("m.json")));
+  ASSERT_EQ(j["rows"].size(), 1u);
+  const auto& row = j["rows"][0];
+  EXPECT_GT(row["vertices"].get<int>(), 19000);
+  EXPECT_FALSE(row.contains("d_c_floor"));
+  EXPECT_LE(row["isosym"]["d_c"].get<double>(), 0.004);  // measured 0.0029
+  EXPECT_GE(row["isosym"]["within_0.05"].get<double>(), 0.95);
+  const iotest::CliRun bad = iotest::run_cli("eval-dataset --data " + data + " --loop-subdivide 7 -q", dir);
+  EXPECT_NE(bad.code, 0);
+}

@@ -119,9 +119,12 @@ LandmarkScore score_landmarks(const GeodesicSolver& solver, const SymmetryResult
 }
 
 // `--methods`: every method on the same meshes in the same run, one table (issue 6).
+// `subdivide` > 0: each mesh Loop-subdivided that many times first (a stand-in for finer scans;
+// the original vertices keep their indices, so pairs and landmarks still apply). The floor and
+// gap columns describe the ground truth on the original meshes and are left out then.
 void run_methods_table(const std::vector<Shape>& shapes, const std::vector<std::string>& methods,
                        const std::string& filter, const MethodOptions& mo, bool quiet,
-                       const std::string& json_out) {
+                       const std::string& json_out, int subdivide) {
   nlohmann::json rows = nlohmann::json::array();
   std::map<std::string, std::vector<double>> dcs, times;
   std::map<std::string, int> ok;
@@ -131,7 +134,14 @@ void run_methods_table(const std::vector<Shape>& shapes, const std::vector<std::
   int reflection_shapes = 0;
   for (const Shape& shape : shapes) {
     if (!filter.empty() && shape.name.find(filter) == std::string::npos) continue;
-    const TriMesh mesh = read_mesh(shape.mesh);
+    const TriMesh mesh = [&] {
+      const TriMesh original = read_mesh(shape.mesh);
+      if (subdivide <= 0) return original;
+      MatrixV V = original.V();
+      MatrixF F = original.F();
+      for (int l = 0; l < subdivide; ++l) subdivide_loop(V, F);
+      return TriMesh(std::move(V), std::move(F));
+    }();
     const GeodesicSolver solver(mesh);
     const bool pairs = !shape.src_vts.empty();
     reflection_shapes += pairs;
@@ -140,7 +150,7 @@ void run_methods_table(const std::vector<Shape>& shapes, const std::vector<std::
         pairs ? read_ground_truth_pairs(shape.src_vts, shape.dst_vts, mesh.num_vertices(), 1) : GroundTruthPairs{};
     nlohmann::json row = {{"shape", shape.name}, {"family", shape.family}, {"vertices", mesh.num_vertices()}};
     std::printf("%-14s %-7s", shape.name.c_str(), shape.family.c_str());
-    if (pairs) {
+    if (pairs && subdivide <= 0) {
       const double diameter = approximate_geodesic_diameter(solver);
       const GroundTruthFloor floor = ground_truth_floor(solver, gt, diameter);
       const GroundTruthIsometry iso = ground_truth_isometry(solver, gt, diameter);
@@ -215,11 +225,17 @@ void add_eval_dataset_command(CLI::App& app) {
   add_zoomout_options(*cmd, *zoomout);
   auto simplify = std::make_shared<MethodOptions>();
   add_simplify_options(*cmd, *simplify);
+  auto subdivide = std::make_shared<int>(0);
+  cmd->add_option("--loop-subdivide", *subdivide,
+                  "Loop-subdivide every mesh this many times first (1: 5k -> 20k vertices), to measure "
+                  "large meshes; the floor and gap columns are then left out")
+      ->check(CLI::Range(0, 3))
+      ->capture_default_str();
   cmd->add_flag("-q,--quiet", *quiet, "No progress on stderr");
   cmd->add_flag("-v,--verbose", [opts](int64_t) {
     opts->log = [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); };
   }, "Log each detection stage on stderr");
-  cmd->callback([data, json_out, filter, opts, quiet, methods, zoomout, simplify] {
+  cmd->callback([data, json_out, filter, opts, quiet, methods, zoomout, simplify, subdivide] {
     const std::vector<Shape> shapes = dataset_shapes(*data);
     if (shapes.empty()) throw InvalidInput(*data + ": no shapes with ground truth found");
     MethodOptions mo = *simplify;
@@ -239,7 +255,7 @@ void add_eval_dataset_command(CLI::App& app) {
         list.push_back(m);
       }
     }
-    run_methods_table(shapes, list, *filter, mo, *quiet, *json_out);
+    run_methods_table(shapes, list, *filter, mo, *quiet, *json_out, *subdivide);
   });
 }
 
