@@ -43,6 +43,32 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return out;
 }
 
+// A TOSCA shape, Loop-subdivided `subdivisions` times, with a ball of 0.1 sqrt(area) cut at its
+// lowest vertex (all TOSCA shapes stand along +z); the mirror pairs index the uncut shape.
+struct FootCut {
+  GroundTruthPairs truth;
+  int whole_vertices = 0;
+  CutMesh cut;
+  TriMesh mesh;
+};
+FootCut cut_foot(const std::string& dir, const std::string& name, int subdivisions) {
+  const TriMesh original = read_mesh(dir + "/" + name + ".off");
+  MatrixV V = original.V();
+  MatrixF F = original.F();
+  for (int l = 0; l < subdivisions; ++l) subdivide_loop(V, F);
+  const TriMesh whole(V, F);
+  FootCut c;
+  c.whole_vertices = whole.num_vertices();
+  c.truth = read_ground_truth_pairs(dir + "/corres/" + name + ".vts", dir + "/corres/" + name + ".sym.vts",
+                                    whole.num_vertices());
+  int foot = 0;
+  for (int v = 0; v < whole.num_vertices(); ++v)
+    if (whole.V()(v, 2) < whole.V()(foot, 2)) foot = v;
+  c.cut = cut_geodesic_ball(whole, foot, 0.1);
+  c.mesh = TriMesh(c.cut.V, c.cut.F);
+  return c;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -82,37 +108,25 @@ int main(int argc, char** argv) {
     std::printf("%-10s %7s %-16s %7s %6s %6s %7s %6s\n", "shape", "vertices", "solved on", "time s", "IoU", "kept",
                 "d_C", "ratio");
     for (const std::string& name : shapes) {
-      const TriMesh original = read_mesh(dir + "/" + name + ".off");
-      MatrixV V = original.V();
-      MatrixF F = original.F();
-      subdivide_loop(V, F);
-      const TriMesh whole(V, F);
-      const GroundTruthPairs gt = read_ground_truth_pairs(dir + "/corres/" + name + ".vts",
-                                                          dir + "/corres/" + name + ".sym.vts", whole.num_vertices());
-      int foot = 0;
-      for (int v = 0; v < whole.num_vertices(); ++v)
-        if (whole.V()(v, 2) < whole.V()(foot, 2)) foot = v;
-      const CutMesh cut = cut_geodesic_ball(whole, foot, 0.1);
-      const TriMesh mesh(cut.V, cut.F);
+      const FootCut c = cut_foot(dir, name, 1);
+      const TriMesh& mesh = c.mesh;
       const GeodesicSolver geodesics(mesh);
       double copy_seconds = 0;
       for (const bool on_copy : {true, false}) {
         const auto t = std::chrono::steady_clock::now();
-        const MethodOptions defaults;
-        const std::optional<TriMesh> coarse =
-            on_copy ? simplified_copy(mesh, defaults.simplify_above, defaults.simplified_vertices) : std::nullopt;
-        const SymmetryResult full = detect_symmetries(coarse ? *coarse : mesh, partial_start_options());
-        const int best = least_distorted_symmetry(full);
-        if (best < 0) {
+        PartialStartOptions so;  // as `isosym partial`
+        if (!on_copy) so.simplify_above = 0;
+        const PartialStart start = start_partial_symmetry(mesh, so);
+        if (!start.solver) {
           std::printf("%-10s no full candidate\n", name.c_str());
           continue;
         }
-        const PartialSymmetrySolver solver =
-            coarse ? PartialSymmetrySolver(mesh, *coarse, full, best) : PartialSymmetrySolver(mesh, full, best);
-        const PartialResult r = solver.solve(settings[0]);
+        const TriMesh* coarse = start.copy.get();
+        const SymmetryResult& full = start.full;
+        const PartialResult r = start.solver->solve(settings[0]);
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
         if (on_copy) copy_seconds = seconds;
-        const CutPartScore score = score_part_on_cut(geodesics, cut, whole.num_vertices(), gt, r, full.diameter);
+        const CutPartScore score = score_part_on_cut(geodesics, c.cut, c.whole_vertices, c.truth, r, full.diameter);
         std::printf("%-10s %7d %-16s %7.2f %6.3f %6.3f %7.4f %6s\n", name.c_str(), mesh.num_vertices(),
                     coarse ? ("copy of " + std::to_string(coarse->num_vertices())).c_str() : "full resolution",
                     seconds, score.iou, score.kept, score.d_c,
@@ -125,14 +139,8 @@ int main(int argc, char** argv) {
   std::printf("%-10s %8s %24s %6s %5s %3s %2s %2s | %6s %6s %7s %7s %7s %6s\n", "shape", "tol", "(used, median)", "eta", "bump", "sm", "it", "rs", "IoU", "kept",
               "d_C", "dist", "full", "s");
   for (const std::string& name : shapes) {
-    const TriMesh whole = read_mesh(dir + "/" + name + ".off");
-    const GroundTruthPairs gt = read_ground_truth_pairs(dir + "/corres/" + name + ".vts",
-                                                        dir + "/corres/" + name + ".sym.vts", whole.num_vertices());
-    int foot = 0;
-    for (int v = 0; v < whole.num_vertices(); ++v)
-      if (whole.V()(v, 2) < whole.V()(foot, 2)) foot = v;
-    const CutMesh cut = cut_geodesic_ball(whole, foot, 0.1);
-    const TriMesh mesh(cut.V, cut.F);
+    const FootCut c = cut_foot(dir, name, 0);
+    const TriMesh& mesh = c.mesh;
     const SymmetryResult detected = detect_symmetries(mesh, partial_start_options());  // as `isosym partial`
     const SymmetryResult full = spectral ? refine_symmetries_spectrally(mesh, detected) : detected;
     const int best = least_distorted_symmetry(full);
@@ -144,7 +152,7 @@ int main(int argc, char** argv) {
     const GeodesicSolver geodesics(mesh);
     for (const PartialOptions& o : settings) {
       const PartialResult r = solver.solve(o);
-      const CutPartScore score = score_part_on_cut(geodesics, cut, whole.num_vertices(), gt, r, full.diameter);
+      const CutPartScore score = score_part_on_cut(geodesics, c.cut, c.whole_vertices, c.truth, r, full.diameter);
       const std::vector<int>& state = score.state;
       std::printf("%-10s %8.4f (%.4f, med %.4f) %6.3f %5.2f %3d %2d %2d | %6.3f %6.3f %7.4f %7.4f %7.4f %6.2f\n",
                   name.c_str(), o.tolerance, r.tolerance, r.start_asymmetry_median, o.eta, o.bump_width,

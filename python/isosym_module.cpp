@@ -158,16 +158,15 @@ PYBIND11_MODULE(isosym, m) {
     int detected_on = 0;
     {
       py::gil_scoped_release release;
-      const std::optional<TriMesh> coarse = simplified_copy(mesh, simplify_above, simplified_vertices);
-      const SymmetryResult full = detect_symmetries(coarse ? *coarse : mesh, partial_start_options());
-      if (k < 0) k = least_distorted_symmetry(full);
-      if (k <= 0 || k >= static_cast<int>(full.symmetries.size()))
-        throw InvalidInput("partial: no such full-symmetry candidate (found " +
-                           std::to_string(full.symmetries.size() - 1) + " besides the identity)");
-      const PartialSymmetrySolver solver =
-          coarse ? PartialSymmetrySolver(mesh, *coarse, full, k) : PartialSymmetrySolver(mesh, full, k);
-      r = solver.solve(po);
-      detected_on = coarse ? coarse->num_vertices() : 0;
+      PartialStartOptions so;
+      so.symmetry = symmetry;
+      so.simplify_above = simplify_above;
+      so.simplified_vertices = simplified_vertices;
+      const PartialStart start = start_partial_symmetry(mesh, so);
+      if (!start.solver) throw InvalidInput("partial: no full-symmetry candidate besides the identity");
+      k = start.symmetry;
+      r = start.solver->solve(po);
+      detected_on = start.copy ? start.copy->num_vertices() : 0;
     }
     py::dict d;
     d["symmetry"] = k;

@@ -219,6 +219,21 @@ TEST(Partial, HumanoidWithALegRemovedDropsThePartnerLeg) {
   EXPECT_LE(r.fuzzy_partiality, PartialOptions{}.partiality + 1e-9);
 }
 
+// The start `isosym partial` uses: detection, the least distorted candidate, and a solver on the
+// mesh itself below the simplification threshold; a candidate that was not found is an error.
+TEST(Partial, StartPicksTheLeastDistortedCandidate) {
+  const CutHumanoid h = cut_humanoid_leg();
+  const PartialStart start = start_partial_symmetry(h.mesh);
+  EXPECT_EQ(start.copy, nullptr);
+  EXPECT_TRUE(start.not_simplified.empty());
+  EXPECT_EQ(start.symmetry, h.best);
+  ASSERT_NE(start.solver, nullptr);
+  EXPECT_EQ(start.solver->working_vertices(), h.mesh.num_vertices());
+  PartialStartOptions missing;
+  missing.symmetry = static_cast<int>(h.full.symmetries.size());
+  EXPECT_THROW(start_partial_symmetry(h.mesh, missing), InvalidInput);
+}
+
 // A large mesh is solved on a simplified copy (isosym partial above --simplify-above): the
 // result on the copy, carried to the full mesh, with the part's measures taken there. (Its
 // quality on real data: PartialRealData.SubdividedHumanWithAFootRemovedIsSolvedOnASimplifiedCopy.)
@@ -335,14 +350,12 @@ TEST(PartialRealData, SubdividedHumanWithAFootRemovedIsSolvedOnASimplifiedCopy) 
     if (whole.V()(v, 2) < whole.V()(foot, 2)) foot = v;
   const CutMesh cut = cut_geodesic_ball(whole, foot, 0.1);
   const TriMesh mesh(cut.V, cut.F);
-  const MethodOptions defaults;
-  const std::optional<TriMesh> coarse = simplified_copy(mesh, defaults.simplify_above, defaults.simplified_vertices);
-  ASSERT_TRUE(coarse.has_value());
-  const SymmetryResult full = detect_symmetries(*coarse, partial_start_options());
-  const int best = least_distorted_symmetry(full);
-  ASSERT_GT(best, 0);
-  const PartialSymmetrySolver solver(mesh, *coarse, full, best);
-  const PartialResult r = solver.solve({});
+  const PartialStart start = start_partial_symmetry(mesh);  // as `isosym partial`
+  ASSERT_NE(start.copy, nullptr);
+  ASSERT_NE(start.solver, nullptr);
+  const TriMesh* coarse = start.copy.get();
+  const SymmetryResult& full = start.full;
+  const PartialResult r = start.solver->solve({});
   const GeodesicSolver geodesics(mesh);
   const CutPartScore score = score_part_on_cut(geodesics, cut, whole.num_vertices(), gt, r, full.diameter);
   std::printf("michael0 at %d vertices minus a foot, solved on %d: IoU %.3f, kept %.3f, d_C in part %.4f, "

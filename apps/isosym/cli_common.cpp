@@ -92,13 +92,12 @@ void add_zoomout_options(CLI::App& cmd, ZoomOutOptions& options) {
       "the identity near its fixed curve) instead of re-placing them");
 }
 
-void add_simplify_options(CLI::App& cmd, MethodOptions& options) {
-  cmd.add_option("--simplify-above", options.simplify_above,
+void add_simplify_options(CLI::App& cmd, int& simplify_above, int& simplified_vertices) {
+  cmd.add_option("--simplify-above", simplify_above,
                  "Work on a simplified copy (edge collapse) of a mesh with more vertices than this, "
-                 "then carry the maps back to the full mesh (0 = never)")
+                 "results reported on the mesh itself (0 = never)")
       ->capture_default_str();
-  cmd.add_option("--simplified-vertices", options.simplified_vertices,
-                 "Vertices of that simplified copy")
+  cmd.add_option("--simplified-vertices", simplified_vertices, "Vertices of that simplified copy")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
 }

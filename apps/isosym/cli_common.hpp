@@ -68,8 +68,8 @@ void add_mesh_commands(CLI::App& app);
 void add_zoomout_options(CLI::App& cmd, isosym::ZoomOutOptions& options);
 /// The detection options of `detect` and `eval-dataset` (samples, ε, acceptance, ...).
 void add_symmetry_options(CLI::App& cmd, isosym::SymmetryOptions& options);
-/// --simplify-above, --simplified-vertices (MethodOptions).
-void add_simplify_options(CLI::App& cmd, isosym::MethodOptions& options);
+/// --simplify-above, --simplified-vertices (as MethodOptions' fields of those names).
+void add_simplify_options(CLI::App& cmd, int& simplify_above, int& simplified_vertices);
 /// Registers `detect` (full symmetry detection with report files).
 void add_detect_commands(CLI::App& app);
 /// Registers `eval-dataset` (detect + evaluate over ../shared/data).

@@ -46,7 +46,7 @@ void add_detect_commands(CLI::App& app) {
       ->check(CLI::IsMember(method_names()))
       ->capture_default_str();
   add_zoomout_options(*cmd, mo->zoomout);
-  add_simplify_options(*cmd, *mo);
+  add_simplify_options(*cmd, mo->simplify_above, mo->simplified_vertices);
   cmd->add_option("--canonical-samples", mo->canonical.samples,
                   "canonical: samples embedded by SMACOF")
       ->capture_default_str();

@@ -65,13 +65,11 @@ void add_partial_commands(CLI::App& app) {
     auto in = std::make_shared<MeshInputOptions>();
     auto out = std::make_shared<std::string>();
     auto po = std::make_shared<PartialOptions>();
-    auto so = std::make_shared<SymmetryOptions>();
+    auto start_options = std::make_shared<PartialStartOptions>();  // detection, start, copy
+    SymmetryOptions* so = &start_options->detect;
     auto sweep = std::make_shared<bool>(false);
     auto lambdas = std::make_shared<std::string>("0.005,0.01,0.02,0.05,0.3");
     auto etas = std::make_shared<std::string>("0,0.02,0.1,0.5");
-    auto symmetry = std::make_shared<int>(-1);
-    auto simplify = std::make_shared<MethodOptions>();
-    *so = partial_start_options();
     in->add_to(*cmd);
     cmd->add_option("-o,--out", *out, "Output folder")->required();
     cmd->add_option("--partiality", po->partiality, "λ0: largest fraction of the area the part may drop")
@@ -93,7 +91,7 @@ void add_partial_commands(CLI::App& app) {
     cmd->add_flag("--sweep", *sweep, "Solve every (λ0, η) of --lambdas × --etas; mark the Pareto set");
     cmd->add_option("--lambdas", *lambdas, "λ0 grid for --sweep (comma-separated)")->capture_default_str();
     cmd->add_option("--etas", *etas, "η grid for --sweep (comma-separated)")->capture_default_str();
-    cmd->add_option("--symmetry", *symmetry,
+    cmd->add_option("--symmetry", start_options->symmetry,
                     "Index of the full-symmetry candidate to start from (default: the least "
                     "distorted non-identity one)");
     cmd->add_option("-m,--samples", so->samples, "Farthest-point samples M")->capture_default_str();
@@ -101,26 +99,22 @@ void add_partial_commands(CLI::App& app) {
                     "Full candidates accepted up to this mean distortion (fraction of the diameter)")
         ->capture_default_str();
     cmd->add_option("--seed", so->seed, "Seed of every randomised step")->capture_default_str();
-    add_simplify_options(*cmd, *simplify);
-    cmd->callback([in, out, po, so, sweep, lambdas, etas, symmetry, simplify] {
+    add_simplify_options(*cmd, start_options->simplify_above, start_options->simplified_vertices);
+    cmd->callback([in, out, po, start_options, sweep, lambdas, etas] {
+      const SymmetryOptions* so = &start_options->detect;
       const TriMesh mesh = load_mesh(*in);
       ProgressBar bar(in->quiet);
       // A large mesh: detection and minimisation on a simplified copy, results carried back.
-      std::string why;
-      const std::optional<TriMesh> coarse =
-          simplified_copy(mesh, simplify->simplify_above, simplify->simplified_vertices, &why);
-      if (!why.empty() && !in->quiet)
+      const PartialStart start = start_partial_symmetry(mesh, *start_options, bar.callback());
+      if (!start.not_simplified.empty() && !in->quiet)
         std::fprintf(stderr, "%s: simplification skipped (%s): working at full resolution\n", in->path.c_str(),
-                     why.c_str());
-      const SymmetryResult full = detect_symmetries(coarse ? *coarse : mesh, *so, bar.callback());
-      const int k = *symmetry >= 0 ? *symmetry : least_distorted_symmetry(full);
-      if (k < 0)
+                     start.not_simplified.c_str());
+      if (!start.solver)
         throw ExitError(kNoSymmetry, in->path + ": no full-symmetry candidate to start a partial symmetry from");
-      if (k >= static_cast<int>(full.symmetries.size()))
-        throw ExitError(kInvalidInput, "--symmetry " + std::to_string(k) + ": only " +
-                                           std::to_string(full.symmetries.size()) + " symmetries found");
-      const PartialSymmetrySolver solver =
-          coarse ? PartialSymmetrySolver(mesh, *coarse, full, k) : PartialSymmetrySolver(mesh, full, k);
+      const SymmetryResult& full = start.full;
+      const TriMesh* coarse = start.copy.get();
+      const int k = start.symmetry;
+      const PartialSymmetrySolver& solver = *start.solver;
       std::vector<PartialSweepPoint> points;
       if (*sweep) {
         points = partial_symmetry_sweep(solver, parse_grid(*lambdas, "--lambdas"), parse_grid(*etas, "--etas"),
@@ -184,7 +178,7 @@ void add_partial_commands(CLI::App& app) {
                               {"samples", so->samples},
                               {"accept_cap_over_diameter", so->accept_cap},
                               {"seed", so->seed},
-                              {"simplify_above", simplify->simplify_above},
+                              {"simplify_above", start_options->simplify_above},
                               {"detected_on_vertices", coarse ? coarse->num_vertices() : 0}};
       report["points"] = list;
       nlohmann::json timings(full.timings_s);

@@ -218,15 +218,7 @@ void add_space_command(CLI::App& app) {
                   "Folder of an `isosym detect` run on this mesh whose symmetries to use "
                   "(default: --out when it holds a report.json)");
   cmd->add_flag("--redetect", run->redetect, "Run the detection even if a report exists");
-  {
-    cmd->add_option("--simplify-above", run->simplify_above,
-                    "Explore a simplified copy (edge collapse) of a mesh with more vertices than this "
-                    "(0 = never)")
-        ->capture_default_str();
-    cmd->add_option("--simplified-vertices", run->simplified_vertices, "Vertices of that simplified copy")
-        ->check(CLI::PositiveNumber)
-        ->capture_default_str();
-  }
+  add_simplify_options(*cmd, run->simplify_above, run->simplified_vertices);
   cmd->add_flag("--report", *report, "Also write DIR/index.html (isosym report)");
   cmd->callback([in, out, opts, run, sweep, report] {
     const TriMesh mesh = load_mesh(*in);

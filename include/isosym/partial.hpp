@@ -136,6 +136,25 @@ SymmetryOptions partial_start_options();
 /// The non-identity symmetry with the least mean distortion (the default start), or -1.
 int least_distorted_symmetry(const SymmetryResult& result);
 
+/// What `isosym partial` starts from: the full-symmetry detection and a solver on it, both on
+/// a simplified copy (simplified_copy) when the mesh has more than `simplify_above` vertices.
+struct PartialStartOptions {
+  SymmetryOptions detect = partial_start_options();
+  int symmetry = -1;              ///< the candidate to start from; -1: least_distorted_symmetry
+  int simplify_above = 10000;     ///< as MethodOptions::simplify_above (0: never)
+  int simplified_vertices = 5000;
+};
+struct PartialStart {
+  std::unique_ptr<TriMesh> copy;  ///< the simplified copy worked on, or null
+  std::string not_simplified;     ///< why a large mesh was not simplified (empty otherwise)
+  SymmetryResult full;            ///< detected on the copy when there is one
+  int symmetry = -1;              ///< the start candidate; -1 when only the identity was found
+  std::unique_ptr<PartialSymmetrySolver> solver;  ///< null when symmetry is -1
+};
+/// \throws InvalidInput when options.symmetry names a candidate that was not found.
+PartialStart start_partial_symmetry(const TriMesh& mesh, const PartialStartOptions& options = {},
+                                    const ProgressFn& progress = {});
+
 /// One point of a (λ0, η) sweep.
 struct PartialSweepPoint {
   double partiality = 0, eta = 0;

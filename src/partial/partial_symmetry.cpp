@@ -546,6 +546,24 @@ SymmetryOptions partial_start_options() {
   return o;
 }
 
+PartialStart start_partial_symmetry(const TriMesh& mesh, const PartialStartOptions& options,
+                                    const ProgressFn& progress) {
+  PartialStart start;
+  if (std::optional<TriMesh> copy =
+          simplified_copy(mesh, options.simplify_above, options.simplified_vertices, &start.not_simplified))
+    start.copy = std::make_unique<TriMesh>(std::move(*copy));
+  start.full = detect_symmetries(start.copy ? *start.copy : mesh, options.detect, progress);
+  const int found = static_cast<int>(start.full.symmetries.size());
+  if (options.symmetry >= found || options.symmetry == 0)
+    throw InvalidInput("partial: symmetry " + std::to_string(options.symmetry) + " is not a candidate (" +
+                       std::to_string(found - 1) + " found besides the identity)");
+  start.symmetry = options.symmetry > 0 ? options.symmetry : least_distorted_symmetry(start.full);
+  if (start.symmetry > 0)
+    start.solver = start.copy ? std::make_unique<PartialSymmetrySolver>(mesh, *start.copy, start.full, start.symmetry)
+                              : std::make_unique<PartialSymmetrySolver>(mesh, start.full, start.symmetry);
+  return start;
+}
+
 int least_distorted_symmetry(const SymmetryResult& result) {
   int best = -1;
   for (size_t k = 1; k < result.symmetries.size(); ++k)
