@@ -372,9 +372,11 @@ TEST(BaselineMethods, OnlyIsosymRecoversAllTenPentapusSymmetries) {
 
 namespace isosym {
 // The polish drops a detected map that is no homeomorphism: on TOSCA victoria1 the detection
-// also keeps a half-reflection (0.0105 of the diameter, within its acceptance), which ZoomOut
-// turns into a map at 0.052 against 0.013 for the reflection; without the drop the group is
-// inconsistent.
+// also keeps a half-reflection (about 0.0105 of the diameter, within its acceptance), which
+// ZoomOut turns into a map about twice as distorted as the reflection (0.025 against 0.013;
+// 0.052 from the half-reflection found before the ranking of coarse maps changed). Kept, it
+// makes the group inconsistent (reflection ∘ half-reflection = reflection): the group rule
+// drops it when the distortion rule does not.
 TEST(BaselineHybridRealData, PolishDropsAMapThatIsNoHomeomorphism) {
   const std::string path = test::tosca("victoria1");
   ISOSYM_REQUIRE_SHARED(path);
@@ -387,13 +389,17 @@ TEST(BaselineHybridRealData, PolishDropsAMapThatIsNoHomeomorphism) {
   EXPECT_TRUE(polished.symmetries[1].orientation_reversing);
   ZoomOutOptions keep_all;
   keep_all.polish_drop_relative = 1e9;
+  keep_all.polish_require_group = false;
   const SymmetryResult all = refine_symmetries_spectrally(mesh, detected, keep_all);
   ASSERT_EQ(all.symmetries.size(), 3u);
+  EXPECT_EQ(all.group.name, "inconsistent");
   const double least = std::min(all.symmetries[1].distortion_mean, all.symmetries[2].distortion_mean);
   const double most = std::max(all.symmetries[1].distortion_mean, all.symmetries[2].distortion_mean);
   std::printf("victoria1 polished maps: mean distortion %.4f and %.4f of the diameter\n", least / all.diameter,
               most / all.diameter);
-  EXPECT_GT(most, 2.5 * least);
+  EXPECT_GT(most, 1.5 * least);
+  // The polished reflection is the one kept.
+  EXPECT_NEAR(polished.symmetries[1].distortion_mean, least, 1e-9 * all.diameter);
 }
 
 // An open surface, as a face or head scan is: michael0 cropped to the geodesic ball of a

@@ -171,22 +171,46 @@ TEST(Multiresolution, LargeMeshIsDetectedOnASimplifiedCopy) {
 // ones, smoothed, so the ground-truth pairs still apply; a midpoint split would let the
 // simplification give back the original mesh exactly). Measured: d_C 0.0029 in 3.2 s and
 // 124 MB on a simplified copy, against 0.0028 in 20 s and 479 MB at full resolution.
-TEST(MultiresolutionRealData, SubdividedMichaelKeepsItsReflectionAccuracy) {
-  const std::string path = test::tosca("michael0");
-  ISOSYM_REQUIRE_SHARED(path);
-  const test::SubdividedShape subdivided = test::loop_subdivided_tosca("michael0");
+namespace {
+// The default pipeline's reflection on Loop-subdivided TOSCA `name` (20k vertices, detected on
+// a simplified copy), scored on the ground truth.
+CorrespondenceError subdivided_reflection_error(const std::string& name) {
+  const test::SubdividedShape subdivided = test::loop_subdivided_tosca(name);
   const TriMesh& fine = subdivided.mesh;
-  const GroundTruthPairs& gt = subdivided.truth;
   const SymmetryResult r = detect_symmetries_with("isosym", fine);
   int reflection = -1;
   for (size_t k = 1; k < r.symmetries.size(); ++k)
     if (r.symmetries[k].orientation_reversing) reflection = static_cast<int>(k);
-  ASSERT_GE(reflection, 0);
-  const CorrespondenceError e = evaluate_map(GeodesicSolver(fine), r.symmetries[reflection].map, gt, r.diameter);
-  std::printf("michael0 at %d vertices (detected on %d): d_C %.5f, within 0.05: %.3f\n", fine.num_vertices(),
-              r.detected_on_vertices, e.d_c, e.within[2]);
   EXPECT_GT(r.detected_on_vertices, 0);
+  if (reflection < 0) {
+    ADD_FAILURE() << name << ": no reflection found (group " << r.group.name << ")";
+    return {};
+  }
+  const CorrespondenceError e = evaluate_map(GeodesicSolver(fine), r.symmetries[reflection].map, subdivided.truth,
+                                             r.diameter);
+  std::printf("%s at %d vertices (detected on %d): d_C %.5f, within 0.05: %.3f\n", name.c_str(), fine.num_vertices(),
+              r.detected_on_vertices, e.d_c, e.within[2]);
+  return e;
+}
+}  // namespace
+
+TEST(MultiresolutionRealData, SubdividedMichaelKeepsItsReflectionAccuracy) {
+  ISOSYM_REQUIRE_SHARED(test::tosca("michael0"));
+  const CorrespondenceError e = subdivided_reflection_error("michael0");
+  ASSERT_EQ(e.within.size(), e.thresholds.size());
+  ASSERT_GT(e.within.size(), 2u);
   EXPECT_LE(e.d_c, 0.004);
+  EXPECT_GE(e.within[2], 0.95);
+}
+
+// On the dog's copy the identity with two legs swapped is nearly exact on the samples; ranked
+// by plain mean distortion, 23 such maps came before the reflection and the search stopped
+// (C1). Ranked beyond the snapping tolerance, the reflection is the first candidate.
+TEST(MultiresolutionRealData, SubdividedDogKeepsItsReflection) {
+  ISOSYM_REQUIRE_SHARED(test::tosca("dog0"));
+  const CorrespondenceError e = subdivided_reflection_error("dog0");
+  ASSERT_GT(e.within.size(), 2u);
+  EXPECT_LE(e.d_c, 0.005);
   EXPECT_GE(e.within[2], 0.95);
 }
 

@@ -129,8 +129,41 @@ TEST(Symmetry, LocalAsymmetryLocalisesAStretchedArm) {
   int top;
   a.maxCoeff(&top);
   const double half_width = 0.5 * (mesh.V().col(0).maxCoeff() - mesh.V().col(0).minCoeff());
-  std::printf("highest local asymmetry at x = %.3f (half width %.3f)\n", mesh.V()(top, 0), half_width);
+  double on_arms = 0, elsewhere = 0;
+  int n_arms = 0, n_elsewhere = 0;
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    if (std::abs(mesh.V()(v, 0)) > 0.3 * half_width) {
+      on_arms += a[v];
+      ++n_arms;
+    } else {
+      elsewhere += a[v];
+      ++n_elsewhere;
+    }
+  on_arms /= n_arms;
+  elsewhere /= n_elsewhere;
+  std::printf("highest local asymmetry at x = %.3f (half width %.3f); mean %.4f on the arms, %.4f elsewhere\n",
+              mesh.V()(top, 0), half_width, on_arms, elsewhere);
   EXPECT_GT(std::abs(mesh.V()(top, 0)), 0.3 * half_width);
+  EXPECT_GT(on_arms, 2 * elsewhere);
+  // The global asymmetry is the paper's max form: at least every local (mean) value.
+  EXPECT_GE(r.symmetries[reflection].global_asymmetry, a.maxCoeff());
+}
+
+TEST(Symmetry, LocalAsymmetryIsZeroForTheIdentityAndChecksSizes) {
+  const MatrixXfR S = MatrixXfR::Random(4, 6).cwiseAbs();
+  const std::vector<int> identity{0, 1, 2, 3, 4, 5};
+  double global = -1;
+  EXPECT_EQ(local_asymmetry(S, S, identity, &global).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(global, 0.0);
+  // Images shifted by 1 everywhere: every vertex's mean error is 1, the global max too.
+  const MatrixXfR shifted = (S.array() + 1.0f).matrix();
+  const Eigen::VectorXd a = local_asymmetry(S, shifted, identity, &global);
+  EXPECT_NEAR(a.minCoeff(), 1.0, 1e-6);
+  EXPECT_NEAR(a.maxCoeff(), 1.0, 1e-6);
+  EXPECT_NEAR(global, 1.0, 1e-6);
+  EXPECT_THROW(local_asymmetry(S, S.topRows(3), identity), InvalidInput);
+  EXPECT_THROW(local_asymmetry(S, S, {0, 1, 2}), InvalidInput);
+  EXPECT_THROW(local_asymmetry(S, S, {0, 1, 2, 3, 4, 6}), InvalidInput);
 }
 
 TEST(Symmetry, TorusIsContinuous) {
@@ -380,4 +413,47 @@ TEST(BranchAndBound, ExtensionToAllSamplesRecoversTheMirrorOfAPointSet) {
   // Anchors collapsed onto one sample admit no isometric extension.
   std::fill(coarse.images.begin(), coarse.images.begin() + anchors, 0);
   EXPECT_GT(extend_to_all_samples(coarse, D, anchors).distortion, 1.0);
+}
+
+// Ranking coarse maps (mean_excess_distortion): sample images snap to samples, so a true
+// symmetry errs by about the sample spacing on every pair, while the identity with two far
+// samples swapped is exact on all pairs but those two's. Without a tolerance the near-identity
+// ranks first (TOSCA dog0: its leg swaps); with one of the sample spacing the reflection does.
+TEST(BranchAndBound, ExcessDistortionRanksASnappedReflectionBeforeANearIdentity) {
+  // An 11 x 11 grid, spacing 1, each point moved up to 0.3: mirror images (x -> -x) are not
+  // samples, only near one.
+  std::vector<Eigen::Vector2d> p;
+  for (int i = 0; i <= 10; ++i)
+    for (int j = 0; j <= 10; ++j) {
+      const double k = p.size();
+      p.emplace_back(i - 5 + 0.3 * std::sin(2.3 * k), j + 0.3 * std::cos(1.1 * k * k));
+    }
+  const int M = static_cast<int>(p.size());
+  Eigen::MatrixXd D(M, M);
+  for (int i = 0; i < M; ++i)
+    for (int j = 0; j < M; ++j) D(i, j) = (p[i] - p[j]).norm();
+  CoarseMap reflection, swapped;
+  for (int i = 0; i < M; ++i) {
+    const Eigen::Vector2d mirror(-p[i].x(), p[i].y());
+    int nearest = 0;
+    for (int s = 1; s < M; ++s)
+      if ((p[s] - mirror).norm() < (p[nearest] - mirror).norm()) nearest = s;
+    reflection.images.push_back(nearest);
+    swapped.images.push_back(i);
+  }
+  std::swap(swapped.images[0], swapped.images[M - 1]);  // opposite corners
+  const double plain_r = mean_excess_distortion(reflection, D, 0), plain_s = mean_excess_distortion(swapped, D, 0);
+  const double excess_r = mean_excess_distortion(reflection, D, 1.0), excess_s = mean_excess_distortion(swapped, D, 1.0);
+  std::printf("mean distortion: reflection %.4f, near-identity %.4f; beyond 1.0: %.4f, %.4f\n", plain_r, plain_s,
+              excess_r, excess_s);
+  EXPECT_LT(plain_s, plain_r);
+  EXPECT_LT(excess_r, excess_s);
+  // With no tolerance it is the mean distortion over pairs.
+  double sum = 0;
+  for (int i = 0; i < M; ++i)
+    for (int j = 0; j < M; ++j) sum += std::abs(D(i, j) - D(reflection.images[i], reflection.images[j]));
+  EXPECT_NEAR(plain_r, sum / (double(M) * (M - 1)), 1e-12);
+  CoarseMap partial = reflection;
+  partial.images[3] = -1;
+  EXPECT_THROW(mean_excess_distortion(partial, D, 1.0), InvalidInput);
 }

@@ -241,6 +241,7 @@ void add_eval_dataset_command(CLI::App& app) {
     MethodOptions mo = *simplify;
     mo.isosym = *opts;
     mo.zoomout = *zoomout;
+    mo.ovsjanikov.log = mo.canonical.log = mo.zoomout.log = opts->log;
     // One table for one method or several: without --methods, the default pipeline alone.
     std::vector<std::string> list{"isosym"};
     if (*methods == "all") {

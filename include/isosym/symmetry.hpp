@@ -52,6 +52,12 @@ struct SymmetryOptions {
   int max_rejections = 12;      ///< stop refining coarse candidates after this many rejected in a
                                ///< row (they come best first; completion finds the rest)
   int max_finite_order = 12;   ///< an element of higher order means a continuous family
+  /// Coarse maps are refined best first by their mean distortion over sample pairs less a
+  /// tolerance of rank_tolerance_factor × R per pair (mean_excess_distortion). Sample images are snapped
+  /// to samples, so a true symmetry scores about R per pair while a near-identity (the
+  /// identity with two legs swapped) scores zero on most pairs; without the tolerance such
+  /// maps come first (TOSCA dog0: 23 of them before its reflection).
+  double rank_tolerance_factor = 1.0;
 };
 
 struct Symmetry {
@@ -62,8 +68,8 @@ struct Symmetry {
   std::vector<SurfacePoint> sample_images;  ///< refined images of the M samples
   double distortion_max = 0;                ///< Eq. 8 over sample pairs, absolute units
   double distortion_mean = 0;
-  Eigen::VectorXd local_asymmetry;          ///< Sec. 2.5, per vertex, absolute units
-  double global_asymmetry = 0;
+  Eigen::VectorXd local_asymmetry;          ///< per vertex, absolute units (see local_asymmetry())
+  double global_asymmetry = 0;              ///< Sec. 2.5: max over vertices and samples
 };
 
 struct SymmetryResult {
@@ -118,6 +124,10 @@ std::vector<CoarseMap> branch_and_bound(const Eigen::MatrixXd& D,
 std::vector<CoarseMap> local_minima(std::vector<CoarseMap> maps, const Eigen::MatrixXd& D,
                                     double radius);
 
+/// Mean over sample pairs of max(0, |D(i,j) - D(π_i, π_j)| - tolerance), the ranking key of
+/// coarse maps (see SymmetryOptions::rank_tolerance_factor); every image must be set.
+double mean_excess_distortion(const CoarseMap& map, const Eigen::MatrixXd& D, double tolerance);
+
 /// Extends an anchor assignment to all M samples: each other sample takes the image that
 /// minimises its distortion against the anchors, then every image is re-chosen against all
 /// samples (a few sweeps).
@@ -144,6 +154,19 @@ std::vector<int> dense_map(const MatrixXfR& sample_maps, const MatrixXfR& image_
 /// The same for the listed vertices only: entry q is the image of vertices[q].
 std::vector<int> dense_map_at(const MatrixXfR& sample_maps, const MatrixXfR& image_maps, int K,
                               double margin, const std::vector<int>& vertices);
+
+/// Local asymmetry (Sec. 2.5) of a dense map g at every vertex v, in mean form over the M
+/// samples x_i: mean_i |d(v, x_i) - d(g(v), g(x_i))|. The paper's max over all points is
+/// dominated by the farthest mismatched point: with one arm stretched, every vertex's max
+/// pairs it with that arm's tip, so the max is nearly the same everywhere (generated humanoid,
+/// arm 1.3×: 0.143 on the arms against 0.152 elsewhere), while the mean is highest at the
+/// stretched arm's tip (0.018 on the arms against 0.004). `global` (may be null) receives
+/// the paper's global asymmetry, max_v max_i of the same.
+/// \param sample_maps  M by #V, row i = d(x_i, ·)
+/// \param image_maps   M by #V, row i = d(g(x_i), ·)
+/// \throws InvalidInput when the sizes disagree or an image is out of range.
+Eigen::VectorXd local_asymmetry(const MatrixXfR& sample_maps, const MatrixXfR& image_maps,
+                                const std::vector<int>& map, double* global = nullptr);
 
 /// Vertices where a dense self-map turns the wrong way: most of their faces' image triangles
 /// keep the orientation (reversing = true, a reflection) or reverse it (reversing = false).

@@ -184,15 +184,7 @@ SymmetryResult measure_symmetries(const GeodesicSolver& solver, const FarthestPo
         sum += e;
       }
     s.distortion_mean = M > 1 ? sum / (double(M) * (M - 1)) : 0;
-    // Local asymmetry (Sec. 2.5): how far v's distances to the samples are from g(v)'s to
-    // their images.
-    s.local_asymmetry.resize(n);
-    for (int v = 0; v < n; ++v) {
-      double a = 0;
-      for (int i = 0; i < M; ++i) a = std::max(a, std::abs(double(fps.maps(i, v)) - double(I(i, map[v]))));
-      s.local_asymmetry[v] = a;
-    }
-    s.global_asymmetry = s.local_asymmetry.maxCoeff();
+    s.local_asymmetry = local_asymmetry(fps.maps, I, map, &s.global_asymmetry);
     s.orientation_reversing = reverses_orientation(mesh, normals, fps, map);
     syms.push_back(std::move(s));
     image_maps.push_back(std::move(I));

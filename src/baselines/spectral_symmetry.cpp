@@ -514,6 +514,20 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
     }
     if (kept.size() + 1 < r.symmetries.size()) r = measure_symmetries(solver, fps, kept, options.measure);
   }
+  // Symmetries form a group: a closed table that is no group (victoria1: reflection ∘ a
+  // half-reflection matched to the reflection) holds a map that is not a symmetry. The most
+  // distorted one goes until the table is a group.
+  while (options.polish_require_group && r.group.name == "inconsistent" && r.symmetries.size() > 2) {
+    size_t worst = 1;
+    for (size_t k = 2; k < r.symmetries.size(); ++k)
+      if (r.symmetries[k].distortion_mean > r.symmetries[worst].distortion_mean) worst = k;
+    logf(options.log, "spectral refinement: the maps form no group; the most distorted (%.5f of the diameter) dropped",
+         r.symmetries[worst].distortion_mean / r.diameter);
+    std::vector<std::vector<int>> kept;
+    for (size_t k = 1; k < r.symmetries.size(); ++k)
+      if (k != worst) kept.push_back(r.symmetries[k].map);
+    r = measure_symmetries(solver, fps, kept, options.measure);
+  }
   r.timings_s = detected.timings_s;
   r.timings_s["spectral_zoomout"] = t_zoomout - t_orientation;
   r.timings_s["spectral_orientation_repair"] = t_orientation;

@@ -163,6 +163,20 @@ std::vector<CoarseMap> local_minima(std::vector<CoarseMap> maps, const Eigen::Ma
   return kept;
 }
 
+double mean_excess_distortion(const CoarseMap& map, const Eigen::MatrixXd& D, double tolerance) {
+  const int M = static_cast<int>(D.rows());
+  if (static_cast<int>(map.images.size()) != M)
+    throw InvalidInput("mean_excess_distortion: " + std::to_string(map.images.size()) + " images for " +
+                       std::to_string(M) + " samples");
+  for (int s : map.images)
+    if (s < 0 || s >= M) throw InvalidInput("mean_excess_distortion: a sample has no image");
+  double sum = 0;
+  for (int i = 0; i < M; ++i)
+    for (int j = 0; j < i; ++j)
+      sum += std::max(0.0, std::abs(D(i, j) - D(map.images[i], map.images[j])) - tolerance);
+  return M > 1 ? 2 * sum / (double(M) * (M - 1)) : 0;
+}
+
 CoarseMap extend_to_all_samples(const CoarseMap& anchors_only, const Eigen::MatrixXd& D,
                                 int num_anchors) {
   const int M = static_cast<int>(D.rows());

@@ -189,15 +189,7 @@ Built build_symmetry(Context& c, const std::vector<int>& image_vertices, double 
   const int K = c.options.dense_neighbors > 0 ? c.options.dense_neighbors : static_cast<int>(images.size());
   s.map = dense_map(c.fps.maps, I, K, 0.5 * c.R);
   sample_distortion(c.mesh, c.fps.D, I, images, s.distortion_max, s.distortion_mean);
-  const int n = c.mesh.num_vertices();
-  s.local_asymmetry.resize(n);
-  for (int v = 0; v < n; ++v) {
-    double a = 0;
-    for (int i = 0; i < static_cast<int>(images.size()); ++i)
-      a = std::max(a, std::abs(double(c.fps.maps(i, v)) - double(I(i, s.map[v]))));
-    s.local_asymmetry[v] = a;
-  }
-  s.global_asymmetry = s.local_asymmetry.maxCoeff();
+  s.local_asymmetry = local_asymmetry(c.fps.maps, I, s.map, &s.global_asymmetry);
   s.orientation_reversing = reverses_orientation(c, images);
   return Built::kRefined;
 }
@@ -288,10 +280,21 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
   for (int m = 0; m < static_cast<int>(coarse.size()); ++m)
     extended[m] = extend_to_all_samples(coarse[m], fps.D, bo.anchors);
   logf(options.log, "local minima: %zu", coarse.size());
-  // Best first by mean distortion over all sample pairs: a steadier ranking than the max.
-  std::stable_sort(extended.begin(), extended.end(), [](const CoarseMap& a, const CoarseMap& b) {
-    return a.mean_distortion < b.mean_distortion;
-  });
+  // Best first by mean distortion over all sample pairs beyond the snapping tolerance (a
+  // steadier ranking than the max; see SymmetryOptions::rank_tolerance_factor).
+  {
+    std::vector<std::pair<double, size_t>> key(extended.size());
+#pragma omp parallel for schedule(static)
+    for (int m = 0; m < static_cast<int>(extended.size()); ++m)
+      key[m] = {mean_excess_distortion(extended[m], fps.D, options.rank_tolerance_factor * R), size_t(m)};
+    std::stable_sort(key.begin(), key.end(), [&](const auto& a, const auto& b) {
+      return a.first != b.first ? a.first < b.first
+                                : extended[a.second].mean_distortion < extended[b.second].mean_distortion;
+    });
+    std::vector<CoarseMap> ranked;
+    for (const auto& k : key) ranked.push_back(std::move(extended[k.second]));
+    extended = std::move(ranked);
+  }
   result.timings_s["branch_and_bound"] = seconds_since(t);
 
   // Identity first (π_1, Sec. 6.1), then the refined coarse maps that are new.
@@ -442,6 +445,31 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
   result.timings_s["total"] = seconds_since(t_all);
   report_progress(progress, "done", 1.0);
   return result;
+}
+
+Eigen::VectorXd local_asymmetry(const MatrixXfR& sample_maps, const MatrixXfR& image_maps,
+                                const std::vector<int>& map, double* global) {
+  const Eigen::Index M = sample_maps.rows(), n = sample_maps.cols();
+  if (image_maps.rows() != M || image_maps.cols() != n || static_cast<Eigen::Index>(map.size()) != n || M == 0)
+    throw InvalidInput("local_asymmetry: " + std::to_string(M) + " by " + std::to_string(n) + " sample maps, " +
+                       std::to_string(image_maps.rows()) + " by " + std::to_string(image_maps.cols()) +
+                       " image maps, " + std::to_string(map.size()) + " images");
+  for (int g : map)
+    if (g < 0 || g >= n) throw InvalidInput("local_asymmetry: image " + std::to_string(g) + " out of range");
+  Eigen::VectorXd a(n);
+  double worst = 0;
+#pragma omp parallel for schedule(static) reduction(max : worst)
+  for (Eigen::Index v = 0; v < n; ++v) {
+    double sum = 0;
+    for (Eigen::Index i = 0; i < M; ++i) {
+      const double e = std::abs(double(sample_maps(i, v)) - double(image_maps(i, map[v])));
+      sum += e;
+      worst = std::max(worst, e);
+    }
+    a[v] = sum / double(M);
+  }
+  if (global) *global = worst;
+  return a;
 }
 
 void label_symmetry_kinds(SymmetryResult& result) {
