@@ -44,6 +44,20 @@ TriMesh sphere(int level) {
   return TriMesh(V, F);
 }
 
+// A TOSCA/FAUST mesh with its reflection's ground-truth pairs (X.vts -> X.sym.vts in corres/).
+struct MeshWithTruth {
+  std::string name;
+  TriMesh mesh;
+  GroundTruthPairs truth;
+};
+MeshWithTruth read_mesh_with_truth(const std::string& off) {
+  const std::string stem = off.substr(0, off.size() - 4);
+  const std::string dir = stem.substr(0, stem.rfind('/')) + "/corres" + stem.substr(stem.rfind('/'));
+  TriMesh mesh = read_mesh(off);
+  GroundTruthPairs truth = read_ground_truth_pairs(dir + ".vts", dir + ".sym.vts", mesh.num_vertices());
+  return {stem.substr(stem.rfind('/') + 1), std::move(mesh), std::move(truth)};
+}
+
 std::string octopus(const std::string& file) {
   return shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/" + file);
 }
@@ -91,6 +105,43 @@ TEST(EvalCorrespondence, ShiftedMapOnAGridHasTheShiftAsError) {
   // Cells without that diagonal edge go through a triangle update: exact up to rounding.
   for (double e : exy.errors) EXPECT_NEAR(e, h * std::sqrt(2.0), 1e-7);
   EXPECT_EQ(exy.within, (std::vector<double>{0, 0, 1}));
+}
+
+// Small-scale smoothness of pairs on the unit grid (FMM exact from a vertex): a translation
+// by one node keeps every distance, so only noise in the targets shows.
+TEST(EvalCorrespondence, LocalPairDistortionSeesNoiseNotATranslation) {
+  const int nx = 20;
+  const double h = 1.0 / nx;
+  const TriMesh mesh(grid_vertices(nx, nx, 1.0, 1.0), grid_faces(nx, nx));
+  GeodesicSolver solver(mesh);
+  const double diameter = std::sqrt(2.0);
+  GroundTruthPairs shifted, noisy;
+  for (int j = 0; j < nx; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int v = j * (nx + 1) + i;
+      shifted.src.push_back(v);
+      shifted.dst.push_back(v + 1);
+      noisy.src.push_back(v);
+      noisy.dst.push_back(v + ((i * 7 + j * 3) % 2));  // every other target one node off
+    }
+  // Radius 0.15 of the diameter: about 4 nodes.
+  const LocalPairDistortion a = local_pair_distortion(solver, shifted, diameter, 0.15);
+  const LocalPairDistortion b = local_pair_distortion(solver, noisy, diameter, 0.15);
+  std::printf("translation %.5f, noise %.5f (h / diameter %.5f), %d pairs\n", a.mean, b.mean, h / diameter, a.pairs);
+  EXPECT_GT(a.pairs, 1000);
+  EXPECT_EQ(a.pairs, b.pairs);
+  EXPECT_LT(a.mean, 1e-6);
+  EXPECT_GT(b.mean, 0.2 * h / diameter);
+  EXPECT_LT(b.mean, 1.5 * h / diameter);
+  // Capped sources: still the translation's zero, from fewer pairs.
+  const LocalPairDistortion few = local_pair_distortion(solver, shifted, diameter, 0.15, 50);
+  EXPECT_LT(few.pairs, a.pairs);
+  EXPECT_LT(few.mean, 1e-6);
+  EXPECT_THROW(local_pair_distortion(solver, GroundTruthPairs{}, diameter), InvalidInput);
+  EXPECT_THROW(local_pair_distortion(solver, shifted, 0.0), InvalidInput);
+  GroundTruthPairs bad = shifted;
+  bad.dst[3] = mesh.num_vertices();
+  EXPECT_THROW(local_pair_distortion(solver, bad, diameter), InvalidInput);
 }
 
 TEST(EvalCorrespondence, StopRadiusFastPathEqualsFullMarching) {
@@ -245,20 +296,39 @@ TEST(EvalTosca, GroundTruthIsometryGapIsSmallOnToscaLargeOnFaust) {
   double moved[2] = {0, 0};
   int k = 0;
   for (const std::string& off : {michael, faust}) {
-    const TriMesh mesh = read_mesh(off);
-    const GeodesicSolver solver(mesh);
-    const std::string stem = off.substr(0, off.size() - 4);
-    const std::string dir = stem.substr(0, stem.rfind('/')) + "/corres" + stem.substr(stem.rfind('/'));
-    const GroundTruthPairs truth = read_ground_truth_pairs(dir + ".vts", dir + ".sym.vts", mesh.num_vertices());
-    const GroundTruthIsometry g = ground_truth_isometry(solver, truth, approximate_geodesic_diameter(solver));
+    const MeshWithTruth shape = read_mesh_with_truth(off);
+    const GeodesicSolver solver(shape.mesh);
+    const GroundTruthIsometry g = ground_truth_isometry(solver, shape.truth, approximate_geodesic_diameter(solver));
     std::printf("%s: ground-truth distortion %.4f, after GMDS %.4f, images moved %.4f of the diameter\n",
-                stem.substr(stem.rfind('/') + 1).c_str(), g.distortion, g.refined_distortion, g.moved);
+                shape.name.c_str(), g.distortion, g.refined_distortion, g.moved);
     EXPECT_LT(g.refined_distortion, g.distortion);
     moved[k++] = g.moved;
   }
   EXPECT_LT(moved[0], 0.004);  // michael0
   EXPECT_GT(moved[1], 0.008);  // tr_reg_000
   EXPECT_GT(moved[1], 3 * moved[0]);
+}
+
+// FAUST's ground truth is noisy at a small scale: sources 0.02 of the diameter apart have
+// targets whose distance is off by three times as much as on TOSCA michael0.
+TEST(EvalTosca, GroundTruthIsLocallyRougherOnFaust) {
+  const std::string michael = tosca("michael0");
+  const std::string faust = shared_data("faust_r_bcicp/Dataset/FAUST/vtx_5k/tr_reg_000.off");
+  ISOSYM_REQUIRE_SHARED(michael);
+  ISOSYM_REQUIRE_SHARED(faust);
+  double rough[2] = {0, 0};
+  int k = 0;
+  for (const std::string& off : {michael, faust}) {
+    const MeshWithTruth shape = read_mesh_with_truth(off);
+    const GeodesicSolver solver(shape.mesh);
+    const LocalPairDistortion r = local_pair_distortion(solver, shape.truth, approximate_geodesic_diameter(solver));
+    std::printf("%s: ground truth's local distortion %.4f of the diameter over %d pairs\n", shape.name.c_str(),
+                r.mean, r.pairs);
+    EXPECT_GT(r.pairs, 1000);
+    rough[k++] = r.mean;
+  }
+  EXPECT_LT(rough[0], 0.003);  // michael0
+  EXPECT_GT(rough[1], 2 * rough[0]);
 }
 
 TEST(EvalLandmarks, OctopusOrbitsAndMaps) {
@@ -436,6 +506,11 @@ TEST(EvalDatasetCli, RowsFloorAndSummary) {
   EXPECT_GT(floor, 0.0);
   EXPECT_LT(floor, d_c);
   EXPECT_EQ(j["summary"]["isosym"]["reflections_ok"], 1);
+  // The ground truth's and the reflection's small-scale distortion, both smooth on michael0.
+  EXPECT_GT(row["ground_truth_local_distortion"].get<double>(), 0.0);
+  EXPECT_LT(row["ground_truth_local_distortion"].get<double>(), 0.003);
+  EXPECT_GT(row["isosym"]["local_distortion"].get<double>(), 0.0);
+  EXPECT_LT(row["isosym"]["local_distortion"].get<double>(), 0.003);
 
   const iotest::CliRun oct = iotest::run_cli("eval-dataset --data " + data +
                                                  " --only shrec121 --methods isosym-gmds -q --json " +

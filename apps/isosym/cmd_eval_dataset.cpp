@@ -94,6 +94,10 @@ ReflectionScore score_reflection(const GeodesicSolver& solver, const SymmetryRes
     row["within"] = e.within;
     row["thresholds"] = e.thresholds;
     row["reflection_index"] = score.index;
+    // The reflection's own small-scale distortion on the same sources as the ground truth's.
+    GroundTruthPairs own{gt.src, {}};
+    for (int v : gt.src) own.dst.push_back(r.symmetries[score.index].map[v]);
+    row["local_distortion"] = local_pair_distortion(solver, own, r.diameter).mean;
   }
   row["d_c"] = score.d_c;
   row["within_0.05"] = score.within_05;
@@ -120,15 +124,15 @@ LandmarkScore score_landmarks(const GeodesicSolver& solver, const SymmetryResult
 
 // `--methods`: every method on the same meshes in the same run, one table (issue 6).
 // `subdivide` > 0: each mesh Loop-subdivided that many times first (a stand-in for finer scans;
-// the original vertices keep their indices, so pairs and landmarks still apply). The floor and
-// gap columns describe the ground truth on the original meshes and are left out then.
+// the original vertices keep their indices, so pairs and landmarks still apply). The floor,
+// gap and rough columns describe the ground truth on the original meshes and are left out then.
 void run_methods_table(const std::vector<Shape>& shapes, const std::vector<std::string>& methods,
                        const std::string& filter, const MethodOptions& mo, bool quiet,
                        const std::string& json_out, int subdivide) {
   nlohmann::json rows = nlohmann::json::array();
   std::map<std::string, std::vector<double>> dcs, times;
   std::map<std::string, int> ok;
-  std::printf("%-14s %-7s %7s %6s", "shape", "family", "floor", "gap");
+  std::printf("%-14s %-7s %7s %6s %6s", "shape", "family", "floor", "gap", "rough");
   for (const auto& m : methods) std::printf(" | %-10s %7s %6s %3s %6s", m.c_str(), "d_C", "<=0.05", "#", "time");
   std::printf("\n");
   int reflection_shapes = 0;
@@ -158,9 +162,11 @@ void run_methods_table(const std::vector<Shape>& shapes, const std::vector<std::
       row["ground_truth_isometry"] = {{"distortion", iso.distortion},
                                       {"refined_distortion", iso.refined_distortion},
                                       {"moved", iso.moved}};
-      std::printf(" %7.4f %6.4f", floor.d_c_floor, iso.moved);
+      const LocalPairDistortion rough = local_pair_distortion(solver, gt, diameter);
+      row["ground_truth_local_distortion"] = rough.mean;
+      std::printf(" %7.4f %6.4f %6.4f", floor.d_c_floor, iso.moved, rough.mean);
     } else {
-      std::printf(" %7s %6s", "", "");
+      std::printf(" %7s %6s %6s", "", "", "");
     }
     for (const auto& m : methods) {
       if (!quiet) std::fprintf(stderr, "eval-dataset: %s / %s\n", shape.name.c_str(), m.c_str());
@@ -228,7 +234,7 @@ void add_eval_dataset_command(CLI::App& app) {
   auto subdivide = std::make_shared<int>(0);
   cmd->add_option("--loop-subdivide", *subdivide,
                   "Loop-subdivide every mesh this many times first (1: 5k -> 20k vertices), to measure "
-                  "large meshes; the floor and gap columns are then left out")
+                  "large meshes; the floor, gap and rough columns are then left out")
       ->check(CLI::Range(0, 3))
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", *quiet, "No progress on stderr");

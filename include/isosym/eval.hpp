@@ -75,6 +75,23 @@ struct GroundTruthIsometry {
 GroundTruthIsometry ground_truth_isometry(const GeodesicSolver& solver, const GroundTruthPairs& truth,
                                           double diameter, int samples = 128);
 
+/// How smooth a correspondence given as pairs (src_k -> dst_k) is at a small scale: over pairs
+/// of listed sources less than radius_fraction × diameter apart (geodesically), the mean of
+/// |d(dst_k, dst_j) - d(src_k, src_j)| as a fraction of the diameter. A smooth near-isometry
+/// scores about its discretisation error; a noisy ground truth more (FAUST tr_reg_000 at
+/// 0.02: 0.0062 for the ground truth against 0.0025 for isosym's map on the same sources;
+/// TOSCA michael0: 0.0020). Pass a map's pairs (src_k -> map[src_k]) to measure the map.
+/// At most `max_sources` of the distinct sources (evenly strided) are the k's.
+struct LocalPairDistortion {
+  double mean = 0;  ///< fraction of the diameter
+  int pairs = 0;    ///< source pairs within the radius
+};
+/// \throws InvalidInput when a pair is out of range, there are no pairs, or the diameter or
+///   radius is not positive.
+LocalPairDistortion local_pair_distortion(const GeodesicSolver& solver, const GroundTruthPairs& pairs,
+                                          double diameter, double radius_fraction = 0.02,
+                                          int max_sources = 300);
+
 /// SHREC'07 landmarks: vertex ids (0-based) and the orbits of the symmetry group
 /// (`<class>.sym.info`: one orbit per line; single landmarks after the blank line are fixed).
 struct LandmarkOrbits {
