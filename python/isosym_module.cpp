@@ -198,11 +198,16 @@ PYBIND11_MODULE(isosym, m) {
     GroundTruthPairs truth{src, dst};
     CorrespondenceError e;
     GroundTruthFloor floor;
+    LocalPairDistortion truth_local, map_local;
     {
       py::gil_scoped_release release;
       const GeodesicSolver solver(mesh);
       e = evaluate_map(solver, map, truth, diameter);
       floor = ground_truth_floor(solver, truth, diameter);
+      truth_local = local_pair_distortion(solver, truth, diameter);
+      GroundTruthPairs own{truth.src, {}};
+      for (int v : truth.src) own.dst.push_back(map[v]);  // in range: evaluate_map checked
+      map_local = local_pair_distortion(solver, own, diameter);
     }
     py::dict d;
     d["d_c"] = e.d_c;
@@ -210,8 +215,11 @@ PYBIND11_MODULE(isosym, m) {
     d["thresholds"] = e.thresholds;
     d["within"] = e.within;
     d["d_c_floor"] = floor.d_c_floor;
+    d["ground_truth_local_distortion"] = truth_local.mean;
+    d["local_distortion"] = map_local.mean;
     return d;
   }, py::arg("V"), py::arg("F"), py::arg("map"), py::arg("src"), py::arg("dst"), py::arg("diameter"),
         "Correspondence error of a vertex map against 0-based ground-truth pairs (SPEC §9), "
-        "with the least d_C any map can score on them.");
+        "with the least d_C any map can score on them and the small-scale distortion "
+        "(local_pair_distortion) of the ground truth and of the map on the same sources.");
 }

@@ -376,7 +376,7 @@ namespace isosym {
 // ZoomOut turns into a map about twice as distorted as the reflection (0.025 against 0.013;
 // 0.052 from the half-reflection found before the ranking of coarse maps changed). Kept, it
 // makes the group inconsistent (reflection ∘ half-reflection = reflection): the group rule
-// drops it when the distortion rule does not.
+// drops it when the distortion rule does not, judged by the detection's distortion.
 TEST(BaselineHybridRealData, PolishDropsAMapThatIsNoHomeomorphism) {
   const std::string path = test::tosca("victoria1");
   ISOSYM_REQUIRE_SHARED(path);
@@ -400,6 +400,14 @@ TEST(BaselineHybridRealData, PolishDropsAMapThatIsNoHomeomorphism) {
   EXPECT_GT(most, 1.5 * least);
   // The polished reflection is the one kept.
   EXPECT_NEAR(polished.symmetries[1].distortion_mean, least, 1e-9 * all.diameter);
+  // The detection's distortion decides which map goes, not the polished one: with the two
+  // detected figures swapped, the other map is kept.
+  SymmetryResult swapped = detected;
+  std::swap(swapped.symmetries[1].distortion_mean, swapped.symmetries[2].distortion_mean);
+  const SymmetryResult other = refine_symmetries_spectrally(mesh, swapped);
+  ASSERT_EQ(other.symmetries.size(), 2u);
+  EXPECT_NE(other.symmetries[1].map, polished.symmetries[1].map);
+  EXPECT_NEAR(other.symmetries[1].distortion_mean, most, 1e-9 * all.diameter);
 }
 
 // An open surface, as a face or head scan is: michael0 cropped to the geodesic ball of a

@@ -441,6 +441,7 @@ TEST(EvalCli, ScoresAMapAndRejectsBadFiles) {
   EXPECT_EQ(j["pairs"], n);
   EXPECT_EQ(j["d_c"], 0.0);
   EXPECT_EQ(j["within"]["0.05"], 1.0);
+  EXPECT_EQ(j["local_distortion"], j["ground_truth_local_distortion"]);  // the map is the ground truth
   EXPECT_EQ(j["within"]["0.25"], 1.0);
   EXPECT_GT(j["diameter"].get<double>(), 1.3);
 

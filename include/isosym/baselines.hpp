@@ -121,7 +121,7 @@ struct ZoomOutOptions {
   double polish_drop_relative = 2.5;
   double polish_drop_floor = 2.0;
   /// Then, while the polished maps form no group (classify_group names them "inconsistent"),
-  /// the most distorted one is dropped.
+  /// the one whose detected (pre-polish) distortion is highest is dropped.
   bool polish_require_group = true;
   int k_init = 20;   ///< size of the initial diagonal ±1 functional map
   /// ZoomOut upsamples to this many eigenfunctions. Median d_C over the 23 TOSCA and FAUST

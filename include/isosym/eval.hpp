@@ -79,8 +79,8 @@ GroundTruthIsometry ground_truth_isometry(const GeodesicSolver& solver, const Gr
 /// of listed sources less than radius_fraction × diameter apart (geodesically), the mean of
 /// |d(dst_k, dst_j) - d(src_k, src_j)| as a fraction of the diameter. A smooth near-isometry
 /// scores about its discretisation error; a noisy ground truth more (FAUST tr_reg_000 at
-/// 0.02: 0.0062 for the ground truth against 0.0025 for isosym's map on the same sources;
-/// TOSCA michael0: 0.0020). Pass a map's pairs (src_k -> map[src_k]) to measure the map.
+/// 0.02: 0.0070 for the ground truth against 0.0023 for isosym's map on the same sources;
+/// TOSCA michael0: 0.0022). Pass a map's pairs (src_k -> map[src_k]) to measure the map.
 /// At most `max_sources` of the distinct sources (evenly strided) are the k's.
 struct LocalPairDistortion {
   double mean = 0;  ///< fraction of the diameter

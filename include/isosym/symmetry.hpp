@@ -53,10 +53,10 @@ struct SymmetryOptions {
                                ///< row (they come best first; completion finds the rest)
   int max_finite_order = 12;   ///< an element of higher order means a continuous family
   /// Coarse maps are refined best first by their mean distortion over sample pairs less a
-  /// tolerance of rank_tolerance_factor × R per pair (mean_excess_distortion). Sample images are snapped
-  /// to samples, so a true symmetry scores about R per pair while a near-identity (the
-  /// identity with two legs swapped) scores zero on most pairs; without the tolerance such
-  /// maps come first (TOSCA dog0: 23 of them before its reflection).
+  /// tolerance of rank_tolerance_factor × R per pair (mean_excess_distortion). Sample images
+  /// snap to samples, so a true symmetry errs by about R on every pair while a near-identity
+  /// (the identity with two legs swapped) is exact on most pairs; without the tolerance such
+  /// maps come first (TOSCA dog0's 20k-vertex copy: its reflection ranked 162nd of 286).
   double rank_tolerance_factor = 1.0;
 };
 

@@ -515,13 +515,23 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
     if (kept.size() + 1 < r.symmetries.size()) r = measure_symmetries(solver, fps, kept, options.measure);
   }
   // Symmetries form a group: a closed table that is no group (victoria1: reflection ∘ a
-  // half-reflection matched to the reflection) holds a map that is not a symmetry. The most
-  // distorted one goes until the table is a group.
+  // half-reflection matched to the reflection) holds a map that is not a symmetry. The one
+  // the detection found most distorted goes until the table is a group: the polish can
+  // distort a true symmetry more than a half-symmetry (victoria1 at 20k vertices: the
+  // reflection 0.0079 before, 0.029 after; the half-reflection 0.0104 before).
+  const auto detected_distortion = [&](const std::vector<int>& polished) {
+    for (size_t k = 0; k < maps.size(); ++k)
+      if (maps[k] == polished) return detected.symmetries[k + 1].distortion_mean;
+    return std::numeric_limits<double>::infinity();  // not reached: measure keeps maps as given
+  };
   while (options.polish_require_group && r.group.name == "inconsistent" && r.symmetries.size() > 2) {
     size_t worst = 1;
     for (size_t k = 2; k < r.symmetries.size(); ++k)
-      if (r.symmetries[k].distortion_mean > r.symmetries[worst].distortion_mean) worst = k;
-    logf(options.log, "spectral refinement: the maps form no group; the most distorted (%.5f of the diameter) dropped",
+      if (detected_distortion(r.symmetries[k].map) > detected_distortion(r.symmetries[worst].map)) worst = k;
+    logf(options.log,
+         "spectral refinement: the maps form no group; the one detected most distorted (%.5f of the diameter, "
+         "%.5f polished) dropped",
+         detected_distortion(r.symmetries[worst].map) / detected.diameter,
          r.symmetries[worst].distortion_mean / r.diameter);
     std::vector<std::vector<int>> kept;
     for (size_t k = 1; k < r.symmetries.size(); ++k)

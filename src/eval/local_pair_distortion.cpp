@@ -19,11 +19,11 @@ LocalPairDistortion local_pair_distortion(const GeodesicSolver& solver, const Gr
       throw InvalidInput("local pair distortion: pair " + std::to_string(k) + " out of range");
   // One pair per distinct source (the first listed), so a source listed twice does not pair
   // with itself.
-  std::vector<int> first(n, -1);
+  std::vector<char> seen(n, 0);
   std::vector<size_t> distinct;
   for (size_t k = 0; k < pairs.src.size(); ++k)
-    if (first[pairs.src[k]] < 0) {
-      first[pairs.src[k]] = static_cast<int>(k);
+    if (!seen[pairs.src[k]]) {
+      seen[pairs.src[k]] = 1;
       distinct.push_back(k);
     }
   const size_t stride = std::max<size_t>(1, (distinct.size() + max_sources - 1) / max_sources);

@@ -69,6 +69,7 @@ check(abs(D[0, 1] - d[samples[1]]) < 1e-6 * D.max() if samples[0] == 0 else True
 refl = np.asarray(exact[1])
 e = isosym.evaluate_map(V, F, refl, list(range(n)), list(refl), float(D.max()))
 check(e["d_c"] == 0 and e["within"][0] == 1 and e["d_c_floor"] == 0, "exact map scores d_C 0")
+check(e["local_distortion"] == e["ground_truth_local_distortion"], "the exact map is as smooth as its ground truth")
 
 # Files: write, read back, and a clear error for a bad file.
 with tempfile.TemporaryDirectory() as tmp:
@@ -133,6 +134,9 @@ if args.shared and os.path.exists(off):
         e = isosym.evaluate_map(V, F, refl[0]["map"], src, dst, r["diameter"])
         check(e["d_c"] <= 0.009, "michael0 reflection d_C %.4f <= 0.009" % e["d_c"])
         check(e["d_c_floor"] < e["d_c"], "ground-truth floor %.5f below it" % e["d_c_floor"])
+        check(0 < e["local_distortion"] < 0.003 and 0 < e["ground_truth_local_distortion"] < 0.003,
+              "small-scale distortion: map %.4f, ground truth %.4f" % (e["local_distortion"],
+                                                                     e["ground_truth_local_distortion"]))
 else:
     print("SKIPPED real-data part: ../shared/data not found")
 
