@@ -205,9 +205,7 @@ PYBIND11_MODULE(isosym, m) {
       e = evaluate_map(solver, map, truth, diameter);
       floor = ground_truth_floor(solver, truth, diameter);
       truth_local = local_pair_distortion(solver, truth, diameter);
-      GroundTruthPairs own{truth.src, {}};
-      for (int v : truth.src) own.dst.push_back(map[v]);  // in range: evaluate_map checked
-      map_local = local_pair_distortion(solver, own, diameter);
+      map_local = local_pair_distortion(solver, truth, map, diameter);
     }
     py::dict d;
     d["d_c"] = e.d_c;

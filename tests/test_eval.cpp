@@ -142,6 +142,16 @@ TEST(EvalCorrespondence, LocalPairDistortionSeesNoiseNotATranslation) {
   GroundTruthPairs bad = shifted;
   bad.dst[3] = mesh.num_vertices();
   EXPECT_THROW(local_pair_distortion(solver, bad, diameter), InvalidInput);
+  // A map on the pairs' sources: the translation as a vertex map scores what its pairs do.
+  std::vector<int> shift_map(mesh.num_vertices());
+  for (int v = 0; v < mesh.num_vertices(); ++v) shift_map[v] = v;
+  for (size_t k = 0; k < shifted.src.size(); ++k) shift_map[shifted.src[k]] = shifted.dst[k];
+  const LocalPairDistortion as_map = local_pair_distortion(solver, noisy, shift_map, diameter, 0.15);
+  EXPECT_EQ(as_map.pairs, a.pairs);
+  EXPECT_EQ(as_map.mean, a.mean);
+  EXPECT_THROW(local_pair_distortion(solver, noisy, std::vector<int>{0, 1}, diameter), InvalidInput);
+  shift_map[5] = -1;
+  EXPECT_THROW(local_pair_distortion(solver, noisy, shift_map, diameter), InvalidInput);
 }
 
 TEST(EvalCorrespondence, StopRadiusFastPathEqualsFullMarching) {

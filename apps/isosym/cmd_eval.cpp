@@ -89,10 +89,8 @@ void run_eval(const EvalOptions& o) {
       within[threshold_key(err.thresholds[t])] = err.within[t];
     j["within"] = within;
     // Small-scale distortion of the ground truth and of the map on the same sources.
-    GroundTruthPairs own{truth.src, {}};
-    for (int v : truth.src) own.dst.push_back(map[v]);
     j["ground_truth_local_distortion"] = local_pair_distortion(solver, truth, diameter).mean;
-    j["local_distortion"] = local_pair_distortion(solver, own, diameter).mean;
+    j["local_distortion"] = local_pair_distortion(solver, truth, map, diameter).mean;
   } else {
     const LandmarkOrbits orbits = reading(
         {o.landmarks, o.orbits}, [&] { return read_landmark_orbits(o.landmarks, o.orbits, n); });

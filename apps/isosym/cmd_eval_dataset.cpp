@@ -95,9 +95,7 @@ ReflectionScore score_reflection(const GeodesicSolver& solver, const SymmetryRes
     row["thresholds"] = e.thresholds;
     row["reflection_index"] = score.index;
     // The reflection's own small-scale distortion on the same sources as the ground truth's.
-    GroundTruthPairs own{gt.src, {}};
-    for (int v : gt.src) own.dst.push_back(r.symmetries[score.index].map[v]);
-    row["local_distortion"] = local_pair_distortion(solver, own, r.diameter).mean;
+    row["local_distortion"] = local_pair_distortion(solver, gt, r.symmetries[score.index].map, r.diameter).mean;
   }
   row["d_c"] = score.d_c;
   row["within_0.05"] = score.within_05;

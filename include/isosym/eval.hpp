@@ -80,7 +80,7 @@ GroundTruthIsometry ground_truth_isometry(const GeodesicSolver& solver, const Gr
 /// |d(dst_k, dst_j) - d(src_k, src_j)| as a fraction of the diameter. A smooth near-isometry
 /// scores about its discretisation error; a noisy ground truth more (FAUST tr_reg_000 at
 /// 0.02: 0.0070 for the ground truth against 0.0023 for isosym's map on the same sources;
-/// TOSCA michael0: 0.0022). Pass a map's pairs (src_k -> map[src_k]) to measure the map.
+/// TOSCA michael0: 0.0022).
 /// At most `max_sources` of the distinct sources (evenly strided) are the k's.
 struct LocalPairDistortion {
   double mean = 0;  ///< fraction of the diameter
@@ -91,6 +91,12 @@ struct LocalPairDistortion {
 LocalPairDistortion local_pair_distortion(const GeodesicSolver& solver, const GroundTruthPairs& pairs,
                                           double diameter, double radius_fraction = 0.02,
                                           int max_sources = 300);
+/// The same for a vertex map on the ground truth's sources: the pairs src_k -> map[src_k], so
+/// the map and the ground truth are measured on the same source pairs.
+/// \throws InvalidInput as above, or when the map has not #V entries or an image is out of range.
+LocalPairDistortion local_pair_distortion(const GeodesicSolver& solver, const GroundTruthPairs& truth,
+                                          const std::vector<int>& map, double diameter,
+                                          double radius_fraction = 0.02, int max_sources = 300);
 
 /// SHREC'07 landmarks: vertex ids (0-based) and the orbits of the symmetry group
 /// (`<class>.sym.info`: one orbit per line; single landmarks after the blank line are fixed).

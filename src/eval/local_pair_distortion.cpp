@@ -52,4 +52,20 @@ LocalPairDistortion local_pair_distortion(const GeodesicSolver& solver, const Gr
   return r;
 }
 
+LocalPairDistortion local_pair_distortion(const GeodesicSolver& solver, const GroundTruthPairs& truth,
+                                          const std::vector<int>& map, double diameter, double radius_fraction,
+                                          int max_sources) {
+  const int n = solver.mesh().num_vertices();
+  if (static_cast<int>(map.size()) != n)
+    throw InvalidInput("local pair distortion: the map has " + std::to_string(map.size()) + " entries for " +
+                       std::to_string(n) + " vertices");
+  GroundTruthPairs own{truth.src, {}};
+  for (int v : truth.src) {
+    if (v < 0 || v >= n) throw InvalidInput("local pair distortion: a source is out of range");
+    if (map[v] < 0 || map[v] >= n) throw InvalidInput("local pair distortion: an image is out of range");
+    own.dst.push_back(map[v]);
+  }
+  return local_pair_distortion(solver, own, diameter, radius_fraction, max_sources);
+}
+
 }  // namespace isosym
