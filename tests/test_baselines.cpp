@@ -293,6 +293,60 @@ TEST(BaselineHybrid, TorusStaysContinuousAfterThePolish) {
   EXPECT_GE(r.symmetries.size(), 8u);
 }
 
+// The departure guard: a patch the polish sends far from where the detected map's sample
+// images place it (an arm's tip onto itself, as ZoomOut sent FAUST hands astray) takes its
+// detected image back; small moves (an image one ring away) are kept.
+TEST(PolishGuard, RevertsAPatchSentAwayAndKeepsSmallMoves) {
+  const GeneratedShape shape = make_humanoid({});
+  const TriMesh mesh(shape.V, shape.F);
+  const GeodesicSolver solver(mesh);
+  const std::vector<int>& mirror = shape.symmetries[1];
+  const FarthestPointSamples fps = farthest_point_samples(solver, 128);
+  std::vector<int> images;
+  for (int x : fps.samples) images.push_back(mirror[x]);
+  const MatrixXfR I = solver.distance_matrix(images);
+  int tip = 0;
+  for (int v = 1; v < mesh.num_vertices(); ++v)
+    if (mesh.V()(v, 0) > mesh.V()(tip, 0)) tip = v;
+  const Eigen::VectorXd d = solver.distances_from({tip});
+  const double radius = 3 * fps.covering_radius;
+  std::vector<int> polished = mirror;
+  std::vector<char> in_patch(mesh.num_vertices(), 0), nudged(mesh.num_vertices(), 0);
+  int patch = 0, nudges = 0;
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    if (d[v] < radius) {
+      polished[v] = v;  // the tip of one arm onto itself, not onto the other arm
+      in_patch[v] = 1;
+      ++patch;
+    } else if (v % 3 == 0) {
+      polished[v] = mesh.vertex_neighbors()[mesh.vv_offsets()[mirror[v]]];
+      nudged[v] = 1;
+      ++nudges;
+    }
+  }
+  ASSERT_GT(patch, 30);
+  std::vector<int> guarded = polished;
+  const int reverted = revert_local_departures(fps.maps, I, mirror, guarded, 8, fps.covering_radius);
+  int patch_back = 0, nudges_back = 0;
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    if (in_patch[v] && guarded[v] == mirror[v]) ++patch_back;
+    if (nudged[v] && guarded[v] == mirror[v]) ++nudges_back;
+  }
+  std::printf("guard: %d reverted; patch %d of %d back, nudges %d of %d back\n", reverted, patch_back, patch,
+              nudges_back, nudges);
+  EXPECT_GE(patch_back, patch * 9 / 10);
+  EXPECT_LE(nudges_back, nudges / 20);
+  EXPECT_EQ(reverted, patch_back + nudges_back);
+  // Bad input.
+  std::vector<int> short_map(10, 0);
+  EXPECT_THROW(revert_local_departures(fps.maps, I, mirror, short_map, 8, 1.0), InvalidInput);
+  std::vector<int> out_of_range = mirror;
+  out_of_range[0] = mesh.num_vertices();
+  EXPECT_THROW(revert_local_departures(fps.maps, I, mirror, out_of_range, 8, 1.0), InvalidInput);
+  EXPECT_THROW(revert_local_departures(fps.maps, I, mirror, guarded, 0, 1.0), InvalidInput);
+  EXPECT_THROW(revert_local_departures(fps.maps, I.topRows(5), mirror, guarded, 8, 1.0), InvalidInput);
+}
+
 TEST(BaselineHybridRealData, MichaelReflectionSharperThanGmdsAlone) {
   const std::string path = test::tosca("michael0");
   ISOSYM_REQUIRE_SHARED(path);

@@ -174,8 +174,8 @@ TEST(Multiresolution, LargeMeshIsDetectedOnASimplifiedCopy) {
 namespace {
 // The default pipeline's reflection on Loop-subdivided TOSCA `name` (20k vertices, detected on
 // a simplified copy), scored on the ground truth.
-CorrespondenceError subdivided_reflection_error(const std::string& name) {
-  const test::SubdividedShape subdivided = test::loop_subdivided_tosca(name);
+CorrespondenceError subdivided_reflection_error(const std::string& name, bool faust = false) {
+  const test::SubdividedShape subdivided = faust ? test::loop_subdivided_faust(name) : test::loop_subdivided_tosca(name);
   const TriMesh& fine = subdivided.mesh;
   const SymmetryResult r = detect_symmetries_with("isosym", fine);
   int reflection = -1;
@@ -212,6 +212,18 @@ TEST(MultiresolutionRealData, SubdividedDogKeepsItsReflection) {
   ASSERT_GT(e.within.size(), 2u);
   EXPECT_LE(e.d_c, 0.005);
   EXPECT_GE(e.within[2], 0.95);
+}
+
+// FAUST tr_reg_021 stands with its hands on its hips. On the 5k copy of its 20k mesh the
+// polish sent both hands about 10 δ from where the detection had them (d_C 0.043, 95.7% within
+// 0.25 sqrt(area)); the departure guard gives them their detected images back (0.0155, 100%;
+// 0.0149 at full resolution).
+TEST(MultiresolutionRealData, SubdividedFaustKeepsItsHands) {
+  ISOSYM_REQUIRE_SHARED(test::faust("tr_reg_021"));
+  const CorrespondenceError e = subdivided_reflection_error("tr_reg_021", true);
+  ASSERT_EQ(e.within.size(), 5u);
+  EXPECT_LE(e.d_c, 0.02);
+  EXPECT_GE(e.within[4], 0.99);  // within 0.25 sqrt(area): nothing sent across the body
 }
 
 // Two plates touching at one corner (a non-manifold vertex): simplified and detected without

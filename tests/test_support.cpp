@@ -11,15 +11,24 @@
 
 namespace isosym::test {
 
-SubdividedShape loop_subdivided_tosca(const std::string& name) {
-  const TriMesh original = read_mesh(tosca(name));
+namespace {
+SubdividedShape loop_subdivided(const std::string& mesh_path, const std::string& corres, const std::string& name) {
+  const TriMesh original = read_mesh(mesh_path);
   MatrixV V = original.V();
   MatrixF F = original.F();
   subdivide_loop(V, F);
   SubdividedShape s{TriMesh(V, F), {}};
-  const std::string corres = shared_data("tosca_r_bcicp/Dataset/TOSCA_Isometric/vtx_5k/corres/");
   s.truth = read_ground_truth_pairs(corres + name + ".vts", corres + name + ".sym.vts", s.mesh.num_vertices());
   return s;
+}
+}  // namespace
+
+SubdividedShape loop_subdivided_tosca(const std::string& name) {
+  return loop_subdivided(tosca(name), shared_data("tosca_r_bcicp/Dataset/TOSCA_Isometric/vtx_5k/corres/"), name);
+}
+
+SubdividedShape loop_subdivided_faust(const std::string& name) {
+  return loop_subdivided(faust(name), shared_data("faust_r_bcicp/Dataset/FAUST/vtx_5k/corres/"), name);
 }
 
 MatrixV grid_vertices(int nx, int ny, double w, double h) {

@@ -19,6 +19,10 @@ inline std::string tosca(const std::string& name) {
   return shared_data("tosca_r_bcicp/Dataset/TOSCA_Isometric/vtx_5k/" + name + ".off");
 }
 
+inline std::string faust(const std::string& name) {
+  return shared_data("faust_r_bcicp/Dataset/FAUST/vtx_5k/" + name + ".off");
+}
+
 #define ISOSYM_REQUIRE_SHARED(path)                                                          \
   do {                                                                                       \
     if ((path).empty()) GTEST_SKIP() << "../shared/data not found: real-data test skipped"; \
@@ -32,6 +36,8 @@ struct SubdividedShape {
   GroundTruthPairs truth;
 };
 SubdividedShape loop_subdivided_tosca(const std::string& name);
+/// The same for a FAUST shape; call after ISOSYM_REQUIRE_SHARED(faust(name)).
+SubdividedShape loop_subdivided_faust(const std::string& name);
 
 /// Flat grid on [0,w]x[0,h] with n x k cells, diagonals alternating (no preferred direction).
 MatrixV grid_vertices(int nx, int ny, double w, double h);

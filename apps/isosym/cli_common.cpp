@@ -90,6 +90,14 @@ void add_zoomout_options(CLI::App& cmd, ZoomOutOptions& options) {
       "--no-orientation-repair", [&options] { options.repair_orientation = false; },
       "isosym: keep the regions where a refined map turns the wrong way (a reflection folded onto "
       "the identity near its fixed curve) instead of re-placing them");
+  cmd.add_flag_callback(
+      "--no-departure-guard", [&options] { options.guard_departures = false; },
+      "isosym: keep the polished image of a vertex even where the detected map's sample images do "
+      "not fit it (by default such vertices keep their detected image)");
+  cmd.add_option("--departure-tolerance", options.guard_tolerance_factor,
+                 "isosym: a polished image departs when it fits the detected sample images worse than the "
+                 "detected image by more than this many covering radii")
+      ->capture_default_str();
 }
 
 void add_simplify_options(CLI::App& cmd, int& simplify_above, int& simplified_vertices) {

@@ -157,11 +157,29 @@ struct ZoomOutOptions {
   /// way (repair_map_orientation), anchored at the detection's samples.
   bool repair_orientation = true;
   OrientationRepairOptions orientation_repair;
+  /// refine_symmetries_spectrally only: vertices the polish sends where the detected map's
+  /// sample images do not fit them (revert_local_departures with these settings) keep their
+  /// detected image. ZoomOut can send a thin part astray (FAUST tr_reg_021's hands on its
+  /// 5k copy of a 20k mesh went 10 δ away); the detection had them right.
+  bool guard_departures = true;
+  int guard_neighbors = 8;             ///< nearest samples fitting each vertex
+  double guard_tolerance_factor = 1.0; ///< × the covering radius R
   MapMeasureOptions measure;
   /// count is raised to k_final. ZoomOut needs no guard against a missed copy of a repeated
   /// eigenvalue near k_final, so the Lanczos margin is 5% (1.0 s instead of 1.7 s at 250).
   EigenOptions eigen = zoomout_eigen_options();
 };
+
+/// Where a refined map `polished` departs from the map it started from (`start`) further than
+/// the start's own sample images allow: at vertex v, with i over v's `neighbors` nearest
+/// samples, fit(w) = sqrt(mean_i (d(x_i, v) - d(start(x_i), w))²); v takes start[v] back when
+/// fit(polished[v]) > fit(start[v]) + tolerance. Returns the number of vertices reverted.
+/// \param sample_maps  M by #V, row i = d(x_i, ·)
+/// \param start_image_maps  M by #V, row i = d(start(x_i), ·)
+/// \throws InvalidInput when the sizes disagree, an image is out of range or neighbors < 1.
+int revert_local_departures(const MatrixXfR& sample_maps, const MatrixXfR& start_image_maps,
+                            const std::vector<int>& start, std::vector<int>& polished, int neighbors,
+                            double tolerance);
 
 struct ZoomOutCandidate {
   std::vector<int> signs;      ///< the Ovsjanikov signature it started from

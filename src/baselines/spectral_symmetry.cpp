@@ -410,6 +410,48 @@ EigenOptions spectral_refinement_eigen_options(const TriMesh& mesh, const ZoomOu
   return eo;
 }
 
+int revert_local_departures(const MatrixXfR& sample_maps, const MatrixXfR& start_image_maps,
+                            const std::vector<int>& start, std::vector<int>& polished, int neighbors,
+                            double tolerance) {
+  const Eigen::Index M = sample_maps.rows(), n = sample_maps.cols();
+  if (start_image_maps.rows() != M || start_image_maps.cols() != n || M == 0 ||
+      static_cast<Eigen::Index>(start.size()) != n || static_cast<Eigen::Index>(polished.size()) != n ||
+      neighbors < 1)
+    throw InvalidInput("revert_local_departures: " + std::to_string(M) + " by " + std::to_string(n) +
+                       " sample maps, " + std::to_string(start_image_maps.rows()) + " by " +
+                       std::to_string(start_image_maps.cols()) + " image maps, maps of " +
+                       std::to_string(start.size()) + " and " + std::to_string(polished.size()) +
+                       " vertices, " + std::to_string(neighbors) + " neighbours");
+  for (Eigen::Index v = 0; v < n; ++v)
+    if (start[v] < 0 || start[v] >= n || polished[v] < 0 || polished[v] >= n)
+      throw InvalidInput("revert_local_departures: image of vertex " + std::to_string(v) + " out of range");
+  const int K = static_cast<int>(std::min<Eigen::Index>(neighbors, M));
+  int reverted = 0;
+#pragma omp parallel reduction(+ : reverted)
+  {
+    std::vector<std::pair<float, int>> near(M);
+#pragma omp for schedule(static)
+    for (Eigen::Index v = 0; v < n; ++v) {
+      if (polished[v] == start[v]) continue;
+      for (Eigen::Index i = 0; i < M; ++i) near[i] = {sample_maps(i, v), static_cast<int>(i)};
+      std::partial_sort(near.begin(), near.begin() + K, near.end());
+      const auto fit = [&](int w) {
+        double e = 0;
+        for (int q = 0; q < K; ++q) {
+          const double r = double(near[q].first) - double(start_image_maps(near[q].second, w));
+          e += r * r;
+        }
+        return std::sqrt(e / K);
+      };
+      if (fit(polished[v]) > fit(start[v]) + tolerance) {
+        polished[v] = start[v];
+        ++reverted;
+      }
+    }
+  }
+  return reverted;
+}
+
 SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryResult& detected,
                                             const ZoomOutOptions& options, const ProgressFn& progress) {
   const auto t = Clock::now();
@@ -479,6 +521,12 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
          "spectral refinement: symmetry %zu: moved %.4f (delta %.4f), at most %.2f delta, mean distortion before %.5f of the diameter%s",
          k, moved, detected.delta, moved_max / detected.delta, before, keep ? "" : " (kept the original)");
     std::vector<int> final_map = keep ? T : T0;
+    if (keep && options.guard_departures) {
+      const int reverted = revert_local_departures(fps.maps, I0, T0, final_map, options.guard_neighbors,
+                                                   options.guard_tolerance_factor * fps.covering_radius);
+      logf(options.log, "spectral refinement: symmetry %zu: %d vertices departed from the detected fit, reverted", k,
+           reverted);
+    }
     if (options.repair_orientation) {
       const auto t_repair = Clock::now();
       const OrientationRepairResult rep = repair_map_orientation(
