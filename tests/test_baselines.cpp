@@ -181,6 +181,53 @@ TEST(BaselineZoomOut, InvolutiveProjectionGivesAnInvolution) {
   EXPECT_LT(i_invol, 0.5 * i_plain);
 }
 
+// The local search (each point map sought near the previous one) finds the map the
+// exhaustive search does, from the same noisy start: almost the same images, no less accurate.
+TEST(BaselineZoomOut, LocalSearchFollowsTheExhaustiveOne) {
+  const GeneratedShape g = small_humanoid();
+  const TriMesh mesh(g.V, g.F);
+  EigenOptions eo;
+  eo.count = 80;
+  const LaplaceEigenbasis basis = laplace_eigenbasis(mesh, eo);
+  const int n = mesh.num_vertices(), k0 = 20;
+  const std::vector<int>& truth = g.symmetries[1];
+  Eigen::MatrixXd PT(n, k0);
+  for (int v = 0; v < n; ++v) PT.row(v) = basis.eigenvectors.row(truth[v]).head(k0);
+  Eigen::MatrixXd C0 = basis.eigenvectors.leftCols(k0).transpose() * basis.mass.asDiagonal() * PT;
+  std::srand(11);
+  C0 += 0.25 * Eigen::MatrixXd::Random(k0, k0);
+  const std::vector<int> subsample = zoomout_subsample(mesh, 400, 80);
+  ZoomOutRefineOptions exhaustive{80, 5, true, subsample};
+  ZoomOutRefineOptions local = exhaustive;
+  local.mesh = &mesh;
+  local.local_rings = 5;
+  local.local_from_k = 40;
+  const std::vector<int> a = zoomout_refine(basis, C0, exhaustive), b = zoomout_refine(basis, C0, local);
+  int same = 0;
+  for (int v = 0; v < n; ++v) same += a[v] == b[v];
+  const GeodesicSolver solver(mesh);
+  const double diameter = approximate_geodesic_diameter(solver);
+  const double ea = map_error(mesh, a, truth, diameter), eb = map_error(mesh, b, truth, diameter);
+  std::printf("zoomout local vs exhaustive search: %d of %d images the same, error %.5f / %.5f\n", same, n, eb, ea);
+  EXPECT_GE(same, n * 95 / 100);
+  EXPECT_LE(eb, ea * 1.1 + 1e-4);
+  // Without the subsample the full-map path is local too.
+  ZoomOutRefineOptions full_local = local;
+  full_local.subsample.clear();
+  ZoomOutRefineOptions full = exhaustive;
+  full.subsample.clear();
+  const std::vector<int> c = zoomout_refine(basis, C0, full), d = zoomout_refine(basis, C0, full_local);
+  int same_full = 0;
+  for (int v = 0; v < n; ++v) same_full += c[v] == d[v];
+  EXPECT_GE(same_full, n * 95 / 100);
+  // The mesh must be the basis's.
+  const GeneratedShape other = make_pentapus();
+  const TriMesh wrong(other.V, other.F);
+  ASSERT_NE(wrong.num_vertices(), n);
+  local.mesh = &wrong;
+  EXPECT_THROW(zoomout_refine(basis, C0, local), InvalidInput);
+}
+
 // Paper Figs. 7-8: in R^2 the human's canonical form shows its reflection (the best ICP
 // optimum, with a small residual); in R^3 it does not reliably (a rotation fits better and
 // the reflection's residual is higher). The dense pull-back of the R^2 form cannot tell the

@@ -216,8 +216,8 @@ TEST(MultiresolutionRealData, SubdividedDogKeepsItsReflection) {
 
 // FAUST tr_reg_021 stands with its hands on its hips. On the 5k copy of its 20k mesh the
 // polish sent both hands about 10 δ from where the detection had them (d_C 0.043, 95.7% within
-// 0.25 sqrt(area)); the departure guard gives them their detected images back (0.0155, 100%;
-// 0.0149 at full resolution).
+// 0.25 sqrt(area)); the departure guard gives them their detected images back (0.0161, 100%;
+// 0.0153 at full resolution).
 TEST(MultiresolutionRealData, SubdividedFaustKeepsItsHands) {
   ISOSYM_REQUIRE_SHARED(test::faust("tr_reg_021"));
   const CorrespondenceError e = subdivided_reflection_error("tr_reg_021", true);

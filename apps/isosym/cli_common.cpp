@@ -86,6 +86,13 @@ void add_zoomout_options(CLI::App& cmd, ZoomOutOptions& options) {
   cmd.add_option("--zoomout-subsample", options.subsample,
                  "zoomout, isosym: intermediate point maps on this many vertices (0 = all)")
       ->capture_default_str();
+  cmd.add_option("--zoomout-local-rings", options.local_search_rings,
+                 "isosym: once k reaches --zoomout-local-from-k, each point map is sought within this many "
+                 "rings of the previous one (0 = always among all vertices)")
+      ->capture_default_str();
+  cmd.add_option("--zoomout-local-from-k", options.local_search_from_k,
+                 "isosym: eigenfunctions from which the point maps are sought locally")
+      ->capture_default_str();
   cmd.add_flag_callback(
       "--no-orientation-repair", [&options] { options.repair_orientation = false; },
       "isosym: keep the regions where a refined map turns the wrong way (a reflection folded onto "

@@ -152,6 +152,10 @@ struct ZoomOutOptions {
   /// Refine reflections (order-2, orientation-reversing maps) with their functional maps
   /// projected onto involutions at each ZoomOut step.
   bool involutive_reflections = true;
+  /// refine_symmetries_spectrally only: ZoomOutRefineOptions::local_rings (at 5000 vertices;
+  /// scaled by sqrt(#V / 5000) above) and local_from_k. 0 rings: exhaustive.
+  int local_search_rings = 5;
+  int local_search_from_k = 60;
   int subsample = 1000;  ///< size of ZoomOutRefineOptions::subsample (zoomout_subsample; 0 = all)
   /// refine_symmetries_spectrally only: re-place the regions a refined map turns the wrong
   /// way (repair_map_orientation), anchored at the detection's samples.
@@ -214,6 +218,14 @@ struct ZoomOutRefineOptions {
   /// Vertices on which the intermediate point maps are sought (empty: all; at least 2 k_final
   /// rows are needed for the least-squares fit), e.g. zoomout_subsample().
   std::vector<int> subsample;
+  /// With a mesh (the basis's), once k >= local_from_k each point map is sought near the
+  /// previous one instead of among all vertices: within local_rings rings of the previous
+  /// image (re-centred while the best lies on the outermost ring). Vertices off the subsample
+  /// start from the image of their nearest subsample vertex (in rings). ZoomOut's map moves
+  /// little once k is past a few dozen, and the exhaustive search is most of its cost.
+  const TriMesh* mesh = nullptr;
+  int local_rings = 0;     ///< 0: every search exhaustive
+  int local_from_k = 60;
 };
 
 /// Deterministic, spread-out vertex subset for ZoomOutRefineOptions::subsample: Euclidean

@@ -253,6 +253,80 @@ std::vector<SurfacePoint> precise_map_images(const TriMesh& mesh, const LaplaceE
   return images;
 }
 
+namespace {
+
+// Nearest rows of `target` (row-major copy of Φ_k) to each query row, each sought within
+// `rings` rings of its start vertex and re-centred while the best lies on the outermost ring.
+std::vector<int> nearest_rows_near(const Eigen::MatrixXd& query, const Eigen::Matrix<double, Eigen::Dynamic,
+                                   Eigen::Dynamic, Eigen::RowMajor>& target, const TriMesh& mesh,
+                                   const std::vector<int>& start, int rings) {
+  const int nq = static_cast<int>(query.rows()), n = static_cast<int>(target.rows());
+  const Eigen::Index k = target.cols();
+  const auto& off = mesh.vv_offsets();
+  const auto& nbr = mesh.vertex_neighbors();
+  std::vector<int> out(nq);
+#pragma omp parallel
+  {
+    std::vector<int> stamp(n, -1), ring(n, 0), ball;
+    int tick = 0;
+#pragma omp for schedule(dynamic, 64)
+    for (int q = 0; q < nq; ++q) {
+      const Eigen::RowVectorXd x = query.row(q);
+      int centre = start[q], best = centre;
+      for (int recentre = 0; recentre < 64; ++recentre) {
+        ++tick;
+        ball.assign(1, centre);
+        stamp[centre] = tick;
+        ring[centre] = 0;
+        for (size_t h = 0; h < ball.size(); ++h) {
+          const int v = ball[h];
+          if (ring[v] == rings) continue;
+          for (int e = off[v]; e < off[v + 1]; ++e)
+            if (stamp[nbr[e]] != tick) {
+              stamp[nbr[e]] = tick;
+              ring[nbr[e]] = ring[v] + 1;
+              ball.push_back(nbr[e]);
+            }
+        }
+        double best_d = std::numeric_limits<double>::infinity();
+        for (int v : ball) {  // ties to the lower index, as the exhaustive search
+          const double d = (target.row(v).head(k) - x).squaredNorm();
+          if (d < best_d || (d == best_d && v < best)) {
+            best_d = d;
+            best = v;
+          }
+        }
+        if (ring[best] < rings || best == centre) break;
+        centre = best;
+      }
+      out[q] = best;
+    }
+  }
+  return out;
+}
+
+// For every vertex, the subsample vertex fewest rings away (ties: the first reached).
+std::vector<int> nearest_subsample_vertex(const TriMesh& mesh, const std::vector<int>& S) {
+  const int n = mesh.num_vertices();
+  std::vector<int> owner(n, -1), queue;
+  for (size_t r = 0; r < S.size(); ++r)
+    if (owner[S[r]] < 0) {
+      owner[S[r]] = static_cast<int>(r);
+      queue.push_back(S[r]);
+    }
+  for (size_t h = 0; h < queue.size(); ++h)
+    for (int e = mesh.vv_offsets()[queue[h]]; e < mesh.vv_offsets()[queue[h] + 1]; ++e) {
+      const int w = mesh.vertex_neighbors()[e];
+      if (owner[w] < 0) {
+        owner[w] = owner[queue[h]];
+        queue.push_back(w);
+      }
+    }
+  return owner;
+}
+
+}  // namespace
+
 std::vector<int> zoomout_refine(const LaplaceEigenbasis& basis, const Eigen::MatrixXd& C0,
                                 const ZoomOutRefineOptions& options) {
   const int available = static_cast<int>(basis.eigenvectors.cols());
@@ -260,6 +334,9 @@ std::vector<int> zoomout_refine(const LaplaceEigenbasis& basis, const Eigen::Mat
   const Eigen::Index n = basis.eigenvectors.rows();
   if (k_final > available || C0.rows() != C0.cols() || C0.rows() > k_final || step < 1)
     throw InvalidInput("zoomout_refine: need square C0 of size <= k_final <= #eigenfunctions, step >= 1");
+  if (options.mesh && options.mesh->num_vertices() != n)
+    throw InvalidInput("zoomout_refine: the mesh has " + std::to_string(options.mesh->num_vertices()) +
+                       " vertices, the basis " + std::to_string(n));
   // Melzi et al. 2019, Alg. 1: alternate the point map T(x) = argmin_y |Φ_k(y) - Φ_k(x) C|
   // (since φ_j∘T ≈ Σ_i C_ij φ_i) and the functional map of T on k + step functions.
   // With a subsample S (their accelerated variant) the point map is sought only for x in S
@@ -267,19 +344,40 @@ std::vector<int> zoomout_refine(const LaplaceEigenbasis& basis, const Eigen::Mat
   // last map is computed for every vertex.
   const std::vector<int>& S = options.subsample;
   const bool sub = !S.empty() && static_cast<Eigen::Index>(S.size()) < n;
+  const bool local = options.mesh && options.local_rings > 0;
+  std::vector<int> previous;  // the last point map: on S (sub) or on all vertices
+  const auto search = [&](const Eigen::MatrixXd& Q, const Eigen::MatrixXd& Phi, const std::vector<int>& rows) {
+    const int k = static_cast<int>(Phi.cols());
+    if (!local || k < options.local_from_k || previous.empty()) return nearest_rows(Q, Phi);
+    std::vector<int> start(Q.rows());
+    if (rows.empty()) {  // all vertices
+      if (sub) {
+        const std::vector<int> owner = nearest_subsample_vertex(*options.mesh, S);
+        for (Eigen::Index v = 0; v < n; ++v) start[v] = previous[owner[v]];
+      } else {
+        start = previous;
+      }
+    } else {
+      start = previous;  // on S, row r
+    }
+    const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> target = Phi;
+    return nearest_rows_near(Q, target, *options.mesh, start, options.local_rings);
+  };
   Eigen::MatrixXd C = options.involution ? nearest_involution(C0) : C0;
   int k = static_cast<int>(C0.rows());
   for (;;) {
     const Eigen::MatrixXd Phi = basis.eigenvectors.leftCols(k);
     if (!sub || k >= k_final) {
-      const std::vector<int> T = nearest_rows(Phi * C, Phi);
+      const std::vector<int> T = search(Phi * C, Phi, {});
       if (k >= k_final) return T;
+      previous = T;
       k = std::min(k + step, k_final);
       C = functional_map(basis, T, k);
     } else {
       Eigen::MatrixXd PhiS(S.size(), k);
       for (size_t r = 0; r < S.size(); ++r) PhiS.row(r) = Phi.row(S[r]);
-      const std::vector<int> TS = nearest_rows(PhiS * C, Phi);
+      const std::vector<int> TS = search(PhiS * C, Phi, S);
+      previous = TS;
       k = std::min(k + step, k_final);
       Eigen::MatrixXd A(S.size(), k), B(S.size(), k);
       for (size_t r = 0; r < S.size(); ++r) {
@@ -490,6 +588,13 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
     fps = farthest_point_samples(solver, static_cast<int>(detected.samples.size()));
   }
   const std::vector<int> subsample = zoomout_subsample(mesh, options.subsample, k_final);  // once per shape
+  // The same reach on a finer mesh: rings grow with sqrt(#V / 5000) (Loop-subdivided victoria1
+  // at 20k vertices: d_C 0.0130 with 5 rings, 0.0118 with 10, 0.0119 exhaustive).
+  const int local_rings = options.local_search_rings <= 0
+                              ? 0
+                              : std::max(options.local_search_rings,
+                                         static_cast<int>(std::lround(options.local_search_rings *
+                                                                      std::sqrt(n / 5000.0))));
   std::vector<std::vector<int>> maps;
   double t_orientation = 0;
   for (size_t k = 1; k < detected.symmetries.size(); ++k) {
@@ -498,7 +603,8 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
     const bool involution = options.involutive_reflections && detected.symmetries[k].kind == "reflection";
     const std::vector<int> T =
         zoomout_refine(basis, functional_map(basis, T0, k_init),
-                       {k_final, options.step, involution, subsample});
+                       {k_final, options.step, involution, subsample, &mesh, local_rings,
+                        options.local_search_from_k});
     // GMDS minimises exactly this distortion, so the refined map is rarely lower in it; the
     // refined map is kept while it is still the same symmetry (mean d_Π to the original over
     // the samples at most δ) and not the identity: ZoomOut's smoothness brings the map closer
