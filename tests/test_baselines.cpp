@@ -146,6 +146,18 @@ TEST(BaselineZoomOut, PentapusRotationsNotFound) {
   EXPECT_LT(r.result.symmetries.size(), 10u);
 }
 
+// The functional map of the exact mirror `truth` on the first k0 eigenfunctions, plus noise
+// (uniform in ±0.25, seeded): a start ZoomOut must recover from.
+Eigen::MatrixXd noisy_mirror_start(const LaplaceEigenbasis& basis, const std::vector<int>& truth, int k0,
+                                   unsigned seed) {
+  const Eigen::Index n = basis.eigenvectors.rows();
+  Eigen::MatrixXd PT(n, k0);
+  for (Eigen::Index v = 0; v < n; ++v) PT.row(v) = basis.eigenvectors.row(truth[v]).head(k0);
+  Eigen::MatrixXd C0 = basis.eigenvectors.leftCols(k0).transpose() * basis.mass.asDiagonal() * PT;
+  std::srand(seed);
+  return C0 + 0.25 * Eigen::MatrixXd::Random(k0, k0);
+}
+
 // Involutive ZoomOut: from a noisy functional map of the humanoid's mirror, projecting each
 // C onto the involutions (C = Cᵀ, C² = I) gives a map that is its own inverse far more
 // closely, and no less accurate, than plain ZoomOut from the same start.
@@ -155,13 +167,9 @@ TEST(BaselineZoomOut, InvolutiveProjectionGivesAnInvolution) {
   EigenOptions eo;
   eo.count = 60;
   const LaplaceEigenbasis basis = laplace_eigenbasis(mesh, eo);
-  const int n = mesh.num_vertices(), k0 = 20;
+  const int n = mesh.num_vertices();
   const std::vector<int>& truth = g.symmetries[1];
-  Eigen::MatrixXd PT(n, k0);
-  for (int v = 0; v < n; ++v) PT.row(v) = basis.eigenvectors.row(truth[v]).head(k0);
-  Eigen::MatrixXd C0 = basis.eigenvectors.leftCols(k0).transpose() * basis.mass.asDiagonal() * PT;
-  std::srand(7);
-  C0 += 0.25 * Eigen::MatrixXd::Random(k0, k0);
+  const Eigen::MatrixXd C0 = noisy_mirror_start(basis, truth, 20, 7);
   const auto run = [&](bool involution) { return zoomout_refine(basis, C0, {60, 5, involution, zoomout_subsample(mesh, 400, 60)}); };
   const std::vector<int> plain = run(false), invol = run(true);
   const GeodesicSolver solver(mesh);
@@ -189,13 +197,9 @@ TEST(BaselineZoomOut, LocalSearchFollowsTheExhaustiveOne) {
   EigenOptions eo;
   eo.count = 80;
   const LaplaceEigenbasis basis = laplace_eigenbasis(mesh, eo);
-  const int n = mesh.num_vertices(), k0 = 20;
+  const int n = mesh.num_vertices();
   const std::vector<int>& truth = g.symmetries[1];
-  Eigen::MatrixXd PT(n, k0);
-  for (int v = 0; v < n; ++v) PT.row(v) = basis.eigenvectors.row(truth[v]).head(k0);
-  Eigen::MatrixXd C0 = basis.eigenvectors.leftCols(k0).transpose() * basis.mass.asDiagonal() * PT;
-  std::srand(11);
-  C0 += 0.25 * Eigen::MatrixXd::Random(k0, k0);
+  const Eigen::MatrixXd C0 = noisy_mirror_start(basis, truth, 20, 11);
   const std::vector<int> subsample = zoomout_subsample(mesh, 400, 80);
   ZoomOutRefineOptions exhaustive{80, 5, true, subsample};
   ZoomOutRefineOptions local = exhaustive;
