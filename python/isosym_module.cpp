@@ -204,8 +204,9 @@ PYBIND11_MODULE(isosym, m) {
       const GeodesicSolver solver(mesh);
       e = evaluate_map(solver, map, truth, diameter);
       floor = ground_truth_floor(solver, truth, diameter);
-      truth_local = local_pair_distortion(solver, truth, diameter);
-      map_local = local_pair_distortion(solver, truth, map, diameter);
+      const LocalPairDistortionMeter local(solver, truth, diameter);
+      truth_local = local.ground_truth();
+      map_local = local.of_map(map);
     }
     py::dict d;
     d["d_c"] = e.d_c;

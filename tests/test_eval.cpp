@@ -150,8 +150,15 @@ TEST(EvalCorrespondence, LocalPairDistortionSeesNoiseNotATranslation) {
   EXPECT_EQ(as_map.pairs, a.pairs);
   EXPECT_EQ(as_map.mean, a.mean);
   EXPECT_THROW(local_pair_distortion(solver, noisy, std::vector<int>{0, 1}, diameter), InvalidInput);
+  // One meter for the pairs and several maps gives the same figures as the separate calls.
+  const LocalPairDistortionMeter meter(solver, noisy, diameter, 0.15);
+  EXPECT_EQ(meter.ground_truth().mean, b.mean);
+  EXPECT_EQ(meter.ground_truth().pairs, b.pairs);
+  EXPECT_EQ(meter.of_map(shift_map).mean, a.mean);
+  EXPECT_THROW(meter.of_map(std::vector<int>{0, 1}), InvalidInput);
   shift_map[5] = -1;
   EXPECT_THROW(local_pair_distortion(solver, noisy, shift_map, diameter), InvalidInput);
+  EXPECT_THROW(meter.of_map(shift_map), InvalidInput);
 }
 
 TEST(EvalCorrespondence, StopRadiusFastPathEqualsFullMarching) {

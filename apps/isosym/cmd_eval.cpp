@@ -89,8 +89,9 @@ void run_eval(const EvalOptions& o) {
       within[threshold_key(err.thresholds[t])] = err.within[t];
     j["within"] = within;
     // Small-scale distortion of the ground truth and of the map on the same sources.
-    j["ground_truth_local_distortion"] = local_pair_distortion(solver, truth, diameter).mean;
-    j["local_distortion"] = local_pair_distortion(solver, truth, map, diameter).mean;
+    const LocalPairDistortionMeter local(solver, truth, diameter);
+    j["ground_truth_local_distortion"] = local.ground_truth().mean;
+    j["local_distortion"] = local.of_map(map).mean;
   } else {
     const LandmarkOrbits orbits = reading(
         {o.landmarks, o.orbits}, [&] { return read_landmark_orbits(o.landmarks, o.orbits, n); });

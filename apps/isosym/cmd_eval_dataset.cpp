@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 namespace isosym::cli {
@@ -83,7 +84,8 @@ struct ReflectionScore {
 };
 
 ReflectionScore score_reflection(const GeodesicSolver& solver, const SymmetryResult& r,
-                                 const GroundTruthPairs& gt, nlohmann::json& row) {
+                                 const GroundTruthPairs& gt, const LocalPairDistortionMeter& local,
+                                 nlohmann::json& row) {
   ReflectionScore score;
   score.index = best_reflection(r);
   if (score.index > 0) {
@@ -95,7 +97,7 @@ ReflectionScore score_reflection(const GeodesicSolver& solver, const SymmetryRes
     row["thresholds"] = e.thresholds;
     row["reflection_index"] = score.index;
     // The reflection's own small-scale distortion on the same sources as the ground truth's.
-    row["local_distortion"] = local_pair_distortion(solver, gt, r.symmetries[score.index].map, r.diameter).mean;
+    row["local_distortion"] = local.of_map(r.symmetries[score.index].map).mean;
   }
   row["d_c"] = score.d_c;
   row["within_0.05"] = score.within_05;
@@ -152,15 +154,19 @@ void run_methods_table(const std::vector<Shape>& shapes, const std::vector<std::
         pairs ? read_ground_truth_pairs(shape.src_vts, shape.dst_vts, mesh.num_vertices(), 1) : GroundTruthPairs{};
     nlohmann::json row = {{"shape", shape.name}, {"family", shape.family}, {"vertices", mesh.num_vertices()}};
     std::printf("%-14s %-7s", shape.name.c_str(), shape.family.c_str());
+    // The ground truth's small-scale distortion and each method's reflection's, on the same
+    // sources: their distance maps are computed once per shape.
+    std::optional<LocalPairDistortionMeter> local;
+    const double diameter = pairs ? approximate_geodesic_diameter(solver) : 0;
+    if (pairs) local.emplace(solver, gt, diameter);
     if (pairs && subdivide <= 0) {
-      const double diameter = approximate_geodesic_diameter(solver);
       const GroundTruthFloor floor = ground_truth_floor(solver, gt, diameter);
       const GroundTruthIsometry iso = ground_truth_isometry(solver, gt, diameter);
       row["d_c_floor"] = floor.d_c_floor;
       row["ground_truth_isometry"] = {{"distortion", iso.distortion},
                                       {"refined_distortion", iso.refined_distortion},
                                       {"moved", iso.moved}};
-      const LocalPairDistortion rough = local_pair_distortion(solver, gt, diameter);
+      const LocalPairDistortion rough = local->ground_truth();
       row["ground_truth_local_distortion"] = rough.mean;
       std::printf(" %7.4f %6.4f %6.4f", floor.d_c_floor, iso.moved, rough.mean);
     } else {
@@ -174,7 +180,7 @@ void run_methods_table(const std::vector<Shape>& shapes, const std::vector<std::
       nlohmann::json cell = {{"symmetries", r.symmetries.size()}, {"group", r.group.name}, {"time_s", seconds}};
       times[m].push_back(seconds);
       if (pairs) {
-        const ReflectionScore score = score_reflection(solver, r, gt, cell);
+        const ReflectionScore score = score_reflection(solver, r, gt, *local, cell);
         if (score.meets_target()) ++ok[m];
         dcs[m].push_back(score.index > 0 ? score.d_c : 1.0);  // a missing reflection counts as a failure
         std::printf(" | %-10s %7.4f %6.3f %3zu %6.1f", r.group.name.substr(0, 10).c_str(), score.d_c,

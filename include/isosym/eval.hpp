@@ -97,6 +97,24 @@ LocalPairDistortion local_pair_distortion(const GeodesicSolver& solver, const Gr
 LocalPairDistortion local_pair_distortion(const GeodesicSolver& solver, const GroundTruthPairs& truth,
                                           const std::vector<int>& map, double diameter,
                                           double radius_fraction = 0.02, int max_sources = 300);
+/// Both of the above for one set of pairs and any number of maps, the chosen sources' distance
+/// maps computed once (the functions above each compute them). Keeps references to `solver`
+/// and `truth`. \throws InvalidInput as local_pair_distortion.
+class LocalPairDistortionMeter {
+ public:
+  LocalPairDistortionMeter(const GeodesicSolver& solver, const GroundTruthPairs& truth, double diameter,
+                           double radius_fraction = 0.02, int max_sources = 300);
+  LocalPairDistortion ground_truth() const;               ///< the pairs themselves
+  LocalPairDistortion of_map(const std::vector<int>& map) const;  ///< src_k -> map[src_k]
+
+ private:
+  LocalPairDistortion score(const std::vector<int>& targets) const;  // one target per pair
+  const GeodesicSolver& solver_;
+  const GroundTruthPairs& truth_;
+  double diameter_, radius_;
+  std::vector<size_t> distinct_, chosen_;  // pair indices: one per distinct source; the strided k's
+  MatrixXfR source_maps_;                  // row c = d(src of chosen_[c], ·)
+};
 
 /// SHREC'07 landmarks: vertex ids (0-based) and the orbits of the symmetry group
 /// (`<class>.sym.info`: one orbit per line; single landmarks after the blank line are fixed).
