@@ -36,6 +36,7 @@ py::dict result_dict(const SymmetryResult& r) {
     d["map"] = int_array(s.map);
     d["local_asymmetry"] = Eigen::VectorXd(s.local_asymmetry);
     d["global_asymmetry"] = s.global_asymmetry;
+    d["seam_edges"] = s.seam_edges;
     syms.append(d);
   }
   py::dict group;
@@ -191,6 +192,12 @@ PYBIND11_MODULE(isosym, m) {
         "distortions / diameter (the part's and the full map's), 'tolerance', 'objective', "
         "'detected_on_vertices' (a mesh above simplify_above vertices is solved on a simplified copy of "
         "simplified_vertices and the results carried back; 0: solved on the mesh itself).");
+
+  m.def("map_seam_edges", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& map, double jump) {
+    return map_seam_edges(mesh_of(V, F), map, jump);
+  }, py::arg("V"), py::arg("F"), py::arg("map"), py::arg("jump_edge_lengths") = 8.0,
+        "Edges whose two images lie more than jump_edge_lengths mean edge lengths apart: 0 for a "
+        "continuous map, a seam's length in edges for a fold.");
 
   m.def("evaluate_map", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& map,
                            const std::vector<int>& src, const std::vector<int>& dst, double diameter) {

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <numeric>
 #include <set>
@@ -398,6 +399,67 @@ TEST(PolishGuard, RevertsAPatchSentAwayAndKeepsSmallMoves) {
   EXPECT_THROW(revert_local_departures(fps.maps, I.topRows(5), mirror, guarded, 8, 1.0), InvalidInput);
 }
 
+TEST(MapSeams, CountsTheEdgesATornMapPullsApart) {
+  const GeneratedShape shape = make_humanoid({});
+  const TriMesh mesh(shape.V, shape.F);
+  const std::vector<int>& mirror = shape.symmetries[1];
+  std::vector<int> identity(mesh.num_vertices());
+  std::iota(identity.begin(), identity.end(), 0);
+  EXPECT_EQ(map_seam_edges(mesh, identity), 0);
+  EXPECT_EQ(map_seam_edges(mesh, mirror), 0);
+  // Jitter by one ring (a polished map's rounding) tears nothing at 8 mean edge lengths.
+  std::vector<int> nudged = mirror;
+  for (int v = 0; v < mesh.num_vertices(); v += 3) nudged[v] = mesh.vertex_neighbors()[mesh.vv_offsets()[mirror[v]]];
+  EXPECT_EQ(map_seam_edges(mesh, nudged), 0);
+  // The upper body mirrored, the lower body kept: every cut edge off the midline is torn apart
+  // by twice its distance from it.
+  const double cut = 0.5 * (mesh.V().col(1).minCoeff() + mesh.V().col(1).maxCoeff());
+  const double h = mesh.edge_lengths().mean();
+  std::vector<int> torn = identity;
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    if (mesh.V()(v, 1) > cut) torn[v] = mirror[v];
+  int expected = 0;
+  for (int e = 0; e < mesh.num_edges(); ++e) {
+    const auto& ends = mesh.edges()[e];
+    const double limit = 8 * std::max(h, mesh.edge_lengths()[e]);
+    if ((mesh.V().row(torn[ends[0]]) - mesh.V().row(torn[ends[1]])).norm() > limit) ++expected;
+  }
+  const int seams = map_seam_edges(mesh, torn);
+  std::printf("torn humanoid: %d seam edges (%d edges)\n", seams, mesh.num_edges());
+  EXPECT_EQ(seams, expected);
+  EXPECT_GT(seams, 16);  // above the polish's limit at this size
+  EXPECT_LT(map_seam_edges(mesh, torn, 1e9), 1);
+  EXPECT_THROW(map_seam_edges(mesh, std::vector<int>(10, 0)), InvalidInput);
+  std::vector<int> out_of_range = identity;
+  out_of_range[3] = -1;
+  EXPECT_THROW(map_seam_edges(mesh, out_of_range), InvalidInput);
+}
+
+TEST(BaselineHybridRealData, DavidHalfTurnTornByThePolishIsDropped) {
+  // TOSCA david1's detection keeps a front-back half-turn glued to its reflection (mean sample
+  // distortion 0.012 of the diameter, as isometric as the pose's own reflection); polished,
+  // it tears 61-83 edges apart where the two halves meet, and the seam rule drops it.
+  const std::string path = test::tosca("david1");
+  ISOSYM_REQUIRE_SHARED(path);
+  const TriMesh mesh = read_mesh(path);
+  const SymmetryResult plain = detect_symmetries(mesh);
+  ZoomOutOptions keep_all;
+  keep_all.drop_seamed_maps = false;
+  const LaplaceEigenbasis basis = laplace_eigenbasis(mesh, spectral_refinement_eigen_options(mesh, keep_all));
+  const SymmetryResult kept = refine_symmetries_spectrally(mesh, plain, basis, keep_all);
+  const SymmetryResult dropped = refine_symmetries_spectrally(mesh, plain, basis, ZoomOutOptions{});
+  int most_kept = 0, most_dropped = 0;
+  for (size_t k = 1; k < kept.symmetries.size(); ++k) most_kept = std::max(most_kept, kept.symmetries[k].seam_edges);
+  for (size_t k = 1; k < dropped.symmetries.size(); ++k)
+    most_dropped = std::max(most_dropped, dropped.symmetries[k].seam_edges);
+  std::printf("david1: %zu maps, most torn %d edges without the rule; %zu maps, most torn %d with it\n",
+              kept.symmetries.size(), most_kept, dropped.symmetries.size(), most_dropped);
+  EXPECT_GT(most_kept, 16);
+  EXPECT_LE(most_dropped, 16);
+  EXPECT_LT(dropped.symmetries.size(), kept.symmetries.size());
+  for (const auto& s : dropped.symmetries) EXPECT_NE(s.kind, "rotation");
+}
+
 TEST(BaselineHybridRealData, MichaelReflectionSharperThanGmdsAlone) {
   const std::string path = test::tosca("michael0");
   ISOSYM_REQUIRE_SHARED(path);
@@ -495,6 +557,7 @@ TEST(BaselineHybridRealData, PolishDropsAMapThatIsNoHomeomorphism) {
   ZoomOutOptions keep_all;
   keep_all.polish_drop_relative = 1e9;
   keep_all.polish_require_group = false;
+  keep_all.drop_seamed_maps = false;
   const SymmetryResult all = refine_symmetries_spectrally(mesh, detected, keep_all);
   ASSERT_EQ(all.symmetries.size(), 3u);
   EXPECT_EQ(all.group.name, "inconsistent");
@@ -505,14 +568,24 @@ TEST(BaselineHybridRealData, PolishDropsAMapThatIsNoHomeomorphism) {
   EXPECT_GT(most, 1.5 * least);
   // The polished reflection is the one kept.
   EXPECT_NEAR(polished.symmetries[1].distortion_mean, least, 1e-9 * all.diameter);
-  // The detection's distortion decides which map goes, not the polished one: with the two
-  // detected figures swapped, the other map is kept.
+  // Without the seam rule, the detection's distortion decides which map goes, not the polished
+  // one: with the two detected figures swapped, the other map is kept.
   SymmetryResult swapped = detected;
   std::swap(swapped.symmetries[1].distortion_mean, swapped.symmetries[2].distortion_mean);
-  const SymmetryResult other = refine_symmetries_spectrally(mesh, swapped);
+  ZoomOutOptions no_seam_rule;
+  no_seam_rule.drop_seamed_maps = false;
+  const SymmetryResult other = refine_symmetries_spectrally(mesh, swapped, no_seam_rule);
   ASSERT_EQ(other.symmetries.size(), 2u);
   EXPECT_NE(other.symmetries[1].map, polished.symmetries[1].map);
   EXPECT_NEAR(other.symmetries[1].distortion_mean, most, 1e-9 * all.diameter);
+  // The seam rule drops the half-reflection first: it tears the surface, the reflection does not.
+  std::printf("victoria1: the kept map tears %d edges, the other %d\n", polished.symmetries[1].seam_edges,
+              other.symmetries[1].seam_edges);
+  EXPECT_LE(polished.symmetries[1].seam_edges, 16);
+  EXPECT_GT(other.symmetries[1].seam_edges, 16);
+  const SymmetryResult seam_ruled = refine_symmetries_spectrally(mesh, swapped);
+  ASSERT_EQ(seam_ruled.symmetries.size(), 2u);
+  EXPECT_EQ(seam_ruled.symmetries[1].map, polished.symmetries[1].map);
 }
 
 // An open surface, as a face or head scan is: michael0 cropped to the geodesic ball of a

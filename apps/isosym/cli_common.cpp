@@ -105,6 +105,13 @@ void add_zoomout_options(CLI::App& cmd, ZoomOutOptions& options) {
                  "isosym: a polished image departs when it fits the detected sample images worse than the "
                  "detected image by more than this many covering radii")
       ->capture_default_str();
+  cmd.add_flag_callback(
+      "--no-seam-drop", [&options] { options.drop_seamed_maps = false; },
+      "isosym: keep a polished map that tears edges apart (a fold; by default it is dropped)");
+  cmd.add_option("--seam-max-edges", options.seam_max_edges,
+                 "isosym: a polished map is dropped when more edges than this (at 5000 vertices; "
+                 "x #V/5000 above) have images over 8 mean edge lengths apart")
+      ->capture_default_str();
 }
 
 void add_simplify_options(CLI::App& cmd, int& simplify_above, int& simplified_vertices) {

@@ -128,6 +128,7 @@ void add_detect_commands(CLI::App& app) {
                       {"distortion_mean_raw", s.distortion_mean},
                       {"global_asymmetry", s.global_asymmetry / r.diameter},
                       {"global_asymmetry_raw", s.global_asymmetry},
+                      {"seam_edges", s.seam_edges},
                       {"map", map_file},
                       {"asymmetry", asym_file},
                       {"ply", ply_file}});

@@ -168,6 +168,17 @@ struct ZoomOutOptions {
   bool guard_departures = true;
   int guard_neighbors = 8;             ///< nearest samples fitting each vertex
   double guard_tolerance_factor = 1.0; ///< × the covering radius R
+  /// refine_symmetries_spectrally only: a polished map tearing more than seam_max_edges edges
+  /// (map_seam_edges at seam_jump mean edge lengths; the count is for 5000 vertices and grows
+  /// with #V / 5000: ZoomOut's 200 eigenfunctions smooth a fold over a fixed area, not a fixed
+  /// number of rings) is no homeomorphism and is dropped. Measured on TOSCA/FAUST/SHREC'07 at
+  /// 5k: true symmetries 0-3, david1's half-turn 35, victoria1's half-reflection 125, cat2's
+  /// fold 18 (at accept_cap 0.016), SHREC 125's "other" 7; Loop-subdivided to 20k: true 0-47
+  /// (SHREC 121's reflection, with two small glitches), david1's half-turn 387, SHREC 9's
+  /// spurious rotation 224.
+  bool drop_seamed_maps = true;
+  double seam_jump = 8.0;
+  int seam_max_edges = 16;
   MapMeasureOptions measure;
   /// count is raised to k_final. ZoomOut needs no guard against a missed copy of a repeated
   /// eigenvalue near k_final, so the Lanczos margin is 5% (1.0 s instead of 1.7 s at 250).

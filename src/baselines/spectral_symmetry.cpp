@@ -595,7 +595,9 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
                               : std::max(options.local_search_rings,
                                          static_cast<int>(std::lround(options.local_search_rings *
                                                                       std::sqrt(n / 5000.0))));
+  const int seam_limit = static_cast<int>(std::lround(options.seam_max_edges * std::max(1.0, n / 5000.0)));
   std::vector<std::vector<int>> maps;
+  std::vector<double> detected_distortions;  // of maps[k], before the polish
   double t_orientation = 0;
   for (size_t k = 1; k < detected.symmetries.size(); ++k) {
     report_progress(progress, "zoomout", double(k - 1) / detected.symmetries.size());
@@ -643,7 +645,16 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
            k, rep.wrong_faces_before, rep.wrong_faces_after, rep.regions, rep.repaired_vertices);
       t_orientation += seconds_since(t_repair);
     }
+    if (options.drop_seamed_maps) {
+      const int seams = map_seam_edges(mesh, final_map, options.seam_jump);
+      if (seams > seam_limit) {
+        logf(options.log, "spectral refinement: symmetry %zu tears %d edges (limit %d): no homeomorphism, dropped", k,
+             seams, seam_limit);
+        continue;
+      }
+    }
     maps.push_back(std::move(final_map));
+    detected_distortions.push_back(detected.symmetries[k].distortion_mean);
   }
   report_progress(progress, "zoomout", 1.0);
   const double t_zoomout = seconds_since(t);
@@ -675,7 +686,7 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
   // reflection 0.0079 before, 0.029 after; the half-reflection 0.0104 before).
   const auto detected_distortion = [&](const std::vector<int>& polished) {
     for (size_t k = 0; k < maps.size(); ++k)
-      if (maps[k] == polished) return detected.symmetries[k + 1].distortion_mean;
+      if (maps[k] == polished) return detected_distortions[k];
     return std::numeric_limits<double>::infinity();  // not reached: measure keeps maps as given
   };
   while (options.polish_require_group && r.group.name == "inconsistent" && r.symmetries.size() > 2) {

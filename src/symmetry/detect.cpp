@@ -191,6 +191,7 @@ Built build_symmetry(Context& c, const std::vector<int>& image_vertices, double 
   sample_distortion(c.mesh, c.fps.D, I, images, s.distortion_max, s.distortion_mean);
   s.local_asymmetry = local_asymmetry(c.fps.maps, I, s.map, &s.global_asymmetry);
   s.orientation_reversing = reverses_orientation(c, images);
+  s.seam_edges = map_seam_edges(c.mesh, s.map);
   return Built::kRefined;
 }
 

@@ -71,6 +71,13 @@ e = isosym.evaluate_map(V, F, refl, list(range(n)), list(refl), float(D.max()))
 check(e["d_c"] == 0 and e["within"][0] == 1 and e["d_c_floor"] == 0, "exact map scores d_C 0")
 check(e["local_distortion"] == e["ground_truth_local_distortion"], "the exact map is as smooth as its ground truth")
 
+# Seams: the pentapus's symmetries tear nothing; a map gluing a reflection on one half to the
+# identity on the other tears the cut.
+check(all(s["seam_edges"] == 0 for s in r["symmetries"]), "no detected symmetry tears an edge")
+glued = np.where(V[:, 0] > 0.5 * (V[:, 0].min() + V[:, 0].max()), refl, np.arange(n))
+check(isosym.map_seam_edges(V, F, refl) == 0 and isosym.map_seam_edges(V, F, glued) > 16,
+      "map_seam_edges: %d for the glued map" % isosym.map_seam_edges(V, F, glued))
+
 # Files: write, read back, and a clear error for a bad file.
 with tempfile.TemporaryDirectory() as tmp:
     path = os.path.join(tmp, "p.off")
