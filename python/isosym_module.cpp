@@ -196,8 +196,8 @@ PYBIND11_MODULE(isosym, m) {
   m.def("map_seam_edges", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& map, double jump) {
     return map_seam_edges(mesh_of(V, F), map, jump);
   }, py::arg("V"), py::arg("F"), py::arg("map"), py::arg("jump_edge_lengths") = 8.0,
-        "Edges whose two images lie more than jump_edge_lengths mean edge lengths apart: 0 for a "
-        "continuous map, a seam's length in edges for a fold.");
+        "Edges (u, v) whose images lie more than jump_edge_lengths x max(mean edge length, |u - v|) "
+        "apart: 0 for a continuous map, about a seam's length in edges for a fold.");
 
   m.def("evaluate_map", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& map,
                            const std::vector<int>& src, const std::vector<int>& dst, double diameter) {
