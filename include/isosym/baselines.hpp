@@ -28,6 +28,7 @@ struct MapMeasureOptions {
   double delta_factor = 1.5;  ///< two maps are the same when d_Π (mean form) <= factor × R
   int max_finite_order = 12;  ///< as SymmetryOptions::max_finite_order
   int max_symmetries = 32;    ///< as SymmetryOptions::max_symmetries (a quarter of it is "many" maps)
+  double seam_jump = 8.0;     ///< Symmetry::seam_edges is map_seam_edges(mesh, map, seam_jump)
 };
 
 /// Measures dense self-maps (map[v] = image of v) and classifies them: duplicates (within δ
@@ -169,7 +170,7 @@ struct ZoomOutOptions {
   int guard_neighbors = 8;             ///< nearest samples fitting each vertex
   double guard_tolerance_factor = 1.0; ///< × the covering radius R
   /// refine_symmetries_spectrally only: a polished map tearing more than seam_max_edges edges
-  /// (map_seam_edges at seam_jump mean edge lengths; the count is for 5000 vertices and grows
+  /// (Symmetry::seam_edges, at measure.seam_jump; the count is for 5000 vertices and grows
   /// with #V / 5000: ZoomOut's 200 eigenfunctions smooth a fold over a fixed area, not a fixed
   /// number of rings) is no homeomorphism and is dropped. Measured on TOSCA/FAUST/SHREC'07 at
   /// 5k: true symmetries 0-3, david1's half-turn 35, victoria1's half-reflection 125, cat2's
@@ -177,7 +178,6 @@ struct ZoomOutOptions {
   /// (SHREC 121's reflection, with two small glitches), david1's half-turn 387, SHREC 9's
   /// spurious rotation 224.
   bool drop_seamed_maps = true;
-  double seam_jump = 8.0;
   int seam_max_edges = 16;
   MapMeasureOptions measure;
   /// count is raised to k_final. ZoomOut needs no guard against a missed copy of a repeated

@@ -70,7 +70,7 @@ struct Symmetry {
   double distortion_mean = 0;
   Eigen::VectorXd local_asymmetry;          ///< per vertex, absolute units (see local_asymmetry())
   double global_asymmetry = 0;              ///< Sec. 2.5: max over vertices and samples
-  int seam_edges = 0;                       ///< map_seam_edges(mesh, map) at its default jump
+  int seam_edges = 0;                       ///< map_seam_edges(mesh, map); measure_symmetries: at MapMeasureOptions::seam_jump
 };
 
 struct SymmetryResult {

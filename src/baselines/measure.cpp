@@ -186,7 +186,7 @@ SymmetryResult measure_symmetries(const GeodesicSolver& solver, const FarthestPo
     s.distortion_mean = M > 1 ? sum / (double(M) * (M - 1)) : 0;
     s.local_asymmetry = local_asymmetry(fps.maps, I, map, &s.global_asymmetry);
     s.orientation_reversing = reverses_orientation(mesh, normals, fps, map);
-    s.seam_edges = map_seam_edges(mesh, map);
+    s.seam_edges = map_seam_edges(mesh, map, options.seam_jump);
     syms.push_back(std::move(s));
     image_maps.push_back(std::move(I));
   }

@@ -646,7 +646,7 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
       t_orientation += seconds_since(t_repair);
     }
     if (options.drop_seamed_maps) {
-      const int seams = map_seam_edges(mesh, final_map, options.seam_jump);
+      const int seams = map_seam_edges(mesh, final_map, options.measure.seam_jump);
       if (seams > seam_limit) {
         logf(options.log, "spectral refinement: symmetry %zu tears %d edges (limit %d): no homeomorphism, dropped", k,
              seams, seam_limit);
