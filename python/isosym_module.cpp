@@ -228,4 +228,29 @@ PYBIND11_MODULE(isosym, m) {
         "Correspondence error of a vertex map against 0-based ground-truth pairs (SPEC §9), "
         "with the least d_C any map can score on them and the small-scale distortion "
         "(local_pair_distortion) of the ground truth and of the map on the same sources.");
+
+  m.def("polish_ground_truth", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& src,
+                                  const std::vector<int>& dst, double diameter) {
+    const TriMesh mesh = mesh_of(V, F);
+    GroundTruthPairs truth{src, dst};
+    GroundTruthPolish p;
+    {
+      py::gil_scoped_release release;
+      const GeodesicSolver solver(mesh);
+      p = polish_ground_truth(solver, truth, diameter);
+    }
+    py::dict d;
+    d["start"] = p.start;
+    d["polished"] = p.polished;
+    d["start_d_c"] = p.start_error.d_c;
+    d["d_c"] = p.polished_error.d_c;
+    d["within"] = p.polished_error.within;
+    d["start_distortion"] = p.start_distortion;
+    d["distortion"] = p.polished_distortion;
+    d["seam_edges"] = p.polished_seam_edges;
+    return d;
+  }, py::arg("V"), py::arg("F"), py::arg("src"), py::arg("dst"), py::arg("diameter"),
+        "The ground truth's dense map (0-based pairs) polished by isosym's spectral refinement, "
+        "as isosym's own reflection would be: the d_C the pipeline's last stage makes of the "
+        "right answer.");
 }

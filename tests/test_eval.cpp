@@ -326,6 +326,76 @@ TEST(EvalTosca, GroundTruthIsometryGapIsSmallOnToscaLargeOnFaust) {
   EXPECT_GT(moved[1], 3 * moved[0]);
 }
 
+// The ground truth as a dense map: listed sources keep their first target, the rest inherit
+// the target of the nearest listed source along edges.
+TEST(EvalCorrespondence, GroundTruthVertexMapFillsUnlistedVertices) {
+  const int nx = 10;
+  const TriMesh mesh(grid_vertices(nx, nx, 1.0, 1.0), grid_faces(nx, nx));
+  const int n = mesh.num_vertices();
+  // The mirror x -> 1 - x, listed on the columns i <= 3 only; column 0 twice (second target off).
+  GroundTruthPairs truth;
+  const auto mirror = [&](int v) { return (v / (nx + 1)) * (nx + 1) + nx - v % (nx + 1); };
+  for (int v = 0; v < n; ++v)
+    if (v % (nx + 1) <= 3) {
+      truth.src.push_back(v);
+      truth.dst.push_back(mirror(v));
+    }
+  for (int j = 0; j <= nx; ++j) {
+    truth.src.push_back(j * (nx + 1));
+    truth.dst.push_back(0);
+  }
+  const std::vector<int> map = ground_truth_vertex_map(mesh, truth);
+  ASSERT_EQ(static_cast<int>(map.size()), n);
+  for (int v = 0; v < n; ++v) {
+    const int i = v % (nx + 1), j = v / (nx + 1);
+    if (i <= 3) {
+      EXPECT_EQ(map[v], mirror(v)) << v;  // the first target, not the second
+    } else {
+      // Nearest listed source along edges: column 3 of the same row, whose target is the
+      // mirror of (3, j).
+      EXPECT_EQ(map[v], mirror(j * (nx + 1) + 3)) << v;
+    }
+  }
+  EXPECT_THROW(ground_truth_vertex_map(mesh, GroundTruthPairs{}), InvalidInput);
+  GroundTruthPairs bad{{0}, {n}};
+  EXPECT_THROW(ground_truth_vertex_map(mesh, bad), InvalidInput);
+}
+
+// Started from the ground truth itself, the spectral polish stays on michael0's (an isometric
+// pose) but leaves FAUST's, whose ground truth is no isometry: there the pipeline's own d_C
+// (0.013) is about what the polish makes of the right answer.
+TEST(EvalTosca, PolishKeepsTheGroundTruthOnToscaLeavesItOnFaust) {
+  const std::string michael = tosca("michael0");
+  const std::string faust_shape = faust("tr_reg_000");
+  ISOSYM_REQUIRE_SHARED(michael);
+  ISOSYM_REQUIRE_SHARED(faust_shape);
+  double polished[2] = {0, 0}, start[2] = {0, 0};
+  int k = 0;
+  for (const std::string& off : {michael, faust_shape}) {
+    const MeshWithTruth shape = read_mesh_with_truth(off);
+    const GeodesicSolver solver(shape.mesh);
+    const double diameter = approximate_geodesic_diameter(solver);
+    const GroundTruthPolish p = polish_ground_truth(solver, shape.truth, diameter);
+    const GroundTruthFloor floor = ground_truth_floor(solver, shape.truth, diameter);
+    std::printf("%s: ground truth d_C %.4f (floor %.4f), distortion %.4f; polished d_C %.4f, distortion %.4f, "
+                "%d torn edges\n",
+                shape.name.c_str(), p.start_error.d_c, floor.d_c_floor, p.start_distortion, p.polished_error.d_c,
+                p.polished_distortion, p.polished_seam_edges);
+    // The dense map is the pairs (first target of each source): at the floor when no source
+    // has three or more targets, just above it otherwise (FAUST).
+    EXPECT_GE(p.start_error.d_c, floor.d_c_floor * 0.98);
+    EXPECT_LE(p.start_error.d_c, floor.d_c_floor + 5e-4);
+    EXPECT_GT(p.start_distortion, 0.0);
+    EXPECT_NE(p.polished, p.start);                 // the polish ran and moved something
+    EXPECT_LT(p.polished_distortion, p.start_distortion);  // towards an isometry
+    polished[k] = p.polished_error.d_c;
+    start[k++] = p.start_error.d_c;
+  }
+  EXPECT_LT(polished[0], 0.004);  // michael0
+  EXPECT_GT(polished[1], 0.009);  // tr_reg_000
+  EXPECT_GT(polished[1] - start[1], 3 * (polished[0] - start[0]));
+}
+
 // FAUST's ground truth is noisy at a small scale: sources 0.02 of the diameter apart have
 // targets whose distance is off by three times as much as on TOSCA michael0.
 TEST(EvalTosca, GroundTruthIsLocallyRougherOnFaust) {
@@ -540,6 +610,18 @@ TEST(EvalDatasetCli, RowsFloorAndSummary) {
   const auto& cell = o["rows"][0]["isosym-gmds"];
   EXPECT_GE(cell["orbit_preserving_maps"].get<int>(), 1);  // the identity at least
   EXPECT_LT(cell["landmark_permutations"].get<int>(), cell["orbit_preserving_maps"].get<int>());
+
+  // --polish-ground-truth: the gt-pol column and its JSON.
+  const iotest::CliRun pol = iotest::run_cli(
+      "eval-dataset --data " + data + " --only michael0 --polish-ground-truth -q --json " + dir.file("p.json"), dir);
+  ASSERT_EQ(pol.code, 0) << pol.err;
+  EXPECT_NE(pol.out.find("gt-pol"), std::string::npos) << pol.out;
+  const nlohmann::json pj = nlohmann::json::parse(iotest::read_raw(dir.file("p.json")));
+  const auto& gp = pj["rows"][0]["ground_truth_polished"];
+  EXPECT_GT(gp["d_c"].get<double>(), gp["start_d_c"].get<double>());
+  EXPECT_LT(gp["d_c"].get<double>(), 0.004);
+  EXPECT_LT(gp["distortion"].get<double>(), gp["start_distortion"].get<double>());
+  EXPECT_FALSE(row.contains("ground_truth_polished"));  // only when asked
 
   const iotest::CliRun bad = iotest::run_cli("eval-dataset --data " + data + " --methods nope -q", dir);
   EXPECT_NE(bad.code, 0);

@@ -145,6 +145,10 @@ void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
   cmd.add_option("--accept-cap", options.accept_cap,
                   "Never accept a map above this mean distortion (fraction of the diameter)")
       ->capture_default_str();
+  cmd.add_option("--gmds-sigma", options.gmds_weight_sigma,
+                  "GMDS stress weights exp(-(d_ij / sigma)^2), sigma as a fraction of the diameter "
+                  "(<= 0: unweighted)")
+      ->capture_default_str();
   cmd.add_option("--seed", options.seed, "Seed of every randomised step")->capture_default_str();
   cmd.add_flag("--no-refine", [&options](int64_t) { options.refine = false; }, "Skip GMDS refinement");
   cmd.add_flag("--no-completion", [&options](int64_t) { options.complete = false; },

@@ -128,11 +128,12 @@ LandmarkScore score_landmarks(const GeodesicSolver& solver, const SymmetryResult
 // gap and rough columns describe the ground truth on the original meshes and are left out then.
 void run_methods_table(const std::vector<Shape>& shapes, const std::vector<std::string>& methods,
                        const std::string& filter, const MethodOptions& mo, bool quiet,
-                       const std::string& json_out, int subdivide) {
+                       const std::string& json_out, int subdivide, bool polish_truth) {
   nlohmann::json rows = nlohmann::json::array();
   std::map<std::string, std::vector<double>> dcs, times;
   std::map<std::string, int> ok;
   std::printf("%-14s %-7s %7s %6s %6s", "shape", "family", "floor", "gap", "rough");
+  if (polish_truth) std::printf(" %7s", "gt-pol");
   for (const auto& m : methods) std::printf(" | %-10s %7s %6s %3s %6s", m.c_str(), "d_C", "<=0.05", "#", "time");
   std::printf("\n");
   int reflection_shapes = 0;
@@ -171,6 +172,18 @@ void run_methods_table(const std::vector<Shape>& shapes, const std::vector<std::
       std::printf(" %7.4f %6.4f %6.4f", floor.d_c_floor, iso.moved, rough.mean);
     } else {
       std::printf(" %7s %6s %6s", "", "", "");
+    }
+    if (polish_truth && pairs) {
+      const GroundTruthPolish p = polish_ground_truth(solver, gt, diameter, mo.zoomout);
+      row["ground_truth_polished"] = {{"d_c", p.polished_error.d_c},
+                                      {"within_0.05", p.polished_error.within[2]},
+                                      {"distortion", p.polished_distortion},
+                                      {"seam_edges", p.polished_seam_edges},
+                                      {"start_d_c", p.start_error.d_c},
+                                      {"start_distortion", p.start_distortion}};
+      std::printf(" %7.4f", p.polished_error.d_c);
+    } else if (polish_truth) {
+      std::printf(" %7s", "");
     }
     for (const auto& m : methods) {
       if (!quiet) std::fprintf(stderr, "eval-dataset: %s / %s\n", shape.name.c_str(), m.c_str());
@@ -241,11 +254,16 @@ void add_eval_dataset_command(CLI::App& app) {
                   "large meshes; the floor, gap and rough columns are then left out")
       ->check(CLI::Range(0, 3))
       ->capture_default_str();
+  auto polish_truth = std::make_shared<bool>(false);
+  cmd->add_flag("--polish-ground-truth", *polish_truth,
+                "Also polish each reflection's ground truth as isosym's own map (polish_ground_truth) "
+                "and print its d_C (column gt-pol): how far the spectral refinement carries even the "
+                "right answer");
   cmd->add_flag("-q,--quiet", *quiet, "No progress on stderr");
   cmd->add_flag("-v,--verbose", [opts](int64_t) {
     opts->log = [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); };
   }, "Log each detection stage on stderr");
-  cmd->callback([data, json_out, filter, opts, quiet, methods, zoomout, simplify, subdivide] {
+  cmd->callback([data, json_out, filter, opts, quiet, methods, zoomout, simplify, subdivide, polish_truth] {
     const std::vector<Shape> shapes = dataset_shapes(*data);
     if (shapes.empty()) throw InvalidInput(*data + ": no shapes with ground truth found");
     MethodOptions mo = *simplify;
@@ -266,7 +284,7 @@ void add_eval_dataset_command(CLI::App& app) {
         list.push_back(m);
       }
     }
-    run_methods_table(shapes, list, *filter, mo, *quiet, *json_out, *subdivide);
+    run_methods_table(shapes, list, *filter, mo, *quiet, *json_out, *subdivide, *polish_truth);
   });
 }
 

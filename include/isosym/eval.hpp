@@ -3,6 +3,7 @@
 // "% within geodesic error e" curve, landmark orbits for rotation groups.
 #pragma once
 
+#include "isosym/baselines.hpp"
 #include "isosym/geodesic.hpp"
 
 #include <string>
@@ -115,6 +116,31 @@ class LocalPairDistortionMeter {
   std::vector<size_t> distinct_, chosen_;  // pair indices: one per distinct source; the strided k's
   MatrixXfR source_maps_;                  // row c = d(src of chosen_[c], ·)
 };
+
+/// The ground truth as a dense self-map: each listed source takes its first target; every other
+/// vertex the target of its nearest listed source along mesh edges (Dijkstra).
+/// \throws InvalidInput when there are no pairs or a pair is out of range.
+std::vector<int> ground_truth_vertex_map(const TriMesh& mesh, const GroundTruthPairs& truth);
+
+/// What the default pipeline's last stage does to the ground truth itself: the ground truth's
+/// dense map (ground_truth_vertex_map), measured as a symmetry, goes through
+/// refine_symmetries_spectrally as isosym's own reflection would (its drop rules off, so a map
+/// always comes out). Where the ground truth is not the most isometric map near it, the polish
+/// leaves it: a d_C the pipeline should not be expected to beat (measured 2026-12-13 on the 5k
+/// shapes: michael0 0.0028, centaur1 0.0094, FAUST tr_reg_000 0.0125, cat2 0.021).
+struct GroundTruthPolish {
+  std::vector<int> start;             ///< ground_truth_vertex_map
+  std::vector<int> polished;          ///< the polish's map (start itself if the polish kept it)
+  CorrespondenceError start_error;    ///< of `start` on the pairs (about the floor)
+  CorrespondenceError polished_error;
+  double start_distortion = 0;        ///< mean sample distortion (Eq. 8), fraction of the diameter
+  double polished_distortion = 0;
+  int polished_seam_edges = 0;        ///< map_seam_edges of the polished map
+};
+/// \param diameter  the d_C normaliser (absolute units)
+/// \throws InvalidInput as ground_truth_vertex_map, or when the diameter is not positive.
+GroundTruthPolish polish_ground_truth(const GeodesicSolver& solver, const GroundTruthPairs& truth,
+                                      double diameter, const ZoomOutOptions& options = {});
 
 /// SHREC'07 landmarks: vertex ids (0-based) and the orbits of the symmetry group
 /// (`<class>.sym.info`: one orbit per line; single landmarks after the blank line are fixed).

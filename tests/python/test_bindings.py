@@ -144,6 +144,11 @@ if args.shared and os.path.exists(off):
         check(0 < e["local_distortion"] < 0.003 and 0 < e["ground_truth_local_distortion"] < 0.003,
               "small-scale distortion: map %.4f, ground truth %.4f" % (e["local_distortion"],
                                                                      e["ground_truth_local_distortion"]))
+    # The ground truth polished as isosym's reflection: close to isosym's own d_C on michael0.
+    p = isosym.polish_ground_truth(V, F, src, dst, r["diameter"])
+    check(len(p["polished"]) == len(V) and p["start_d_c"] < p["d_c"] < 0.004,
+          "polished ground truth: d_C %.4f from %.4f" % (p["d_c"], p["start_d_c"]))
+    check(p["distortion"] < p["start_distortion"], "the polish lowers the ground truth's distortion")
 else:
     print("SKIPPED real-data part: ../shared/data not found")
 
