@@ -53,6 +53,7 @@ py::dict result_dict(const SymmetryResult& r) {
   out["diameter"] = r.diameter;
   out["covering_radius"] = r.covering_radius;
   out["timings_s"] = r.timings_s;
+  out["warnings"] = r.warnings;
   return out;
 }
 
@@ -134,7 +135,8 @@ PYBIND11_MODULE(isosym, m) {
         "'symmetries' (identity first; kind, order, distortions / diameter, dense 'map', "
         "'local_asymmetry'), 'group' (name, order, generators, cayley), 'diameter', 'timings_s', "
         "'detected_on_vertices' (a mesh above simplify_above vertices is detected on a simplified "
-        "copy of simplified_vertices and the maps carried back; 0: detected on the mesh itself).");
+        "copy of simplified_vertices and the maps carried back; 0: detected on the mesh itself), "
+        "'warnings' (one line each, e.g. a map dropped because it carried back from the copy as junk).");
 
   m.def("cut_geodesic_ball", [](const MatrixV& V, const MatrixF& F, int vertex, double radius) {
     const TriMesh mesh = mesh_of(V, F);

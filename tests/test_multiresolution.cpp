@@ -160,6 +160,7 @@ TEST(Multiresolution, LargeMeshIsDetectedOnASimplifiedCopy) {
   ASSERT_EQ(r.group.name, "C2");
   EXPECT_EQ(r.symmetries[1].map.size(), size_t(fine.num_vertices()));
   EXPECT_LT(mean_image_gap(fine, r.symmetries[1].map, shape.symmetries[1]), 2 * mean_edge_length(fine));
+  EXPECT_TRUE(r.warnings.empty()) << r.warnings[0];
   // Below the threshold nothing is simplified.
   MethodOptions never;
   never.simplify_above = 0;
@@ -224,6 +225,32 @@ TEST(MultiresolutionRealData, SubdividedFaustKeepsItsHands) {
   ASSERT_EQ(e.within.size(), 5u);
   EXPECT_LE(e.d_c, 0.02);
   EXPECT_GE(e.within[4], 0.99);  // within 0.25 sqrt(area): nothing sent across the body
+}
+
+// SHREC'07 table 143 Loop-subdivided (37k vertices): edge collapse turns its flat top into
+// slivers, the copy's geodesics go wrong there, and its reflection carries back as junk (mean
+// distortion 0.056 of the diameter, 1800 torn edges; 0.0022 on the original mesh). It is
+// dropped with a warning instead of being reported; at full resolution the group is C2xC2.
+TEST(MultiresolutionRealData, JunkCarriedBackFromTheCopyIsDroppedWithAWarning) {
+  const std::string off = test::shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/Meshes/143.off");
+  ISOSYM_REQUIRE_SHARED(off);
+  const TriMesh original = read_mesh(off);
+  MatrixV V = original.V();
+  MatrixF F = original.F();
+  subdivide_loop(V, F);
+  const TriMesh fine(std::move(V), std::move(F));
+  const SymmetryResult r = detect_symmetries_with("isosym", fine);
+  std::printf("table 143 at %d vertices (detected on %d): %s, %zu warning(s)%s%s\n", fine.num_vertices(),
+              r.detected_on_vertices, r.group.name.c_str(), r.warnings.size(), r.warnings.empty() ? "" : ": ",
+              r.warnings.empty() ? "" : r.warnings[0].c_str());
+  EXPECT_GT(r.detected_on_vertices, 0);
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_NE(r.warnings[0].find("was dropped"), std::string::npos);
+  EXPECT_NE(r.warnings[0].find("--simplify-above 0"), std::string::npos);
+  // What is left is no junk: within the polish's own limit, twice the copy's acceptance
+  // threshold, which is at most accept_cap (0.012 of the diameter).
+  for (size_t k = 1; k < r.symmetries.size(); ++k)
+    EXPECT_LE(r.symmetries[k].distortion_mean / r.diameter, 2 * SymmetryOptions{}.accept_cap) << k;
 }
 
 // Two plates touching at one corner (a non-manifold vertex): simplified and detected without

@@ -85,6 +85,7 @@ void add_detect_commands(CLI::App& app) {
         {"anchors", opts->anchors},
         {"candidates", opts->candidates},
         {"epsilon", r.epsilon},
+        {"epsilon_factor", opts->epsilon_factor},
         {"epsilon_over_diameter", r.epsilon / r.diameter},
         {"epsilon_over_R", r.epsilon / r.covering_radius},
         {"delta", r.delta},
@@ -100,11 +101,26 @@ void add_detect_commands(CLI::App& app) {
         {"max_symmetries", opts->max_symmetries},
         {"refine", opts->refine},
         {"gmds_iterations", opts->gmds_iterations},
+        {"gmds_weight_sigma_over_diameter", opts->gmds_weight_sigma},
         {"complete", opts->complete},
         {"dense_neighbors", opts->dense_neighbors},
         {"seed", opts->seed},
         {"simplify_above", mo->simplify_above},
         {"detected_on_vertices", r.detected_on_vertices > 0 ? r.detected_on_vertices : mesh.num_vertices()}};
+    if (*method == "isosym" || *method == "zoomout") {
+      const ZoomOutOptions& z = mo->zoomout;
+      report["parameters"]["zoomout"] = {{"k_final", z.k_final},
+                                         {"step", z.step},
+                                         {"subsample", z.subsample},
+                                         {"local_search_rings", z.local_search_rings},
+                                         {"local_search_from_k", z.local_search_from_k},
+                                         {"repair_orientation", z.repair_orientation},
+                                         {"guard_departures", z.guard_departures},
+                                         {"guard_tolerance_over_R", z.guard_tolerance_factor},
+                                         {"drop_seamed_maps", z.drop_seamed_maps},
+                                         {"seam_max_edges_at_5000_vertices", z.seam_max_edges},
+                                         {"seam_jump", z.measure.seam_jump}};
+    }
     nlohmann::json list = nlohmann::json::array();
     for (size_t k = 0; k < r.symmetries.size(); ++k) {
       const Symmetry& s = r.symmetries[k];
@@ -137,6 +153,7 @@ void add_detect_commands(CLI::App& app) {
     report["group"] = group_json(r.group);
     report["coarse_candidates"] = r.coarse_candidates;
     report["refined_candidates"] = r.refined_candidates;
+    report["warnings"] = r.warnings;
     nlohmann::json timings(r.timings_s);
     report["timings_s"] = timings;
     write_text_file((fs::path(*out) / "report.json").string(), report.dump(2) + "\n");
@@ -147,6 +164,8 @@ void add_detect_commands(CLI::App& app) {
                               {"group", r.group.name},
                               {"total_s", r.timings_s.at("total")}};
     if (*html) summary["report_html"] = make_report(*out, false);
+    // Not progress: shown under --quiet too.
+    for (const std::string& w : r.warnings) std::fprintf(stderr, "warning: %s: %s\n", in->path.c_str(), w.c_str());
     print_json(summary);
     if (*require && r.symmetries.size() < 2)
       throw ExitError(kNoSymmetry, in->path + ": no symmetry other than the identity was found");

@@ -191,6 +191,12 @@ void run_methods_table(const std::vector<Shape>& shapes, const std::vector<std::
       const SymmetryResult r = detect_symmetries_with(m, mesh, mo);
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       nlohmann::json cell = {{"symmetries", r.symmetries.size()}, {"group", r.group.name}, {"time_s", seconds}};
+      // Each map as report.json lists it (distortion as a fraction of the diameter).
+      for (const auto& s : r.symmetries)
+        cell["maps"].push_back({{"kind", s.kind},
+                                {"order", s.order},
+                                {"distortion_mean", s.distortion_mean / r.diameter},
+                                {"seam_edges", s.seam_edges}});
       times[m].push_back(seconds);
       if (pairs) {
         const ReflectionScore score = score_reflection(solver, r, gt, *local, cell);

@@ -87,6 +87,9 @@ struct SymmetryResult {
   int coarse_candidates = 0;         ///< B&B solutions before local-minimum filtering
   int refined_candidates = 0;        ///< coarse maps refined by GMDS
   int detected_on_vertices = 0;      ///< vertices of the simplified mesh the maps were found on; 0: the mesh itself
+  /// Results the user should know about though nothing failed (one line each), e.g. a map
+  /// found on the simplified copy and dropped because it carried back as junk.
+  std::vector<std::string> warnings;
   std::map<std::string, double> timings_s;
 };
 

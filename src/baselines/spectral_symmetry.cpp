@@ -703,6 +703,12 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
       if (k != worst) kept.push_back(r.symmetries[k].map);
     r = measure_symmetries(solver, fps, kept, options.measure);
   }
+  // What the detection used and found stays on record (report.json's parameters).
+  r.epsilon = detected.epsilon;
+  r.accept_distortion = detected.accept_distortion;
+  r.coarse_candidates = detected.coarse_candidates;
+  r.refined_candidates = detected.refined_candidates;
+  r.warnings = detected.warnings;
   r.timings_s = detected.timings_s;
   r.timings_s["spectral_zoomout"] = t_zoomout - t_orientation;
   r.timings_s["spectral_orientation_repair"] = t_orientation;

@@ -1,0 +1,108 @@
+// SPDX-License-Identifier: MPL-2.0
+// `isosym detect`: report.json and the files it names, the parameters actually used, exit codes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "io_test_helpers.hpp"
+#include "isosym/io.hpp"
+#include "isosym/shapes.hpp"
+#include "test_support.hpp"
+
+using namespace isosym;
+using namespace isosym::test;
+using iotest::CliRun;
+using iotest::run_cli;
+using iotest::TempDir;
+
+namespace {
+
+// A sphere with seven bumps of different sizes in no symmetric arrangement.
+void bumpy_sphere(MatrixV& V, MatrixF& F) {
+  icosphere(3, V, F);
+  const double bumps[7][5] = {{0.6190, -0.7751, 0.1268, 0.649, 3.85}, {-0.1054, -0.9879, -0.1134, 0.741, 4.02},
+                              {0.4476, -0.6991, -0.5576, 0.652, 9.64}, {-0.5879, 0.7250, -0.3589, 0.718, 5.63},
+                              {0.0148, 0.9430, 0.3325, 0.488, 11.03},  {0.2666, 0.9546, -0.1330, 0.318, 9.36},
+                              {-0.6902, -0.2271, 0.6871, 0.424, 8.67}};
+  for (int v = 0; v < V.rows(); ++v) {
+    const Eigen::Vector3d p = V.row(v).transpose().normalized();
+    double r = 1;
+    for (const auto& b : bumps) r += b[3] * std::exp(-b[4] * (p - Eigen::Vector3d(b[0], b[1], b[2])).squaredNorm());
+    V.row(v) = r * p.transpose();
+  }
+}
+
+}  // namespace
+
+TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
+  if (std::string(ISOSYM_CLI_PATH).empty()) GTEST_SKIP() << "CLI not built";
+  TempDir dir;
+  const GeneratedShape shape = make_humanoid();
+  const std::string off = dir.file("h.off");
+  write_mesh(off, shape.V, shape.F);
+  const int n = static_cast<int>(shape.V.rows());
+  const CliRun run = run_cli("detect " + off + " --out " + dir.file("d") + " -q", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_TRUE(run.err.empty()) << run.err;
+  const nlohmann::json summary = nlohmann::json::parse(run.out);  // stdout is JSON only
+  EXPECT_EQ(summary["group"], "C2");
+  const nlohmann::json r = nlohmann::json::parse(iotest::read_raw(dir.file("d/report.json")));
+  EXPECT_EQ(r["mesh"]["vertices"].get<int>(), n);
+  EXPECT_EQ(r["mesh"]["faces"].get<int>(), static_cast<int>(shape.F.rows()));
+  EXPECT_GT(r["mesh"]["area"].get<double>(), 0);
+  const double diameter = r["mesh"]["diameter"].get<double>();
+  EXPECT_GT(diameter, 0);
+  // The parameters the detection used, also under the default pipeline (the polish re-measures
+  // the maps, and once lost them: epsilon and the acceptance threshold read 0).
+  const nlohmann::json& p = r["parameters"];
+  EXPECT_NEAR(p["epsilon"].get<double>(), 2.5 * p["covering_radius"].get<double>(), 1e-9);
+  EXPECT_NEAR(p["epsilon_over_diameter"].get<double>(), p["epsilon"].get<double>() / diameter, 1e-12);
+  EXPECT_GT(p["accept_distortion_used_over_diameter"].get<double>(), 0);
+  EXPECT_LE(p["accept_distortion_used_over_diameter"].get<double>(), p["accept_cap_over_diameter"].get<double>());
+  EXPECT_EQ(p["zoomout"]["k_final"].get<int>(), 200);
+  EXPECT_EQ(p["gmds_weight_sigma_over_diameter"].get<double>(), 0.5);
+  // Identity first, then the reflection, each with its map, asymmetry and coloured mesh.
+  const nlohmann::json& syms = r["symmetries"];
+  ASSERT_EQ(syms.size(), 2u);
+  EXPECT_EQ(syms[0]["kind"], "identity");
+  EXPECT_EQ(syms[1]["kind"], "reflection");
+  EXPECT_EQ(syms[1]["order"].get<int>(), 2);
+  EXPECT_LT(syms[1]["distortion_mean"].get<double>(), 0.006);
+  const std::vector<int> map = read_index_file(dir.file("d/" + syms[1]["map"].get<std::string>()));
+  ASSERT_EQ(static_cast<int>(map.size()), n);
+  double error = 0;
+  for (int v = 0; v < n; ++v) error += (shape.V.row(map[v]) - shape.V.row(shape.symmetries[1][v])).norm();
+  EXPECT_LT(error / n, 0.01 * diameter);  // the mirror, to within a fraction of an edge
+  const std::string asym = iotest::read_raw(dir.file("d/" + syms[1]["asymmetry"].get<std::string>()));
+  EXPECT_EQ(std::count(asym.begin(), asym.end(), '\n'), n);
+  EXPECT_EQ(read_mesh(dir.file("d/symmetry_1.ply")).num_vertices(), n);
+  EXPECT_EQ(r["group"]["name"], "C2");
+  EXPECT_EQ(r["group"]["cayley"], nlohmann::json::parse("[[0, 1], [1, 0]]"));
+  EXPECT_GT(r["timings_s"]["total"].get<double>(), 0);
+  EXPECT_TRUE(r["warnings"].is_array() && r["warnings"].empty()) << r["warnings"];
+}
+
+TEST(DetectCli, RequireSymmetryAndBadInput) {
+  if (std::string(ISOSYM_CLI_PATH).empty()) GTEST_SKIP() << "CLI not built";
+  TempDir dir;
+  MatrixV V;
+  MatrixF F;
+  bumpy_sphere(V, F);
+  const std::string off = dir.file("bumpy.off");
+  write_mesh(off, V, F);
+  const CliRun none = run_cli("detect " + off + " --out " + dir.file("d") + " -q --require-symmetry", dir);
+  EXPECT_EQ(none.code, 3) << none.out << none.err;
+  EXPECT_NE(none.err.find("no symmetry other than the identity"), std::string::npos) << none.err;
+  // Without --require-symmetry the same run succeeds with the identity alone.
+  const CliRun plain = run_cli("detect " + off + " --out " + dir.file("d2") + " -q", dir);
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  EXPECT_EQ(nlohmann::json::parse(iotest::read_raw(dir.file("d2/report.json")))["group"]["name"], "C1");
+
+  iotest::write_raw(dir.file("bad.off"), "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
+  const CliRun bad = run_cli("detect " + dir.file("bad.off") + " --out " + dir.file("d3") + " -q", dir);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("error: " + dir.file("bad.off")), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("d3/report.json")));
+}
