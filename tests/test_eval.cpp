@@ -9,7 +9,10 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <map>
+#include <numeric>
 #include <random>
+#include <set>
 
 #include "io_test_helpers.hpp"
 #include "isosym/eval.hpp"
@@ -465,6 +468,90 @@ TEST(EvalLandmarks, OctopusOrbitsAndMaps) {
   EXPECT_FALSE(bad.maps_orbits);
 }
 
+// The SHREC'07 groups as landmark permutations: D8 for the octopus, D4 for the table, the pair
+// swap for the human; each a group (closed under composition) that keeps every orbit.
+TEST(EvalLandmarks, Shrec07GroupsAsLandmarkPermutations) {
+  const auto make_orbits = [](const std::vector<std::vector<int>>& sets, int L) {
+    LandmarkOrbits o;
+    o.landmarks.resize(L);
+    o.orbit.assign(L, -1);
+    for (int l = 0; l < L; ++l) o.landmarks[l] = l;
+    for (const auto& set : sets) {
+      for (int l : set) o.orbit[l] = static_cast<int>(o.orbits.size());
+      o.orbits.push_back(set);
+    }
+    return o;
+  };
+  const LandmarkOrbits octo = make_orbits({{1, 3, 5, 7, 9, 11, 13, 15}, {2, 4, 6, 8, 10, 12, 14, 16}, {0}, {17}}, 18);
+  const LandmarkOrbits table = make_orbits({{0, 1, 2, 3}, {4, 6, 8, 10}, {5, 7, 9, 11}, {14, 15, 16, 17}, {12}, {13}}, 18);
+  const LandmarkOrbits human = make_orbits({{0, 1}, {2, 3}, {4}}, 5);
+  struct Case {
+    int cls;
+    const LandmarkOrbits* orbits;
+    size_t order;
+  };
+  for (const Case& c : {Case{7, &octo, 16}, Case{8, &table, 8}, Case{1, &human, 2}}) {
+    const auto perms = shrec07_symmetry_permutations(c.cls, *c.orbits);
+    ASSERT_EQ(perms.size(), c.order) << c.cls;
+    std::vector<int> identity(c.orbits->landmarks.size());
+    std::iota(identity.begin(), identity.end(), 0);
+    EXPECT_EQ(perms[0], identity);
+    std::set<std::vector<int>> all(perms.begin(), perms.end());
+    EXPECT_EQ(all.size(), c.order) << c.cls;  // distinct
+    for (const auto& p : perms) {
+      for (size_t l = 0; l < p.size(); ++l) EXPECT_EQ(c.orbits->orbit[p[l]], c.orbits->orbit[l]) << c.cls;
+      for (const auto& q : perms) {
+        std::vector<int> pq(p.size());
+        for (size_t l = 0; l < p.size(); ++l) pq[l] = p[q[l]];
+        EXPECT_TRUE(all.count(pq)) << c.cls;  // closed
+      }
+    }
+  }
+  // The table's neighbours stay neighbours: corner 0's edge midpoints (14 to corner 1, 15 to
+  // corner 3) go to the image corner's.
+  for (const auto& p : shrec07_symmetry_permutations(8, table)) {
+    const int corner_of_edge[18] = {-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 0, 0, 2, 1};
+    const int other_corner[18] = {-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 1, 3, 3, 2};
+    for (int e = 14; e < 18; ++e) {
+      const std::set<int> image{p[corner_of_edge[e]], p[other_corner[e]]};
+      EXPECT_EQ(image, (std::set<int>{corner_of_edge[p[e]], other_corner[p[e]]})) << e;
+    }
+    EXPECT_EQ(p[4], 4 + 2 * p[0]);                // leg 0 follows corner 0
+    EXPECT_EQ(p[5], 5 + 2 * p[0]);
+  }
+  EXPECT_THROW(shrec07_symmetry_permutations(7, make_orbits({{0, 1, 2}}, 3)), InvalidInput);
+  EXPECT_TRUE(shrec07_symmetry_permutations(3, make_orbits({{0, 1, 2}}, 3)).empty());  // no known group
+}
+
+// Which elements each octopus carries as near-isometries: its legs differ in length (124:
+// 0.47-0.95, four short and four long; 125: three long legs and five stumps), and only the
+// elements pairing legs of about the same length keep the landmarks' distances.
+TEST(EvalLandmarks, OctopiSupportTheElementsThatPairLegsOfOneLength) {
+  ISOSYM_REQUIRE_SHARED(octopus("Meshes/124.off"));
+  const std::map<int, int> expected = {{121, 4}, {124, 4}, {125, 2}, {128, 2}};
+  for (const auto& [id, count] : expected) {
+    const TriMesh mesh = read_mesh(octopus("Meshes/" + std::to_string(id) + ".off"));
+    GeodesicSolver solver(mesh);
+    const LandmarkOrbits lo = read_landmark_orbits(octopus("Corrs/" + std::to_string(id) + ".vts"),
+                                                   octopus("Corrs/7.sym.info"), mesh.num_vertices());
+    const auto fits = fit_landmark_permutations(solver, lo, shrec07_symmetry_permutations(7, lo),
+                                                approximate_geodesic_diameter(solver));
+    ASSERT_EQ(fits.size(), 16u);
+    int supported = 0;
+    double worst_supported = 0, best_other = 1;
+    for (const auto& f : fits) {
+      supported += f.supported;
+      if (f.supported) worst_supported = std::max(worst_supported, f.distortion);
+      else best_other = std::min(best_other, f.distortion);
+    }
+    std::printf("octopus %d: %d of 16 supported (up to %.4f), the rest from %.4f\n", id, supported, worst_supported,
+                best_other);
+    EXPECT_EQ(fits[0].distortion, 0.0);
+    EXPECT_EQ(supported, count) << id;
+    EXPECT_GT(best_other, 1.5 * worst_supported) << id;  // two sets, not a continuum
+  }
+}
+
 TEST(EvalLandmarks, ReadsOrbitFilesAndRejectsBadLines) {
   TempDir dir;
   const std::string vts =
@@ -610,6 +697,8 @@ TEST(EvalDatasetCli, RowsFloorAndSummary) {
   const auto& cell = o["rows"][0]["isosym-gmds"];
   EXPECT_GE(cell["orbit_preserving_maps"].get<int>(), 1);  // the identity at least
   EXPECT_LT(cell["landmark_permutations"].get<int>(), cell["orbit_preserving_maps"].get<int>());
+  EXPECT_EQ(o["rows"][0]["supported_elements"].get<int>(), 4);  // C2xC2 of the 16 of D8
+  EXPECT_EQ(o["rows"][0]["element_landmark_distortion"].size(), 16u);
 
   // --polish-ground-truth: the gt-pol column and its JSON.
   const iotest::CliRun pol = iotest::run_cli(

@@ -24,6 +24,7 @@ namespace fs = std::filesystem;
 struct Shape {
   std::string name, family, mesh, src_vts, dst_vts, landmarks, orbits;
   int expected = 0;  // group order where known
+  int shape_class = 0;  // SHREC'07 class
 };
 
 std::vector<Shape> dataset_shapes(const fs::path& data) {
@@ -40,7 +41,7 @@ std::vector<Shape> dataset_shapes(const fs::path& data) {
     for (const auto& n : names) {
       const fs::path src = dir / "corres" / (n + ".vts"), dst = dir / "corres" / (n + ".sym.vts");
       if (fs::exists(src) && fs::exists(dst))
-        shapes.push_back({n, family, (dir / (n + ".off")).string(), src.string(), dst.string(), "", "", 2});
+        shapes.push_back({n, family, (dir / (n + ".off")).string(), src.string(), dst.string(), "", "", 2, 0});
     }
   };
   add_pairs(tosca, "TOSCA");
@@ -54,7 +55,7 @@ std::vector<Shape> dataset_shapes(const fs::path& data) {
     const fs::path orb = shrec / "Corrs" / (std::to_string(cls) + ".sym.info");
     if (fs::exists(mesh) && fs::exists(vts) && fs::exists(orb))
       shapes.push_back({"shrec" + std::to_string(id), "SHREC07", mesh.string(), "", "", vts.string(),
-                        orb.string(), cls == 7 ? 16 : cls == 8 ? 8 : 2});
+                        orb.string(), cls == 7 ? 16 : cls == 8 ? 8 : 2, cls});
   }
   return shapes;
 }
@@ -158,7 +159,7 @@ void run_methods_table(const std::vector<Shape>& shapes, const std::vector<std::
     // The ground truth's small-scale distortion and each method's reflection's, on the same
     // sources: their distance maps are computed once per shape.
     std::optional<LocalPairDistortionMeter> local;
-    const double diameter = pairs ? approximate_geodesic_diameter(solver) : 0;
+    const double diameter = approximate_geodesic_diameter(solver);
     if (pairs) local.emplace(solver, gt, diameter);
     if (pairs && subdivide <= 0) {
       const GroundTruthFloor floor = ground_truth_floor(solver, gt, diameter);
@@ -185,6 +186,22 @@ void run_methods_table(const std::vector<Shape>& shapes, const std::vector<std::
     } else if (polish_truth) {
       std::printf(" %7s", "");
     }
+    // Landmark shapes: the group elements the shape carries as near-isometries (the landmarks'
+    // distances kept), against which the maps found are counted.
+    std::optional<LandmarkOrbits> orbits;
+    int supported = 0;
+    if (!pairs) {
+      orbits = read_landmark_orbits(shape.landmarks, shape.orbits, mesh.num_vertices());
+      const auto fits = fit_landmark_permutations(solver, *orbits,
+                                                  shrec07_symmetry_permutations(shape.shape_class, *orbits), diameter);
+      nlohmann::json d = nlohmann::json::array();
+      for (const auto& f : fits) {
+        supported += f.supported;
+        d.push_back(f.distortion);
+      }
+      row["supported_elements"] = supported;
+      row["element_landmark_distortion"] = d;
+    }
     for (const auto& m : methods) {
       if (!quiet) std::fprintf(stderr, "eval-dataset: %s / %s\n", shape.name.c_str(), m.c_str());
       const auto t0 = std::chrono::steady_clock::now();
@@ -206,11 +223,11 @@ void run_methods_table(const std::vector<Shape>& shapes, const std::vector<std::
                     score.within_05,
                     r.symmetries.size(), seconds);
       } else {
-        const LandmarkOrbits orbits = read_landmark_orbits(shape.landmarks, shape.orbits, mesh.num_vertices());
-        const LandmarkScore score = score_landmarks(solver, r, orbits, cell);
+        const LandmarkScore score = score_landmarks(solver, r, *orbits, cell);
         cell["expected_order"] = shape.expected;
-        std::printf(" | %-10s %4d/%-2d prm %3zu %6.1f", r.group.name.substr(0, 10).c_str(),
-                    score.permutations + 1, shape.expected, r.symmetries.size(), seconds);
+        // found / supported / the full group's order
+        std::printf(" | %-10s %2d/%d/%-2d prm %3zu %6.1f", r.group.name.substr(0, 10).c_str(),
+                    score.permutations + 1, supported, shape.expected, r.symmetries.size(), seconds);
       }
       row[m] = cell;
       std::fflush(stdout);

@@ -170,4 +170,32 @@ struct LandmarkCheck {
 LandmarkCheck check_landmark_orbits(const GeodesicSolver& solver, const std::vector<int>& map,
                                     const LandmarkOrbits& orbits);
 
+/// The landmark permutations of the symmetry group a SHREC'07 class's landmark numbering
+/// describes (data README, `c<class>.info`), identity first: the octopus (class 7) D8, leg k
+/// (junction 2k+1, tip 2k+2, counter-clockwise from the top) going to leg k+r or r-k, 0 and 17
+/// fixed; the table (class 8) D4 on its corners (landmarks 0, 3, 2, 1 counter-clockwise), the
+/// legs under them (junction 4+2l, tip 5+2l under corner landmark l) and the edge midpoints
+/// 15, 16, 17, 14 (after corners 0, 3, 2, 1), 12 and 13 fixed; any class whose orbits are pairs
+/// and fixed points (the human, class 1): the swap of every pair. Empty for other classes.
+/// \throws InvalidInput when the octopus or table has not 18 landmarks.
+std::vector<std::vector<int>> shrec07_symmetry_permutations(int shape_class, const LandmarkOrbits& orbits);
+
+/// How far a landmark permutation σ is from an isometry of this shape: the mean over landmark
+/// pairs of |d(l_i, l_j) - d(l_σ(i), l_σ(j))| / diameter. `supported` when it is at most
+/// `tolerance`: the elements a shape can carry as near-isometries. On the eight SHREC'07 shapes
+/// of ../shared/data the group elements fall into two sets, 0.005-0.031 and 0.051 and up
+/// (octopus 124: legs 0.47-0.95 long, C2xC2 at 0.023-0.031; octopus 125: three long legs and
+/// five short ones, one reflection at 0.010); the default tolerance lies in the gap.
+struct LandmarkPermutationFit {
+  std::vector<int> permutation;
+  double distortion = 0;
+  bool supported = false;
+};
+/// \throws InvalidInput when a permutation does not fit the landmarks or the diameter is not
+///   positive.
+std::vector<LandmarkPermutationFit> fit_landmark_permutations(const GeodesicSolver& solver,
+                                                              const LandmarkOrbits& orbits,
+                                                              const std::vector<std::vector<int>>& permutations,
+                                                              double diameter, double tolerance = 0.04);
+
 }  // namespace isosym

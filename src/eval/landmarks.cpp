@@ -1,12 +1,16 @@
 // SPDX-License-Identifier: MPL-2.0
 // SHREC'07 landmark orbits (Kim et al.'s symmetry benchmark): does a map send every landmark
 // near a landmark of its own orbit?
+#include <Eigen/Core>
+
 #include <algorithm>
+#include <cmath>
 #include <cctype>
 #include <charconv>
 #include <cstdlib>
 #include <fstream>
 #include <limits>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -169,6 +173,103 @@ LandmarkCheck check_landmark_orbits(const GeodesicSolver& solver, const std::vec
   for (int b : check.image_landmark) ++hit[b];
   check.permutes = std::all_of(hit.begin(), hit.end(), [](int h) { return h == 1; });
   return check;
+}
+
+std::vector<std::vector<int>> shrec07_symmetry_permutations(int shape_class, const LandmarkOrbits& orbits) {
+  const int L = static_cast<int>(orbits.landmarks.size());
+  std::vector<std::vector<int>> perms;
+  std::vector<int> identity(L);
+  std::iota(identity.begin(), identity.end(), 0);
+  const auto need18 = [&](const char* what) {
+    if (L != 18)
+      throw InvalidInput(std::string("shrec07_symmetry_permutations: the ") + what + " has 18 landmarks, not " +
+                         std::to_string(L));
+  };
+  if (shape_class == 7) {
+    need18("octopus");
+    for (int reflect = 0; reflect < 2; ++reflect)
+      for (int r = 0; r < 8; ++r) {
+        std::vector<int> p = identity;
+        for (int k = 0; k < 8; ++k) {
+          const int to = reflect ? ((r - k) % 8 + 8) % 8 : (k + r) % 8;
+          p[2 * k + 1] = 2 * to + 1;
+          p[2 * k + 2] = 2 * to + 2;
+        }
+        perms.push_back(std::move(p));
+      }
+  } else if (shape_class == 8) {
+    need18("table");
+    const int corner[4] = {0, 3, 2, 1};    // counter-clockwise from the top
+    const int edge[4] = {15, 16, 17, 14};  // between corner[c] and corner[c + 1]
+    for (int reflect = 0; reflect < 2; ++reflect)
+      for (int r = 0; r < 4; ++r) {
+        std::vector<int> p = identity;
+        for (int c = 0; c < 4; ++c) {
+          const int to = reflect ? ((r - c) % 4 + 4) % 4 : (c + r) % 4;
+          p[corner[c]] = corner[to];
+          p[4 + 2 * corner[c]] = 4 + 2 * corner[to];
+          p[5 + 2 * corner[c]] = 5 + 2 * corner[to];
+          // The edge (c, c+1) goes to (to, to+1) under a rotation, to (to-1, to) under a reflection.
+          p[edge[c]] = edge[reflect ? ((to - 1) % 4 + 4) % 4 : to];
+        }
+        perms.push_back(std::move(p));
+      }
+  } else {
+    bool pairs = !orbits.orbits.empty();
+    for (const auto& o : orbits.orbits) pairs = pairs && o.size() <= 2;
+    if (!pairs) return perms;
+    std::vector<int> swap = identity;
+    for (const auto& o : orbits.orbits)
+      if (o.size() == 2) {
+        swap[o[0]] = o[1];
+        swap[o[1]] = o[0];
+      }
+    perms = {identity, swap};
+  }
+  return perms;
+}
+
+std::vector<LandmarkPermutationFit> fit_landmark_permutations(const GeodesicSolver& solver,
+                                                              const LandmarkOrbits& orbits,
+                                                              const std::vector<std::vector<int>>& permutations,
+                                                              double diameter, double tolerance) {
+  if (!(diameter > 0)) throw InvalidInput("fit_landmark_permutations: the diameter must be positive");
+  const int L = static_cast<int>(orbits.landmarks.size());
+  for (const auto& p : permutations) {
+    std::vector<int> seen(L, 0);
+    if (static_cast<int>(p.size()) != L)
+      throw InvalidInput("fit_landmark_permutations: a permutation has " + std::to_string(p.size()) + " entries, not " +
+                         std::to_string(L));
+    for (int x : p)
+      if (x < 0 || x >= L || seen[x]++)
+        throw InvalidInput("fit_landmark_permutations: not a permutation of the landmarks");
+  }
+  const int n = solver.mesh().num_vertices();
+  for (int v : orbits.landmarks)
+    if (v < 0 || v >= n) throw InvalidInput("fit_landmark_permutations: a landmark vertex is out of range");
+  Eigen::MatrixXd D(L, L);
+#pragma omp parallel
+  {
+    std::vector<double> dist(n);
+#pragma omp for schedule(dynamic, 1)
+    for (int a = 0; a < L; ++a) {
+      solver.distances_from({orbits.landmarks[a]}, dist.data());
+      for (int b = 0; b < L; ++b) D(a, b) = dist[orbits.landmarks[b]];
+    }
+  }
+  std::vector<LandmarkPermutationFit> fits;
+  for (const auto& p : permutations) {
+    double sum = 0;
+    for (int i = 0; i < L; ++i)
+      for (int j = 0; j < L; ++j)
+        if (i != j) sum += std::abs(D(i, j) - D(p[i], p[j]));
+    LandmarkPermutationFit f;
+    f.permutation = p;
+    f.distortion = L > 1 ? sum / (double(L) * (L - 1)) / diameter : 0;
+    f.supported = f.distortion <= tolerance;
+    fits.push_back(std::move(f));
+  }
+  return fits;
 }
 
 }  // namespace isosym
