@@ -32,6 +32,7 @@ r = isosym.detect(V, F)
 check(r["group"]["name"] == "D5", "pentapus group is D5 (got %s)" % r["group"]["name"])
 check(len(r["symmetries"]) == 10, "pentapus has 10 symmetries (got %d)" % len(r["symmetries"]))
 check(r["symmetries"][0]["kind"] == "identity", "identity first")
+check(r["warnings"] == [], "no warnings on the pentapus (got %s)" % r["warnings"])
 n = V.shape[0]
 for s in r["symmetries"]:
     m = s["map"]
