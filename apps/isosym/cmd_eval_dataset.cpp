@@ -76,6 +76,13 @@ int best_reflection(const SymmetryResult& r) {
   return best;
 }
 
+// The fraction of pairs within t·sqrt(area), NaN when t is not among the thresholds.
+double within_at(const CorrespondenceError& e, double t) {
+  for (size_t k = 0; k < e.thresholds.size(); ++k)
+    if (std::abs(e.thresholds[k] - t) < 1e-12) return e.within[k];
+  return std::nan("");
+}
+
 // The reflection's score against the ground-truth pairs: d_C and the fraction within
 // 0.05 sqrt(area) (NaN when no reflection was found), plus the JSON fields of a row.
 struct ReflectionScore {
@@ -92,8 +99,7 @@ ReflectionScore score_reflection(const GeodesicSolver& solver, const SymmetryRes
   if (score.index > 0) {
     const CorrespondenceError e = evaluate_map(solver, r.symmetries[score.index].map, gt, r.diameter);
     score.d_c = e.d_c;
-    for (size_t t = 0; t < e.thresholds.size(); ++t)
-      if (std::abs(e.thresholds[t] - 0.05) < 1e-12) score.within_05 = e.within[t];
+    score.within_05 = within_at(e, 0.05);
     row["within"] = e.within;
     row["thresholds"] = e.thresholds;
     row["reflection_index"] = score.index;
@@ -177,7 +183,7 @@ void run_methods_table(const std::vector<Shape>& shapes, const std::vector<std::
     if (polish_truth && pairs) {
       const GroundTruthPolish p = polish_ground_truth(solver, gt, diameter, mo.zoomout);
       row["ground_truth_polished"] = {{"d_c", p.polished_error.d_c},
-                                      {"within_0.05", p.polished_error.within[2]},
+                                      {"within_0.05", within_at(p.polished_error, 0.05)},
                                       {"distortion", p.polished_distortion},
                                       {"seam_edges", p.polished_seam_edges},
                                       {"start_d_c", p.start_error.d_c},

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MPL-2.0
 // One interface over isosym's detector and the baselines.
+#include "../detail/drop_distorted_maps.hpp"
 #include "../detail/stage_log.hpp"
 #include "isosym/baselines.hpp"
 #include "isosym/symmetry.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <future>
 
@@ -83,7 +85,10 @@ SymmetryResult detect_symmetries_with(const std::string& method, const TriMesh& 
     std::vector<std::vector<int>> maps;
     for (size_t k = 1; k < found.symmetries.size(); ++k)
       maps.push_back(transfer(precise_map_images(coarse, b, found.symmetries[k].map)));
-    SymmetryResult r = measure_symmetries(mesh, maps, options.zoomout.measure);
+    const GeodesicSolver solver(mesh);
+    const FarthestPointSamples fps =
+        farthest_point_samples(solver, std::min(options.zoomout.measure.samples, mesh.num_vertices()));
+    SymmetryResult r = measure_symmetries(solver, fps, maps, options.zoomout.measure);
     // The copy's geodesics can be wrong where edge collapse leaves slivers (SHREC'07 tables'
     // flat tops): a map fine on the copy may carry back as junk. The polish's distortion rule,
     // measured on the mesh itself: SHREC 142/143 Loop-subdivided, 0.046-0.056 of the diameter
@@ -92,22 +97,17 @@ SymmetryResult detect_symmetries_with(const std::string& method, const TriMesh& 
     std::vector<std::string> warnings;
     if (found.diameter > 0 && r.symmetries.size() > 1) {
       const double limit = options.zoomout.polish_drop_floor * found.accept_distortion / found.diameter * r.diameter;
-      std::vector<std::vector<int>> kept;
-      for (size_t k = 1; k < r.symmetries.size(); ++k) {
-        if (r.symmetries[k].distortion_mean <= limit) {
-          kept.push_back(r.symmetries[k].map);
-        } else {
-          char line[320];
-          std::snprintf(line, sizeof line,
-                        "a %s found on the %d-vertex copy carried back at mean distortion %.4f of the diameter "
-                        "(%d torn edges, limit %.4f) and was dropped; --simplify-above 0 detects at full resolution",
-                        r.symmetries[k].kind.c_str(), coarse.num_vertices(), r.symmetries[k].distortion_mean / r.diameter,
-                        r.symmetries[k].seam_edges, limit / r.diameter);
-          warnings.push_back(line);
-          detail::logf(options.isosym.log, "transfer: %s", line);
-        }
+      const double diameter = r.diameter;
+      for (const Symmetry& s : detail::drop_maps_above(solver, fps, r, limit, options.zoomout.measure)) {
+        char line[320];
+        std::snprintf(line, sizeof line,
+                      "a %s found on the %d-vertex copy carried back at mean distortion %.4f of the diameter "
+                      "(%d torn edges, limit %.4f) and was dropped; --simplify-above 0 detects at full resolution",
+                      s.kind.c_str(), coarse.num_vertices(), s.distortion_mean / diameter, s.seam_edges,
+                      limit / diameter);
+        warnings.push_back(line);
+        detail::logf(options.isosym.log, "transfer: %s", line);
       }
-      if (kept.size() + 1 < r.symmetries.size()) r = measure_symmetries(mesh, kept, options.zoomout.measure);
     }
     r.warnings = found.warnings;
     r.warnings.insert(r.warnings.end(), warnings.begin(), warnings.end());

@@ -2,6 +2,7 @@
 // Spectral self-symmetry baselines: Ovsjanikov et al. 2008 (sign signatures of the GPS
 // embedding) and functional maps refined by ZoomOut (Melzi et al. 2019).
 #include "../detail/closest_point.hpp"
+#include "../detail/drop_distorted_maps.hpp"
 #include "../detail/stage_log.hpp"
 #include "isosym/baselines.hpp"
 #include "isosym/gmds.hpp"
@@ -668,16 +669,10 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
     for (size_t k = 1; k < r.symmetries.size(); ++k) best = std::min(best, r.symmetries[k].distortion_mean);
     const double limit = std::max(options.polish_drop_relative * best,
                                   options.polish_drop_floor * detected.accept_distortion);
-    std::vector<std::vector<int>> kept;
-    for (size_t k = 1; k < r.symmetries.size(); ++k) {
-      if (r.symmetries[k].distortion_mean <= limit) {
-        kept.push_back(r.symmetries[k].map);
-      } else {
-        logf(options.log, "spectral refinement: a map at mean distortion %.5f of the diameter dropped (limit %.5f)",
-             r.symmetries[k].distortion_mean / r.diameter, limit / r.diameter);
-      }
-    }
-    if (kept.size() + 1 < r.symmetries.size()) r = measure_symmetries(solver, fps, kept, options.measure);
+    const double diameter = r.diameter;
+    for (const Symmetry& s : detail::drop_maps_above(solver, fps, r, limit, options.measure))
+      logf(options.log, "spectral refinement: a map at mean distortion %.5f of the diameter dropped (limit %.5f)",
+           s.distortion_mean / diameter, limit / diameter);
   }
   // Symmetries form a group: a closed table that is no group (victoria1: reflection ∘ a
   // half-reflection matched to the reflection) holds a map that is not a symmetry. The one

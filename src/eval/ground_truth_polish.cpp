@@ -3,6 +3,7 @@
 // carry even the right answer.
 #include "isosym/eval.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <queue>
 
@@ -57,8 +58,9 @@ GroundTruthPolish polish_ground_truth(const GeodesicSolver& solver, const Ground
   out.start = ground_truth_vertex_map(mesh, truth);
   // Measured like any method's map: identity first, then the ground truth (its kind and
   // orientation decide, as for isosym's own maps, whether the polish projects onto involutions).
-  const SymmetryResult start = measure_symmetries(solver, farthest_point_samples(solver, options.measure.samples),
-                                                  {out.start}, options.measure);
+  const SymmetryResult start = measure_symmetries(
+      solver, farthest_point_samples(solver, std::min(options.measure.samples, mesh.num_vertices())), {out.start},
+      options.measure);
   out.start_error = evaluate_map(solver, out.start, truth, diameter);
   out.polished = out.start;
   if (start.symmetries.size() < 2) {  // the ground truth is the identity (within δ)
