@@ -552,6 +552,95 @@ TEST(EvalLandmarks, OctopiSupportTheElementsThatPairLegsOfOneLength) {
   }
 }
 
+// A square's corners as landmarks, its symmetries as corner permutations: the mirror x -> 1 - x
+// realises exactly the permutation it makes of the corners; a map that collapses the square
+// onto its centre is as far from every element and realises none.
+TEST(EvalLandmarks, MatchLandmarkElementNamesTheElementAMapRealises) {
+  const int N = 20;
+  const TriMesh mesh(grid_vertices(N, N, 1.0, 1.0), grid_faces(N, N));
+  const GeodesicSolver solver(mesh);
+  const auto at = [&](int i, int j) { return j * (N + 1) + i; };
+  LandmarkOrbits lo;
+  lo.landmarks = {at(0, 0), at(N, 0), at(N, N), at(0, N)};  // counter-clockwise
+  lo.orbit = {0, 0, 0, 0};
+  lo.orbits = {{0, 1, 2, 3}};
+  // The identity, the rotations and the mirrors of a square, on corners 0..3 counter-clockwise.
+  std::vector<std::vector<int>> perms;
+  for (int reflect = 0; reflect < 2; ++reflect)
+    for (int r = 0; r < 4; ++r) {
+      std::vector<int> p(4);
+      for (int k = 0; k < 4; ++k) p[k] = reflect ? ((r - k) % 4 + 4) % 4 : (k + r) % 4;
+      perms.push_back(p);
+    }
+  const double diameter = approximate_geodesic_diameter(solver);
+  std::vector<int> mirror(mesh.num_vertices());
+  for (int j = 0; j <= N; ++j)
+    for (int i = 0; i <= N; ++i) mirror[at(i, j)] = at(N - i, j);
+  // The mirror sends corner 0 to 1, 1 to 0, 2 to 3 and 3 to 2: r - k = 1 (mod 4).
+  const int mirror_element =
+      static_cast<int>(std::find(perms.begin(), perms.end(), std::vector<int>{1, 0, 3, 2}) - perms.begin());
+  ASSERT_EQ(mirror_element, 5);
+  const LandmarkElementMatch m = match_landmark_element(solver, mirror, lo, perms, diameter);
+  EXPECT_EQ(m.element, mirror_element);
+  EXPECT_EQ(m.nearest, mirror_element);
+  EXPECT_NEAR(m.error, 0.0, 1e-12);
+  EXPECT_GT(m.runner_up, 0.3);
+  ASSERT_EQ(m.errors.size(), 8u);
+  const LandmarkElementMatch id = match_landmark_element(solver, identity_map(mesh.num_vertices()), lo, perms, diameter);
+  EXPECT_EQ(id.element, 0);
+
+  const std::vector<int> collapsed(mesh.num_vertices(), at(N / 2, N / 2));
+  const LandmarkElementMatch c = match_landmark_element(solver, collapsed, lo, perms, diameter);
+  EXPECT_EQ(c.element, -1);  // every element at the same error: none is clearly realised
+  EXPECT_NEAR(c.error, c.runner_up, 1e-12);
+  // The mirror with one corner's image moved to the centre: still nearest the mirror, but a
+  // tolerance below its error now rejects it.
+  std::vector<int> off_corner = mirror;
+  off_corner[lo.landmarks[0]] = at(N / 2, N / 2);
+  const LandmarkElementMatch near = match_landmark_element(solver, off_corner, lo, perms, diameter);
+  EXPECT_EQ(near.nearest, mirror_element);
+  EXPECT_GT(near.error, 0.1);
+  EXPECT_EQ(match_landmark_element(solver, off_corner, lo, perms, diameter, 0.5 * near.error, 1.0).element, -1);
+  EXPECT_EQ(match_landmark_element(solver, off_corner, lo, perms, diameter, 2 * near.error, 1.0).element,
+            mirror_element);
+
+  EXPECT_THROW(match_landmark_element(solver, std::vector<int>(3, 0), lo, perms, diameter), InvalidInput);
+  EXPECT_THROW(match_landmark_element(solver, mirror, lo, {{0, 1, 2}}, diameter), InvalidInput);
+  EXPECT_THROW(match_landmark_element(solver, mirror, lo, perms, 0.0), InvalidInput);
+  std::vector<int> out_of_range = mirror;
+  out_of_range[lo.landmarks[2]] = mesh.num_vertices();
+  EXPECT_THROW(match_landmark_element(solver, out_of_range, lo, perms, diameter), InvalidInput);
+}
+
+// Octopus 125: three long legs and five stumps whose landmarks lie 0.010-0.035 of the diameter
+// apart. isosym's leg-swapping reflection realises the one supported non-identity element,
+// though its stump landmarks' images are too imprecise for the per-landmark test.
+TEST(EvalLandmarks, Octopus125RealisesItsSupportedReflection) {
+  const std::string off = octopus("Meshes/125.off");
+  ISOSYM_REQUIRE_SHARED(off);
+  const TriMesh mesh = read_mesh(off);
+  const GeodesicSolver solver(mesh);
+  const LandmarkOrbits lo =
+      read_landmark_orbits(octopus("Corrs/125.vts"), octopus("Corrs/7.sym.info"), mesh.num_vertices());
+  const auto perms = shrec07_symmetry_permutations(7, lo);
+  const double diameter = approximate_geodesic_diameter(solver);
+  const auto fits = fit_landmark_permutations(solver, lo, perms, diameter);
+  const SymmetryResult r = detect_symmetries_with("isosym", mesh);
+  std::set<int> supported_found;
+  for (const Symmetry& s : r.symmetries) {
+    const LandmarkElementMatch m = match_landmark_element(solver, s.map, lo, perms, r.diameter);
+    const LandmarkCheck strict = check_landmark_orbits(solver, s.map, lo);
+    std::printf("%s: element %d (nearest %d at %.4f, runner-up %.4f); per-landmark %d of 18 in orbit\n",
+                s.kind.c_str(), m.element, m.nearest, m.error, m.runner_up, strict.in_orbit);
+    if (m.element >= 0 && fits[m.element].supported) supported_found.insert(m.element);
+  }
+  int supported = 0;
+  for (const auto& f : fits) supported += f.supported;
+  ASSERT_EQ(supported, 2);
+  EXPECT_EQ(static_cast<int>(supported_found.size()), 2);
+  EXPECT_TRUE(supported_found.count(0));
+}
+
 TEST(EvalLandmarks, ReadsOrbitFilesAndRejectsBadLines) {
   TempDir dir;
   const std::string vts =

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <set>
 #include <optional>
 #include <sstream>
 
@@ -112,20 +113,37 @@ ReflectionScore score_reflection(const GeodesicSolver& solver, const SymmetryRes
 }
 
 // Landmark shapes: maps that keep every landmark in its orbit, and among them the non-identity
-// ones that also permute the landmarks (a map may keep the orbits yet fold two legs onto one).
+// ones that also permute the landmarks (a map may keep the orbits yet fold two legs onto one);
+// and the group elements the maps realise, judged on all landmarks at once
+// (match_landmark_element), of which `found` counts the supported ones, each once.
 struct LandmarkScore {
-  int orbit_maps = 0, permutations = 0;
+  int orbit_maps = 0, permutations = 0, found = 0;
 };
-LandmarkScore score_landmarks(const GeodesicSolver& solver, const SymmetryResult& r,
-                              const LandmarkOrbits& orbits, nlohmann::json& row) {
+LandmarkScore score_landmarks(const GeodesicSolver& solver, const SymmetryResult& r, const LandmarkOrbits& orbits,
+                              const std::vector<LandmarkPermutationFit>& fits, nlohmann::json& row) {
   LandmarkScore score;
+  std::vector<std::vector<int>> perms;
+  for (const auto& f : fits) perms.push_back(f.permutation);
+  std::set<int> realised;
+  nlohmann::json elements = nlohmann::json::array();
   for (const auto& s : r.symmetries) {
     const LandmarkCheck check = check_landmark_orbits(solver, s.map, orbits);
     score.orbit_maps += check.maps_orbits;
     score.permutations += check.maps_orbits && check.permutes && !check.is_identity;
+    if (perms.empty()) continue;
+    const LandmarkElementMatch match = match_landmark_element(solver, s.map, orbits, perms, r.diameter);
+    elements.push_back({{"element", match.element},
+                        {"nearest", match.nearest},
+                        {"error", match.error},
+                        {"runner_up", match.runner_up}});
+    if (match.element >= 0) realised.insert(match.element);
   }
+  for (int e : realised) score.found += fits[e].supported;
   row["orbit_preserving_maps"] = score.orbit_maps;
   row["landmark_permutations"] = score.permutations;
+  row["map_elements"] = elements;
+  row["elements_realised"] = std::vector<int>(realised.begin(), realised.end());
+  row["supported_elements_found"] = score.found;
   return score;
 }
 
@@ -195,11 +213,12 @@ void run_methods_table(const std::vector<Shape>& shapes, const std::vector<std::
     // Landmark shapes: the group elements the shape carries as near-isometries (the landmarks'
     // distances kept), against which the maps found are counted.
     std::optional<LandmarkOrbits> orbits;
+    std::vector<LandmarkPermutationFit> fits;
     int supported = 0;
     if (!pairs) {
       orbits = read_landmark_orbits(shape.landmarks, shape.orbits, mesh.num_vertices());
-      const auto fits = fit_landmark_permutations(solver, *orbits,
-                                                  shrec07_symmetry_permutations(shape.shape_class, *orbits), diameter);
+      fits = fit_landmark_permutations(solver, *orbits, shrec07_symmetry_permutations(shape.shape_class, *orbits),
+                                       diameter);
       nlohmann::json d = nlohmann::json::array();
       for (const auto& f : fits) {
         supported += f.supported;
@@ -229,11 +248,11 @@ void run_methods_table(const std::vector<Shape>& shapes, const std::vector<std::
                     score.within_05,
                     r.symmetries.size(), seconds);
       } else {
-        const LandmarkScore score = score_landmarks(solver, r, *orbits, cell);
+        const LandmarkScore score = score_landmarks(solver, r, *orbits, fits, cell);
         cell["expected_order"] = shape.expected;
         // found / supported / the full group's order
-        std::printf(" | %-10s %2d/%d/%-2d prm %3zu %6.1f", r.group.name.substr(0, 10).c_str(),
-                    score.permutations + 1, supported, shape.expected, r.symmetries.size(), seconds);
+        std::printf(" | %-10s %2d/%d/%-2d elt %3zu %6.1f", r.group.name.substr(0, 10).c_str(), score.found,
+                    supported, shape.expected, r.symmetries.size(), seconds);
       }
       row[m] = cell;
       std::fflush(stdout);

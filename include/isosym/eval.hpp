@@ -198,4 +198,26 @@ std::vector<LandmarkPermutationFit> fit_landmark_permutations(const GeodesicSolv
                                                               const std::vector<std::vector<int>>& permutations,
                                                               double diameter, double tolerance = 0.04);
 
+/// Which group element a map realises, judged on all landmarks at once: for each permutation
+/// σ, error(σ) = mean_m d(T(l_m), l_σ(m)) / diameter; the least is the element realised when
+/// it is at most `tolerance` and at most `margin` × the runner-up. check_landmark_orbits asks
+/// each landmark's image to lie nearest its own σ-image, which fails where landmarks are
+/// closer together than the map's precision (octopus 125's five stumps carry landmarks 0.010
+/// of the diameter apart); the whole-set error does not. On the SHREC'07 shapes of
+/// ../shared/data the maps isosym finds realise elements at 0.012-0.030 with runner-ups from
+/// 0.14, and the maps realising none lie at 0.08 and up.
+struct LandmarkElementMatch {
+  int element = -1;            ///< index into the permutations; -1 when none is realised
+  int nearest = -1;            ///< the permutation of least error, realised or not
+  double error = 0;            ///< its error (fraction of the diameter)
+  double runner_up = 0;        ///< the second least error (0 with one permutation)
+  std::vector<double> errors;  ///< per permutation
+};
+/// 	hrows InvalidInput when the map's size differs from #V, an image is out of range, a
+///   permutation does not fit the landmarks or the diameter is not positive.
+LandmarkElementMatch match_landmark_element(const GeodesicSolver& solver, const std::vector<int>& map,
+                                            const LandmarkOrbits& orbits,
+                                            const std::vector<std::vector<int>>& permutations, double diameter,
+                                            double tolerance = 0.05, double margin = 0.5);
+
 }  // namespace isosym

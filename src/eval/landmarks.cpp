@@ -52,6 +52,24 @@ std::ifstream open_or_throw(const std::string& path) {
 
 std::string at_line(long line_no) { return " (line " + std::to_string(line_no) + ")"; }
 
+// The checks fit_landmark_permutations and match_landmark_element share.
+void require_landmark_permutations(const char* who, const GeodesicSolver& solver, const LandmarkOrbits& orbits,
+                                   const std::vector<std::vector<int>>& permutations, double diameter) {
+  if (!(diameter > 0)) throw InvalidInput(std::string(who) + ": the diameter must be positive");
+  const int L = static_cast<int>(orbits.landmarks.size());
+  for (const auto& p : permutations) {
+    std::vector<int> seen(L, 0);
+    if (static_cast<int>(p.size()) != L)
+      throw InvalidInput(std::string(who) + ": a permutation has " + std::to_string(p.size()) + " entries, not " +
+                         std::to_string(L));
+    for (int x : p)
+      if (x < 0 || x >= L || seen[x]++) throw InvalidInput(std::string(who) + ": not a permutation of the landmarks");
+  }
+  const int n = solver.mesh().num_vertices();
+  for (int v : orbits.landmarks)
+    if (v < 0 || v >= n) throw InvalidInput(std::string(who) + ": a landmark vertex is out of range");
+}
+
 }  // namespace
 
 LandmarkOrbits read_landmark_orbits(const std::string& vts_path, const std::string& sym_info_path,
@@ -233,20 +251,9 @@ std::vector<LandmarkPermutationFit> fit_landmark_permutations(const GeodesicSolv
                                                               const LandmarkOrbits& orbits,
                                                               const std::vector<std::vector<int>>& permutations,
                                                               double diameter, double tolerance) {
-  if (!(diameter > 0)) throw InvalidInput("fit_landmark_permutations: the diameter must be positive");
+  require_landmark_permutations("fit_landmark_permutations", solver, orbits, permutations, diameter);
   const int L = static_cast<int>(orbits.landmarks.size());
-  for (const auto& p : permutations) {
-    std::vector<int> seen(L, 0);
-    if (static_cast<int>(p.size()) != L)
-      throw InvalidInput("fit_landmark_permutations: a permutation has " + std::to_string(p.size()) + " entries, not " +
-                         std::to_string(L));
-    for (int x : p)
-      if (x < 0 || x >= L || seen[x]++)
-        throw InvalidInput("fit_landmark_permutations: not a permutation of the landmarks");
-  }
   const int n = solver.mesh().num_vertices();
-  for (int v : orbits.landmarks)
-    if (v < 0 || v >= n) throw InvalidInput("fit_landmark_permutations: a landmark vertex is out of range");
   Eigen::MatrixXd D(L, L);
 #pragma omp parallel
   {
@@ -270,6 +277,54 @@ std::vector<LandmarkPermutationFit> fit_landmark_permutations(const GeodesicSolv
     fits.push_back(std::move(f));
   }
   return fits;
+}
+
+LandmarkElementMatch match_landmark_element(const GeodesicSolver& solver, const std::vector<int>& map,
+                                            const LandmarkOrbits& orbits,
+                                            const std::vector<std::vector<int>>& permutations, double diameter,
+                                            double tolerance, double margin) {
+  require_landmark_permutations("match_landmark_element", solver, orbits, permutations, diameter);
+  const int n = solver.mesh().num_vertices();
+  const int L = static_cast<int>(orbits.landmarks.size());
+  if (static_cast<int>(map.size()) != n)
+    throw InvalidInput("match_landmark_element: map has " + std::to_string(map.size()) + " entries, the mesh " +
+                       std::to_string(n) + " vertices");
+  for (int v : orbits.landmarks)
+    if (map[v] < 0 || map[v] >= n)
+      throw InvalidInput("match_landmark_element: map[" + std::to_string(v) + "] = " + std::to_string(map[v]) +
+                         " out of range [0, " + std::to_string(n) + ")");
+  // D(a, m) = d(l_a, T(l_m)): one march per landmark.
+  Eigen::MatrixXd D(L, L);
+#pragma omp parallel
+  {
+    std::vector<double> dist(n);
+#pragma omp for schedule(dynamic, 1)
+    for (int a = 0; a < L; ++a) {
+      solver.distances_from({orbits.landmarks[a]}, dist.data());
+      for (int m = 0; m < L; ++m) D(a, m) = dist[map[orbits.landmarks[m]]];
+    }
+  }
+  LandmarkElementMatch match;
+  double best = std::numeric_limits<double>::infinity(), second = best;
+  for (size_t p = 0; p < permutations.size(); ++p) {
+    double sum = 0;
+    for (int m = 0; m < L; ++m) sum += D(permutations[p][m], m);
+    const double e = L > 0 ? sum / L / diameter : 0;
+    match.errors.push_back(e);
+    if (e < best) {
+      second = best;
+      best = e;
+      match.nearest = static_cast<int>(p);
+    } else if (e < second) {
+      second = e;
+    }
+  }
+  if (match.nearest < 0) return match;
+  match.error = best;
+  match.runner_up = std::isfinite(second) ? second : 0;
+  const bool clear = !std::isfinite(second) || best <= margin * second;
+  if (best <= tolerance && clear) match.element = match.nearest;
+  return match;
 }
 
 }  // namespace isosym
