@@ -52,6 +52,32 @@ std::ifstream open_or_throw(const std::string& path) {
 
 std::string at_line(long line_no) { return " (line " + std::to_string(line_no) + ")"; }
 
+// D(a, t) = d(l_a, targets[t]): one full march per landmark (targets may lie anywhere), each
+// thread writing its own rows.
+Eigen::MatrixXd distances_from_landmarks(const GeodesicSolver& solver, const std::vector<int>& landmarks,
+                                         const std::vector<int>& targets) {
+  const int n = solver.mesh().num_vertices();
+  const int L = static_cast<int>(landmarks.size());
+  Eigen::MatrixXd D(L, static_cast<Eigen::Index>(targets.size()));
+#pragma omp parallel
+  {
+    std::vector<double> dist(n);
+#pragma omp for schedule(dynamic, 1)
+    for (int a = 0; a < L; ++a) {
+      solver.distances_from({landmarks[a]}, dist.data());
+      for (size_t t = 0; t < targets.size(); ++t) D(a, static_cast<Eigen::Index>(t)) = dist[targets[t]];
+    }
+  }
+  return D;
+}
+
+// The landmarks' images under a map.
+std::vector<int> landmark_images(const std::vector<int>& map, const LandmarkOrbits& orbits) {
+  std::vector<int> images;
+  for (int v : orbits.landmarks) images.push_back(map[v]);
+  return images;
+}
+
 // The checks fit_landmark_permutations and match_landmark_element share.
 void require_landmark_permutations(const char* who, const GeodesicSolver& solver, const LandmarkOrbits& orbits,
                                    const std::vector<std::vector<int>>& permutations, double diameter) {
@@ -156,19 +182,8 @@ LandmarkCheck check_landmark_orbits(const GeodesicSolver& solver, const std::vec
       throw InvalidInput("check_landmark_orbits: map[" + std::to_string(v) + "] = " +
                          std::to_string(map[v]) + " out of range [0, " + std::to_string(n) + ")");
   }
-  // D(a, m) = distance from landmark a's vertex to the image of landmark m: one full march
-  // per landmark (images may lie anywhere), each thread writing its own rows.
-  std::vector<double> D(static_cast<size_t>(L) * L);
-#pragma omp parallel
-  {
-    std::vector<double> dist(n);
-#pragma omp for schedule(dynamic, 1)
-    for (int a = 0; a < L; ++a) {
-      solver.distances_from({orbits.landmarks[a]}, dist.data());
-      for (int m = 0; m < L; ++m)
-        D[static_cast<size_t>(a) * L + m] = dist[map[orbits.landmarks[m]]];
-    }
-  }
+  // D(a, m) = distance from landmark a's vertex to the image of landmark m.
+  const Eigen::MatrixXd D = distances_from_landmarks(solver, orbits.landmarks, landmark_images(map, orbits));
   LandmarkCheck check;
   check.landmarks = L;
   check.image_landmark.assign(L, -1);
@@ -176,11 +191,11 @@ LandmarkCheck check_landmark_orbits(const GeodesicSolver& solver, const std::vec
   for (int m = 0; m < L; ++m) {
     // Ties (two landmarks on one vertex) go to the landmark itself, then to the lower index.
     int best = m;
-    double best_d = D[static_cast<size_t>(m) * L + m];
+    double best_d = D(m, m);
     for (int a = 0; a < L; ++a)
-      if (D[static_cast<size_t>(a) * L + m] < best_d) {
+      if (D(a, m) < best_d) {
         best = a;
-        best_d = D[static_cast<size_t>(a) * L + m];
+        best_d = D(a, m);
       }
     check.image_landmark[m] = best;
     if (orbits.orbit[best] == orbits.orbit[m]) ++check.in_orbit;
@@ -253,17 +268,7 @@ std::vector<LandmarkPermutationFit> fit_landmark_permutations(const GeodesicSolv
                                                               double diameter, double tolerance) {
   require_landmark_permutations("fit_landmark_permutations", solver, orbits, permutations, diameter);
   const int L = static_cast<int>(orbits.landmarks.size());
-  const int n = solver.mesh().num_vertices();
-  Eigen::MatrixXd D(L, L);
-#pragma omp parallel
-  {
-    std::vector<double> dist(n);
-#pragma omp for schedule(dynamic, 1)
-    for (int a = 0; a < L; ++a) {
-      solver.distances_from({orbits.landmarks[a]}, dist.data());
-      for (int b = 0; b < L; ++b) D(a, b) = dist[orbits.landmarks[b]];
-    }
-  }
+  const Eigen::MatrixXd D = distances_from_landmarks(solver, orbits.landmarks, orbits.landmarks);
   std::vector<LandmarkPermutationFit> fits;
   for (const auto& p : permutations) {
     double sum = 0;
@@ -293,17 +298,8 @@ LandmarkElementMatch match_landmark_element(const GeodesicSolver& solver, const 
     if (map[v] < 0 || map[v] >= n)
       throw InvalidInput("match_landmark_element: map[" + std::to_string(v) + "] = " + std::to_string(map[v]) +
                          " out of range [0, " + std::to_string(n) + ")");
-  // D(a, m) = d(l_a, T(l_m)): one march per landmark.
-  Eigen::MatrixXd D(L, L);
-#pragma omp parallel
-  {
-    std::vector<double> dist(n);
-#pragma omp for schedule(dynamic, 1)
-    for (int a = 0; a < L; ++a) {
-      solver.distances_from({orbits.landmarks[a]}, dist.data());
-      for (int m = 0; m < L; ++m) D(a, m) = dist[map[orbits.landmarks[m]]];
-    }
-  }
+  // D(a, m) = d(l_a, T(l_m)).
+  const Eigen::MatrixXd D = distances_from_landmarks(solver, orbits.landmarks, landmark_images(map, orbits));
   LandmarkElementMatch match;
   double best = std::numeric_limits<double>::infinity(), second = best;
   for (size_t p = 0; p < permutations.size(); ++p) {
