@@ -612,17 +612,28 @@ TEST(EvalLandmarks, MatchLandmarkElementNamesTheElementAMapRealises) {
   EXPECT_THROW(match_landmark_element(solver, out_of_range, lo, perms, diameter), InvalidInput);
 }
 
+// A SHREC'07 shape with its landmarks and its class's group as landmark permutations.
+struct Shrec07Shape {
+  Shrec07Shape(int id, int shape_class)
+      : mesh(read_mesh(octopus("Meshes/" + std::to_string(id) + ".off"))),
+        solver(mesh),
+        landmarks(read_landmark_orbits(octopus("Corrs/" + std::to_string(id) + ".vts"),
+                                       octopus("Corrs/" + std::to_string(shape_class) + ".sym.info"),
+                                       mesh.num_vertices())),
+        permutations(shrec07_symmetry_permutations(shape_class, landmarks)) {}
+  TriMesh mesh;
+  GeodesicSolver solver;
+  LandmarkOrbits landmarks;
+  std::vector<std::vector<int>> permutations;
+};
+
 // Octopus 125: three long legs and five stumps whose landmarks lie 0.010-0.035 of the diameter
 // apart. isosym's leg-swapping reflection realises the one supported non-identity element,
 // though its stump landmarks' images are too imprecise for the per-landmark test.
 TEST(EvalLandmarks, Octopus125RealisesItsSupportedReflection) {
-  const std::string off = octopus("Meshes/125.off");
-  ISOSYM_REQUIRE_SHARED(off);
-  const TriMesh mesh = read_mesh(off);
-  const GeodesicSolver solver(mesh);
-  const LandmarkOrbits lo =
-      read_landmark_orbits(octopus("Corrs/125.vts"), octopus("Corrs/7.sym.info"), mesh.num_vertices());
-  const auto perms = shrec07_symmetry_permutations(7, lo);
+  ISOSYM_REQUIRE_SHARED(octopus("Meshes/125.off"));
+  const Shrec07Shape shape(125, 7);
+  const auto& [mesh, solver, lo, perms] = shape;
   const double diameter = approximate_geodesic_diameter(solver);
   const auto fits = fit_landmark_permutations(solver, lo, perms, diameter);
   const SymmetryResult r = detect_symmetries_with("isosym", mesh);
@@ -639,6 +650,46 @@ TEST(EvalLandmarks, Octopus125RealisesItsSupportedReflection) {
   ASSERT_EQ(supported, 2);
   EXPECT_EQ(static_cast<int>(supported_found.size()), 2);
   EXPECT_TRUE(supported_found.count(0));
+}
+
+// Table 142 stands on eight legs, its landmarks on four of them (every other one, related by
+// the half turn). Its group is C2xC2: the half turn realises the landmarks' own half turn, and
+// the two mirrors carry the landmarked legs onto the others. The mirrors rank behind 17 and 27
+// copies of the first reflection; without SymmetryOptions::copy_agreement the search stops
+// after twelve of them and reports C2.
+TEST(EvalLandmarks, Table142IsC2xC2OnEightLegs) {
+  ISOSYM_REQUIRE_SHARED(octopus("Meshes/142.off"));
+  const Shrec07Shape shape(142, 8);
+  const auto& [mesh, solver, lo, perms] = shape;
+  const SymmetryResult r = detect_symmetries_with("isosym", mesh);
+  ASSERT_EQ(r.group.name, "C2xC2");
+  ASSERT_EQ(r.symmetries.size(), 4u);
+  const int tips[4] = {5, 7, 9, 11};
+  int reflections = 0;
+  for (size_t k = 1; k < r.symmetries.size(); ++k) {
+    const Symmetry& s = r.symmetries[k];
+    const LandmarkElementMatch m = match_landmark_element(solver, s.map, lo, perms, r.diameter);
+    double nearest_tip = std::numeric_limits<double>::infinity();
+    for (int t : tips) {
+      const Eigen::VectorXd d = solver.distances_from({s.map[lo.landmarks[t]]});
+      for (int u : tips) nearest_tip = std::min(nearest_tip, d[lo.landmarks[u]] / r.diameter);
+    }
+    std::printf("%s: distortion %.4f, element %d (error %.4f), a landmarked tip's image %.3f from the nearest landmarked tip\n",
+                s.kind.c_str(), s.distortion_mean / r.diameter, m.element, m.error, nearest_tip);
+    EXPECT_LT(s.distortion_mean / r.diameter, SymmetryOptions{}.accept_cap);
+    if (s.kind == "rotation") {
+      EXPECT_EQ(m.element, 2);  // the half turn: corner k to corner k + 2
+    } else {
+      ++reflections;
+      EXPECT_EQ(m.element, -1);
+      EXPECT_GT(nearest_tip, 0.1);  // onto a leg without landmarks
+    }
+  }
+  EXPECT_EQ(reflections, 2);
+
+  MethodOptions no_copy_rule;
+  no_copy_rule.isosym.copy_agreement = 0;
+  EXPECT_EQ(detect_symmetries_with("isosym", mesh, no_copy_rule).group.name, "C2");
 }
 
 TEST(EvalLandmarks, ReadsOrbitFilesAndRejectsBadLines) {

@@ -145,6 +145,10 @@ void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
   cmd.add_option("--accept-cap", options.accept_cap,
                   "Never accept a map above this mean distortion (fraction of the diameter)")
       ->capture_default_str();
+  cmd.add_option("--copy-agreement", options.copy_agreement,
+                  "A coarse map whose sample images lie within R of a kept or refined map's at this "
+                  "fraction of the samples is a copy and is skipped unprobed (<= 0: never)")
+      ->capture_default_str();
   cmd.add_option("--gmds-sigma", options.gmds_weight_sigma,
                   "GMDS stress weights exp(-(d_ij / sigma)^2), sigma as a fraction of the diameter "
                   "(<= 0: unweighted)")

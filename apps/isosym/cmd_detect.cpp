@@ -98,6 +98,7 @@ void add_detect_commands(CLI::App& app) {
         {"accept_cap_over_diameter", opts->accept_cap},
         {"accept_distortion_used", r.accept_distortion},
         {"accept_distortion_used_over_diameter", r.accept_distortion / r.diameter},
+        {"copy_agreement", opts->copy_agreement},
         {"max_symmetries", opts->max_symmetries},
         {"refine", opts->refine},
         {"gmds_iterations", opts->gmds_iterations},

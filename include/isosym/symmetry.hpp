@@ -52,6 +52,15 @@ struct SymmetryOptions {
   int max_rejections = 12;      ///< stop refining coarse candidates after this many rejected in a
                                ///< row (they come best first; completion finds the rest)
   int max_finite_order = 12;   ///< an element of higher order means a continuous family
+  /// A coarse map whose sample images lie within R of a kept or refined map's images at at
+  /// least this fraction of the samples is a copy of it and is skipped without a probe (<= 0:
+  /// never). Coarse images snap to samples, so a copy lies about R/2 off everywhere (its mean
+  /// d_Π above the 0.25 δ near-copy rule) while distinct symmetries agree on a few samples at
+  /// most (table 142: copies 0.96-1.00 of the samples, its other symmetries 0.01-0.03; a
+  /// half-symmetry agrees with the whole one on about half). Skipped copies are no rejections,
+  /// so the search reaches symmetries that rank behind many copies of another (142's second
+  /// reflection and its rotation came after 17 and 27 copies of its first).
+  double copy_agreement = 0.9;
   /// Coarse maps are refined best first by their mean distortion over sample pairs less a
   /// tolerance of rank_tolerance_factor × R per pair (mean_excess_distortion). Sample images
   /// snap to samples, so a true symmetry errs by about R on every pair while a near-identity

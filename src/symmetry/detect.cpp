@@ -341,9 +341,21 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
     logf(options.log, "  probe: d_Pi to kept %.3f R, to refined %.3f R", d_kept / R, d_pool / R);
     return d_kept <= result.delta || d_pool <= 0.5 * result.delta;
   };
+  // Whether the images lie within R of some map's in `set` at copy_agreement of the samples.
+  const auto copies_any = [&](const std::vector<int>& imgs, const std::vector<Symmetry>& set) {
+    if (options.copy_agreement <= 0) return false;
+    const size_t needed = static_cast<size_t>(std::ceil(options.copy_agreement * imgs.size()));
+    for (const Symmetry& g : set) {
+      size_t agree = 0;
+      for (size_t i = 0; i < imgs.size() && agree + (imgs.size() - i) >= needed; ++i)
+        agree += c.cache.to_vertex(g.sample_images[i], imgs[i]) <= R;
+      if (agree >= needed) return true;
+    }
+    return false;
+  };
   const auto refine_candidate = [&](const std::vector<int>& imgs, Symmetry& s) {
     if (near_any(imgs, syms, result.delta) || near_any(imgs, pool, 0.25 * result.delta) ||
-        near_any(imgs, rejected, 0.25 * result.delta))
+        near_any(imgs, rejected, 0.25 * result.delta) || copies_any(imgs, syms) || copies_any(imgs, pool))
       return false;
     ++refined_count;
     const Built built = build_symmetry(c, imgs, options.probe_factor * cap, is_duplicate, s);
