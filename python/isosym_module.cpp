@@ -15,6 +15,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <set>
+
 namespace py = pybind11;
 using namespace isosym;
 
@@ -255,4 +257,60 @@ PYBIND11_MODULE(isosym, m) {
         "The ground truth's dense map (0-based pairs) polished by isosym's spectral refinement, "
         "as isosym's own reflection would be: the d_C the pipeline's last stage makes of the "
         "right answer.");
+
+  m.def("evaluate_landmarks", [](const MatrixV& V, const MatrixF& F, const std::vector<std::vector<int>>& maps,
+                                 const std::string& vts, const std::string& sym_info, int shape_class,
+                                 double diameter) {
+    const TriMesh mesh = mesh_of(V, F);
+    std::vector<LandmarkPermutationFit> fits;
+    std::vector<LandmarkElementMatch> matches;
+    std::vector<LandmarkCheck> checks;
+    {
+      py::gil_scoped_release release;
+      const GeodesicSolver solver(mesh);
+      if (!(diameter > 0)) diameter = approximate_geodesic_diameter(solver);
+      const LandmarkOrbits orbits = read_landmark_orbits(vts, sym_info, mesh.num_vertices());
+      fits = fit_landmark_permutations(solver, orbits, shrec07_symmetry_permutations(shape_class, orbits), diameter);
+      std::vector<std::vector<int>> perms;
+      for (const auto& f : fits) perms.push_back(f.permutation);
+      for (const auto& map : maps) {
+        checks.push_back(check_landmark_orbits(solver, map, orbits));
+        if (!perms.empty()) matches.push_back(match_landmark_element(solver, map, orbits, perms, diameter));
+      }
+    }
+    py::list elements, per_map;
+    for (const auto& f : fits) {
+      py::dict e;
+      e["permutation"] = f.permutation;
+      e["distortion"] = f.distortion;
+      e["supported"] = f.supported;
+      elements.append(e);
+    }
+    std::set<int> found;
+    for (size_t k = 0; k < checks.size(); ++k) {
+      py::dict d;
+      d["in_orbit"] = checks[k].in_orbit;
+      d["maps_orbits"] = checks[k].maps_orbits;
+      d["permutes"] = checks[k].permutes;
+      d["element"] = k < matches.size() ? matches[k].element : -1;
+      if (k < matches.size()) {
+        d["nearest"] = matches[k].nearest;
+        d["error"] = matches[k].error;
+        d["runner_up"] = matches[k].runner_up;
+        if (matches[k].element >= 0 && fits[matches[k].element].supported) found.insert(matches[k].element);
+      }
+      per_map.append(d);
+    }
+    py::dict out;
+    out["elements"] = elements;
+    out["maps"] = per_map;
+    out["supported_found"] = static_cast<int>(found.size());
+    return out;
+  }, py::arg("V"), py::arg("F"), py::arg("maps"), py::arg("vts"), py::arg("sym_info"), py::arg("shape_class"),
+        py::arg("diameter") = 0.0,
+        "SHREC'07 landmark evaluation of dense self-maps, as `eval-dataset` does it: 'elements' (the "
+        "class's group as landmark permutations, each with its landmark distortion and whether the "
+        "shape supports it), 'maps' (per map: the per-landmark orbit check and the group element it "
+        "realises, -1 for none, with its mean landmark error and the runner-up's) and "
+        "'supported_found' (distinct supported elements realised). diameter <= 0: approximated.");
 }

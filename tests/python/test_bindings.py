@@ -150,6 +150,23 @@ if args.shared and os.path.exists(off):
     check(len(p["polished"]) == len(V) and p["start_d_c"] < p["d_c"] < 0.004,
           "polished ground truth: d_C %.4f from %.4f" % (p["d_c"], p["start_d_c"]))
     check(p["distortion"] < p["start_distortion"], "the polish lowers the ground truth's distortion")
+    # SHREC'07 octopus 125: the leg swap realises its supported reflection (element 10), though
+    # its stump landmarks are too close for the per-landmark orbit check.
+    shrec = os.path.join(args.shared, "data/shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07")
+    V, F = isosym.read_mesh(shrec + "/Meshes/125.off")
+    r = isosym.detect(V, F)
+    L = isosym.evaluate_landmarks(V, F, [s["map"] for s in r["symmetries"]], shrec + "/Corrs/125.vts",
+                                  shrec + "/Corrs/7.sym.info", 7, r["diameter"])
+    check(len(L["elements"]) == 16 and sum(e["supported"] for e in L["elements"]) == 2,
+          "octopus 125: 2 of the 16 elements of D8 supported")
+    check(L["maps"][0]["element"] == 0 and L["maps"][0]["permutes"], "the identity realises element 0")
+    check(10 in [m["element"] for m in L["maps"]] and L["supported_found"] == 2,
+          "octopus 125: its supported reflection realised (%s)" % [m["element"] for m in L["maps"]])
+    try:
+        isosym.evaluate_landmarks(V, F, [[0, 1]], shrec + "/Corrs/125.vts", shrec + "/Corrs/7.sym.info", 7)
+        check(False, "a map of the wrong size raises")
+    except ValueError as err:
+        check("entries" in str(err), "a map of the wrong size raises ValueError: %s" % err)
 else:
     print("SKIPPED real-data part: ../shared/data not found")
 
