@@ -55,9 +55,10 @@ struct SymmetryOptions {
   /// A coarse map whose sample images lie within R of a kept or refined map's images at at
   /// least this fraction of the samples is a copy of it and is skipped without a probe (<= 0:
   /// never). Coarse images snap to samples, so a copy lies about R/2 off everywhere (its mean
-  /// d_Π above the 0.25 δ near-copy rule) while distinct symmetries agree on a few samples at
-  /// most (table 142: copies 0.96-1.00 of the samples, its other symmetries 0.01-0.03; a
-  /// half-symmetry agrees with the whole one on about half). Skipped copies are no rejections,
+  /// d_Π above the 0.25 δ near-copy rule). Over the 5k TOSCA/FAUST and SHREC'07 shapes, maps
+  /// that passed the probe as distinct agreed with an earlier one at 0.88 of the samples at
+  /// most (a limb mapped differently), copies at 0.73-1.00 (table 142: copies 0.96-1.00, its
+  /// other symmetries 0.01-0.03). Skipped copies are no rejections,
   /// so the search reaches symmetries that rank behind many copies of another (142's second
   /// reflection and its rotation came after 17 and 27 copies of its first).
   double copy_agreement = 0.9;

@@ -78,6 +78,23 @@ std::vector<int> landmark_images(const std::vector<int>& map, const LandmarkOrbi
   return images;
 }
 
+// A map of #V entries whose landmark images are vertices: what the map checks read.
+void require_map_on_landmarks(const std::string& who, int n, const std::vector<int>& map,
+                              const LandmarkOrbits& orbits) {
+  if (static_cast<int>(map.size()) != n)
+    throw InvalidInput(who + ": map has " + std::to_string(map.size()) + " entries, the mesh " + std::to_string(n) +
+                       " vertices");
+  for (size_t l = 0; l < orbits.landmarks.size(); ++l) {
+    const int v = orbits.landmarks[l];
+    if (v < 0 || v >= n)
+      throw InvalidInput(who + ": landmark " + std::to_string(l) + " vertex " + std::to_string(v) +
+                         " out of range [0, " + std::to_string(n) + ")");
+    if (map[v] < 0 || map[v] >= n)
+      throw InvalidInput(who + ": map[" + std::to_string(v) + "] = " + std::to_string(map[v]) + " out of range [0, " +
+                         std::to_string(n) + ")");
+  }
+}
+
 // The checks fit_landmark_permutations and match_landmark_element share.
 void require_landmark_permutations(const char* who, const GeodesicSolver& solver, const LandmarkOrbits& orbits,
                                    const std::vector<std::vector<int>>& permutations, double diameter) {
@@ -165,23 +182,11 @@ LandmarkOrbits read_landmark_orbits(const std::string& vts_path, const std::stri
 
 LandmarkCheck check_landmark_orbits(const GeodesicSolver& solver, const std::vector<int>& map,
                                     const LandmarkOrbits& orbits) {
-  const int n = solver.mesh().num_vertices();
   const int L = static_cast<int>(orbits.landmarks.size());
-  if (static_cast<int>(map.size()) != n)
-    throw InvalidInput("check_landmark_orbits: map has " + std::to_string(map.size()) +
-                       " entries, the mesh " + std::to_string(n) + " vertices");
+  require_map_on_landmarks("check_landmark_orbits", solver.mesh().num_vertices(), map, orbits);
   if (L == 0) throw InvalidInput("check_landmark_orbits: no landmarks");
   if (static_cast<int>(orbits.orbit.size()) != L)
     throw InvalidInput("check_landmark_orbits: orbit labels do not match the landmarks");
-  for (int l = 0; l < L; ++l) {
-    const int v = orbits.landmarks[l];
-    if (v < 0 || v >= n)
-      throw InvalidInput("check_landmark_orbits: landmark " + std::to_string(l) + " vertex " +
-                         std::to_string(v) + " out of range [0, " + std::to_string(n) + ")");
-    if (map[v] < 0 || map[v] >= n)
-      throw InvalidInput("check_landmark_orbits: map[" + std::to_string(v) + "] = " +
-                         std::to_string(map[v]) + " out of range [0, " + std::to_string(n) + ")");
-  }
   // D(a, m) = distance from landmark a's vertex to the image of landmark m.
   const Eigen::MatrixXd D = distances_from_landmarks(solver, orbits.landmarks, landmark_images(map, orbits));
   LandmarkCheck check;
@@ -289,15 +294,8 @@ LandmarkElementMatch match_landmark_element(const GeodesicSolver& solver, const 
                                             const std::vector<std::vector<int>>& permutations, double diameter,
                                             double tolerance, double margin) {
   require_landmark_permutations("match_landmark_element", solver, orbits, permutations, diameter);
-  const int n = solver.mesh().num_vertices();
   const int L = static_cast<int>(orbits.landmarks.size());
-  if (static_cast<int>(map.size()) != n)
-    throw InvalidInput("match_landmark_element: map has " + std::to_string(map.size()) + " entries, the mesh " +
-                       std::to_string(n) + " vertices");
-  for (int v : orbits.landmarks)
-    if (map[v] < 0 || map[v] >= n)
-      throw InvalidInput("match_landmark_element: map[" + std::to_string(v) + "] = " + std::to_string(map[v]) +
-                         " out of range [0, " + std::to_string(n) + ")");
+  require_map_on_landmarks("match_landmark_element", solver.mesh().num_vertices(), map, orbits);
   // D(a, m) = d(l_a, T(l_m)).
   const Eigen::MatrixXd D = distances_from_landmarks(solver, orbits.landmarks, landmark_images(map, orbits));
   LandmarkElementMatch match;
