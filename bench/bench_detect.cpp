@@ -6,7 +6,7 @@
 // in the same process. `detect_subdivided` runs the default pipeline on the shape
 // Loop-subdivided (20k vertices; the ground-truth pairs still apply, as the first vertices are
 // the original ones, smoothed) on a simplified copy (the default) and at full resolution
-// (--simplify-above 0).
+// (--simplify-above 0), and twice subdivided (80k) on the copy.
 // Run: ./build/bench_detect [--shape michael0] [--benchmark_filter=subdivided]
 #include "isosym/baselines.hpp"
 #include "isosym/eval.hpp"
@@ -46,14 +46,17 @@ const Loaded& loaded() {
   return l;
 }
 
-const TriMesh& subdivided() {
-  static const TriMesh fine = [] {
+// The shape Loop-subdivided `levels` times (1: 20k vertices, 2: 80k), made once per level.
+const TriMesh& subdivided(int levels = 1) {
+  static std::map<int, TriMesh> fine;
+  auto it = fine.find(levels);
+  if (it == fine.end()) {
     MatrixV V = loaded().mesh.V();
     MatrixF F = loaded().mesh.F();
-    subdivide_loop(V, F);
-    return TriMesh(V, F);
-  }();
-  return fine;
+    for (int l = 0; l < levels; ++l) subdivide_loop(V, F);
+    it = fine.emplace(levels, TriMesh(V, F)).first;
+  }
+  return it->second;
 }
 
 // Least d_C over the orientation-reversing maps (1 when there is none).
@@ -82,16 +85,18 @@ void BM_Detect(benchmark::State& state, const std::string& method) {
                  std::to_string(static_cast<int>(paper_s)) + " s");
 }
 
-void BM_DetectSubdivided(benchmark::State& state, bool simplify) {
+void BM_DetectSubdivided(benchmark::State& state, bool simplify, int levels) {
   MethodOptions mo;
   if (!simplify) mo.simplify_above = 0;
+  const TriMesh& mesh = subdivided(levels);
   SymmetryResult r;
-  for (auto _ : state) r = detect_symmetries_with("isosym", subdivided(), mo);
+  for (auto _ : state) r = detect_symmetries_with("isosym", mesh, mo);
   for (const auto& [stage, seconds] : r.timings_s) state.counters[stage + "_s"] = seconds;
-  state.counters["vertices"] = subdivided().num_vertices();
-  state.counters["detected_on_vertices"] = r.detected_on_vertices > 0 ? r.detected_on_vertices : subdivided().num_vertices();
-  state.counters["d_C"] = reflection_dc(r, subdivided());
-  state.SetLabel(g_shape + " Loop-subdivided, " + (simplify ? "detected on a simplified copy" : "full resolution"));
+  state.counters["vertices"] = mesh.num_vertices();
+  state.counters["detected_on_vertices"] = r.detected_on_vertices > 0 ? r.detected_on_vertices : mesh.num_vertices();
+  state.counters["d_C"] = reflection_dc(r, mesh);
+  state.SetLabel(g_shape + " Loop-subdivided " + std::to_string(levels) + "x, " +
+                 (simplify ? "detected on a simplified copy" : "full resolution"));
 }
 
 }  // namespace
@@ -117,9 +122,14 @@ int main(int argc, char** argv) {
         ->ReportAggregatesOnly(true)->UseRealTime();
   for (const bool simplify : {true, false})
     benchmark::RegisterBenchmark(simplify ? "detect_subdivided/simplified" : "detect_subdivided/full_resolution",
-                                 BM_DetectSubdivided, simplify)
+                                 BM_DetectSubdivided, simplify, 1)
         ->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3)
         ->ReportAggregatesOnly(true)->UseRealTime();
+  // 80k vertices: on the copy only (at full resolution the distance-map cache alone would take
+  // several GB).
+  benchmark::RegisterBenchmark("detect_subdivided_twice/simplified", BM_DetectSubdivided, true, 2)
+      ->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3)
+      ->ReportAggregatesOnly(true)->UseRealTime();
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <future>
+#include <memory>
 
 namespace isosym {
 
@@ -64,10 +65,24 @@ SymmetryResult detect_symmetries_with(const std::string& method, const TriMesh& 
     MethodOptions at_coarse = options;
     at_coarse.simplify_above = 0;
     std::string why;
+    // The mesh's own solver and samples, which measure the carried-back maps, are made beside
+    // the edge collapse (one thread each; michael0 Loop-subdivided to 320k vertices: 13 s of
+    // collapse, 6 s of sampling).
+    struct FullResolution {
+      std::unique_ptr<GeodesicSolver> solver;
+      FarthestPointSamples fps;
+    };
+    std::future<FullResolution> full = std::async(std::launch::async, [&mesh, &options] {
+      FullResolution f{std::make_unique<GeodesicSolver>(mesh), {}};
+      f.fps = farthest_point_samples(*f.solver, std::min(options.zoomout.measure.samples, mesh.num_vertices()));
+      return f;
+    });
     const std::optional<TriMesh> copy = simplified_copy(mesh, options.simplify_above, options.simplified_vertices, &why);
     if (!copy) {
       // A mesh CGAL's Surface_mesh does not take (a non-manifold vertex) is still a mesh we
       // can detect on, only more slowly.
+      // (The samples' thread is joined when `full` goes out of scope; a rare case, not worth
+      // a cancellation path.)
       detail::logf(options.isosym.log, "simplification skipped (%s): detecting at full resolution", why.c_str());
       return detect_symmetries_with(method, mesh, at_coarse, progress);
     }
@@ -85,9 +100,9 @@ SymmetryResult detect_symmetries_with(const std::string& method, const TriMesh& 
     std::vector<std::vector<int>> maps;
     for (size_t k = 1; k < found.symmetries.size(); ++k)
       maps.push_back(transfer(precise_map_images(coarse, b, found.symmetries[k].map)));
-    const GeodesicSolver solver(mesh);
-    const FarthestPointSamples fps =
-        farthest_point_samples(solver, std::min(options.zoomout.measure.samples, mesh.num_vertices()));
+    const FullResolution measured_on = full.get();
+    const GeodesicSolver& solver = *measured_on.solver;
+    const FarthestPointSamples& fps = measured_on.fps;
     SymmetryResult r = measure_symmetries(solver, fps, maps, options.zoomout.measure);
     // The copy's geodesics can be wrong where edge collapse leaves slivers (SHREC'07 tables'
     // flat tops): a map fine on the copy may carry back as junk. The polish's distortion rule,
