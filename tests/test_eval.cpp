@@ -649,6 +649,9 @@ TEST(EvalLandmarks, Octopus125RealisesItsSupportedReflection) {
   for (const auto& f : fits) supported += f.supported;
   ASSERT_EQ(supported, 2);
   EXPECT_EQ(static_cast<int>(supported_found.size()), 2);
+  // A second map, which realises no element and tears 7 edges of the 1343, is dropped by the
+  // seam rule (limit 16 × 1343 / 5000 = 4): the group is the reflection's, not incomplete.
+  EXPECT_EQ(r.group.name, "C2");
   EXPECT_TRUE(supported_found.count(0));
 }
 

@@ -110,7 +110,7 @@ void add_zoomout_options(CLI::App& cmd, ZoomOutOptions& options) {
       "isosym: keep a polished map that tears edges apart (a fold; by default it is dropped)");
   cmd.add_option("--seam-max-edges", options.seam_max_edges,
                  "isosym: a polished map is dropped when more edges than this (at 5000 vertices; "
-                 "x #V/5000 above) have images over 8 x max(mean edge length, own length) apart")
+                 "x #V/5000 otherwise) have images over 8 x max(mean edge length, own length) apart")
       ->capture_default_str();
 }
 

@@ -170,13 +170,14 @@ struct ZoomOutOptions {
   int guard_neighbors = 8;             ///< nearest samples fitting each vertex
   double guard_tolerance_factor = 1.0; ///< × the covering radius R
   /// refine_symmetries_spectrally only: a polished map tearing more than seam_max_edges edges
-  /// (Symmetry::seam_edges, at measure.seam_jump; the count is for 5000 vertices and grows
-  /// with #V / 5000: ZoomOut's 200 eigenfunctions smooth a fold over a fixed area, not a fixed
-  /// number of rings) is no homeomorphism and is dropped. Measured on TOSCA/FAUST/SHREC'07 at
-  /// 5k: true symmetries 0-3, david1's half-turn 35, victoria1's half-reflection 125, cat2's
-  /// fold 18 (at accept_cap 0.016), SHREC 125's "other" 7; Loop-subdivided to 20k: true 0-47
-  /// (SHREC 121's reflection, with two small glitches), david1's half-turn 387, SHREC 9's
-  /// spurious rotation 224.
+  /// (Symmetry::seam_edges, at measure.seam_jump; the count is for 5000 vertices and scales
+  /// with #V / 5000, below as above, but is at least 4: ZoomOut's 200 eigenfunctions smooth a
+  /// fold over a fixed area, not a fixed number of rings) is no homeomorphism and is dropped.
+  /// Measured on TOSCA/FAUST/SHREC'07 at 5k: true symmetries 0-3, david1's half-turn 35,
+  /// victoria1's half-reflection 125, cat2's fold 18 (at accept_cap 0.016); SHREC 125 (1343
+  /// vertices, limit 4) "other" 7, which left its group incomplete while the limit stayed 16
+  /// below 5000 vertices; Loop-subdivided to 20k: true 0-47 (SHREC 121's reflection, with two
+  /// small glitches), david1's half-turn 387, SHREC 9's spurious rotation 224.
   bool drop_seamed_maps = true;
   int seam_max_edges = 16;
   MapMeasureOptions measure;

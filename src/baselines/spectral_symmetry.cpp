@@ -596,7 +596,8 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
                               : std::max(options.local_search_rings,
                                          static_cast<int>(std::lround(options.local_search_rings *
                                                                       std::sqrt(n / 5000.0))));
-  const int seam_limit = static_cast<int>(std::lround(options.seam_max_edges * std::max(1.0, n / 5000.0)));
+  // At least 4: a coarse mesh's true maps still tear a glitch or two.
+  const int seam_limit = std::max(4, static_cast<int>(std::lround(options.seam_max_edges * (n / 5000.0))));
   std::vector<std::vector<int>> maps;
   std::vector<double> detected_distortions;  // of maps[k], before the polish
   double t_orientation = 0;
