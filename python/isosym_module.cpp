@@ -274,8 +274,12 @@ PYBIND11_MODULE(isosym, m) {
       std::vector<std::vector<int>> perms;
       for (const auto& f : fits) perms.push_back(f.permutation);
       for (const auto& map : maps) {
-        checks.push_back(check_landmark_orbits(solver, map, orbits));
-        if (!perms.empty()) matches.push_back(match_landmark_element(solver, map, orbits, perms, diameter));
+        if (perms.empty()) {
+          checks.push_back(check_landmark_orbits(solver, map, orbits));
+        } else {
+          matches.push_back(match_landmark_element(solver, map, orbits, perms, diameter));
+          checks.push_back(matches.back().check);
+        }
       }
     }
     py::list elements, per_map;

@@ -641,6 +641,7 @@ TEST(EvalLandmarks, Octopus125RealisesItsSupportedReflection) {
   for (const Symmetry& s : r.symmetries) {
     const LandmarkElementMatch m = match_landmark_element(solver, s.map, lo, perms, r.diameter);
     const LandmarkCheck strict = check_landmark_orbits(solver, s.map, lo);
+    EXPECT_EQ(m.check.image_landmark, strict.image_landmark);  // the same test on the same distances
     std::printf("%s: element %d (nearest %d at %.4f, runner-up %.4f); per-landmark %d of 18 in orbit\n",
                 s.kind.c_str(), m.element, m.nearest, m.error, m.runner_up, strict.in_orbit);
     if (m.element >= 0 && fits[m.element].supported) supported_found.insert(m.element);

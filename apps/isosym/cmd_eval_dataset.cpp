@@ -119,24 +119,27 @@ ReflectionScore score_reflection(const GeodesicSolver& solver, const SymmetryRes
 struct LandmarkScore {
   int orbit_maps = 0, permutations = 0, found = 0;
 };
+// `diameter`: the one the elements' fits were measured with.
 LandmarkScore score_landmarks(const GeodesicSolver& solver, const SymmetryResult& r, const LandmarkOrbits& orbits,
-                              const std::vector<LandmarkPermutationFit>& fits, nlohmann::json& row) {
+                              const std::vector<LandmarkPermutationFit>& fits, double diameter, nlohmann::json& row) {
   LandmarkScore score;
   std::vector<std::vector<int>> perms;
   for (const auto& f : fits) perms.push_back(f.permutation);
   std::set<int> realised;
   nlohmann::json elements = nlohmann::json::array();
   for (const auto& s : r.symmetries) {
-    const LandmarkCheck check = check_landmark_orbits(solver, s.map, orbits);
+    const std::optional<LandmarkElementMatch> match =
+        perms.empty() ? std::nullopt
+                      : std::optional(match_landmark_element(solver, s.map, orbits, perms, diameter));
+    const LandmarkCheck check = match ? match->check : check_landmark_orbits(solver, s.map, orbits);
     score.orbit_maps += check.maps_orbits;
     score.permutations += check.maps_orbits && check.permutes && !check.is_identity;
-    if (perms.empty()) continue;
-    const LandmarkElementMatch match = match_landmark_element(solver, s.map, orbits, perms, r.diameter);
-    elements.push_back({{"element", match.element},
-                        {"nearest", match.nearest},
-                        {"error", match.error},
-                        {"runner_up", match.runner_up}});
-    if (match.element >= 0) realised.insert(match.element);
+    if (!match) continue;
+    elements.push_back({{"element", match->element},
+                        {"nearest", match->nearest},
+                        {"error", match->error},
+                        {"runner_up", match->runner_up}});
+    if (match->element >= 0) realised.insert(match->element);
   }
   for (int e : realised) score.found += fits[e].supported;
   row["orbit_preserving_maps"] = score.orbit_maps;
@@ -248,7 +251,7 @@ void run_methods_table(const std::vector<Shape>& shapes, const std::vector<std::
                     score.within_05,
                     r.symmetries.size(), seconds);
       } else {
-        const LandmarkScore score = score_landmarks(solver, r, *orbits, fits, cell);
+        const LandmarkScore score = score_landmarks(solver, r, *orbits, fits, diameter, cell);
         cell["expected_order"] = shape.expected;
         // found / supported / the full group's order
         std::printf(" | %-10s %2d/%d/%-2d elt %3zu %6.1f", r.group.name.substr(0, 10).c_str(), score.found,

@@ -212,6 +212,7 @@ struct LandmarkElementMatch {
   double error = 0;            ///< its error (fraction of the diameter)
   double runner_up = 0;        ///< the second least error (0 with one permutation)
   std::vector<double> errors;  ///< per permutation
+  LandmarkCheck check;         ///< check_landmark_orbits' test, on the same distances
 };
 /// 	hrows InvalidInput when the map's size differs from #V, an image is out of range, a
 ///   permutation does not fit the landmarks or the diameter is not positive.

@@ -180,15 +180,12 @@ LandmarkOrbits read_landmark_orbits(const std::string& vts_path, const std::stri
   return result;
 }
 
-LandmarkCheck check_landmark_orbits(const GeodesicSolver& solver, const std::vector<int>& map,
-                                    const LandmarkOrbits& orbits) {
+namespace {
+
+// The per-landmark test on D(a, m) = d(l_a, T(l_m)), shared by check_landmark_orbits and
+// match_landmark_element (one set of marches for both).
+LandmarkCheck orbit_check_from(const Eigen::MatrixXd& D, const LandmarkOrbits& orbits) {
   const int L = static_cast<int>(orbits.landmarks.size());
-  require_map_on_landmarks("check_landmark_orbits", solver.mesh().num_vertices(), map, orbits);
-  if (L == 0) throw InvalidInput("check_landmark_orbits: no landmarks");
-  if (static_cast<int>(orbits.orbit.size()) != L)
-    throw InvalidInput("check_landmark_orbits: orbit labels do not match the landmarks");
-  // D(a, m) = distance from landmark a's vertex to the image of landmark m.
-  const Eigen::MatrixXd D = distances_from_landmarks(solver, orbits.landmarks, landmark_images(map, orbits));
   LandmarkCheck check;
   check.landmarks = L;
   check.image_landmark.assign(L, -1);
@@ -211,6 +208,24 @@ LandmarkCheck check_landmark_orbits(const GeodesicSolver& solver, const std::vec
   for (int b : check.image_landmark) ++hit[b];
   check.permutes = std::all_of(hit.begin(), hit.end(), [](int h) { return h == 1; });
   return check;
+}
+
+// The checks both map tests make, and their distances D(a, m) = d(l_a, T(l_m)).
+Eigen::MatrixXd landmark_image_distances(const std::string& who, const GeodesicSolver& solver,
+                                         const std::vector<int>& map, const LandmarkOrbits& orbits) {
+  const int L = static_cast<int>(orbits.landmarks.size());
+  require_map_on_landmarks(who, solver.mesh().num_vertices(), map, orbits);
+  if (L == 0) throw InvalidInput(who + ": no landmarks");
+  if (static_cast<int>(orbits.orbit.size()) != L)
+    throw InvalidInput(who + ": orbit labels do not match the landmarks");
+  return distances_from_landmarks(solver, orbits.landmarks, landmark_images(map, orbits));
+}
+
+}  // namespace
+
+LandmarkCheck check_landmark_orbits(const GeodesicSolver& solver, const std::vector<int>& map,
+                                    const LandmarkOrbits& orbits) {
+  return orbit_check_from(landmark_image_distances("check_landmark_orbits", solver, map, orbits), orbits);
 }
 
 std::vector<std::vector<int>> shrec07_symmetry_permutations(int shape_class, const LandmarkOrbits& orbits) {
@@ -295,10 +310,9 @@ LandmarkElementMatch match_landmark_element(const GeodesicSolver& solver, const 
                                             double tolerance, double margin) {
   require_landmark_permutations("match_landmark_element", solver, orbits, permutations, diameter);
   const int L = static_cast<int>(orbits.landmarks.size());
-  require_map_on_landmarks("match_landmark_element", solver.mesh().num_vertices(), map, orbits);
-  // D(a, m) = d(l_a, T(l_m)).
-  const Eigen::MatrixXd D = distances_from_landmarks(solver, orbits.landmarks, landmark_images(map, orbits));
+  const Eigen::MatrixXd D = landmark_image_distances("match_landmark_element", solver, map, orbits);
   LandmarkElementMatch match;
+  match.check = orbit_check_from(D, orbits);
   double best = std::numeric_limits<double>::infinity(), second = best;
   for (size_t p = 0; p < permutations.size(); ++p) {
     double sum = 0;
