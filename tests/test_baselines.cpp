@@ -435,29 +435,43 @@ TEST(MapSeams, CountsTheEdgesATornMapPullsApart) {
   EXPECT_THROW(map_seam_edges(mesh, out_of_range), InvalidInput);
 }
 
-TEST(BaselineHybridRealData, DavidHalfTurnTornByThePolishIsDropped) {
-  // TOSCA david1's detection keeps a front-back half-turn glued to its reflection (mean sample
-  // distortion 0.012 of the diameter, as isometric as the pose's own reflection); polished,
-  // it tears 61-83 edges apart where the two halves meet, and the seam rule drops it.
+TEST(BaselineHybridRealData, DavidHalfTurnTurnedTheOtherWayPolishesIntoItsReflection) {
+  // TOSCA david1's detection finds one map (mean sample distortion 0.012 of the diameter, as
+  // isometric as the pose's own reflection): its limbs swapped as by the reflection, its torso
+  // and head half-turned front to back. Polished, it tears 35 edges where the two meet, and
+  // the seam rule drops it. Turned the reversing way first by the orientation repair, it
+  // polishes into the reflection.
   const std::string path = test::tosca("david1");
   ISOSYM_REQUIRE_SHARED(path);
   const TriMesh mesh = read_mesh(path);
   const SymmetryResult plain = detect_symmetries(mesh);
+  ASSERT_EQ(plain.symmetries.size(), 2u);
+  EXPECT_FALSE(plain.symmetries[1].orientation_reversing);
+  const LaplaceEigenbasis basis = laplace_eigenbasis(mesh, spectral_refinement_eigen_options(mesh, {}));
   ZoomOutOptions keep_all;
   keep_all.drop_seamed_maps = false;
-  const LaplaceEigenbasis basis = laplace_eigenbasis(mesh, spectral_refinement_eigen_options(mesh, keep_all));
+  keep_all.retry_turned_the_other_way = false;
   const SymmetryResult kept = refine_symmetries_spectrally(mesh, plain, basis, keep_all);
-  const SymmetryResult dropped = refine_symmetries_spectrally(mesh, plain, basis, ZoomOutOptions{});
-  int most_kept = 0, most_dropped = 0;
-  for (size_t k = 1; k < kept.symmetries.size(); ++k) most_kept = std::max(most_kept, kept.symmetries[k].seam_edges);
-  for (size_t k = 1; k < dropped.symmetries.size(); ++k)
-    most_dropped = std::max(most_dropped, dropped.symmetries[k].seam_edges);
-  std::printf("david1: %zu maps, most torn %d edges without the rule; %zu maps, most torn %d with it\n",
-              kept.symmetries.size(), most_kept, dropped.symmetries.size(), most_dropped);
-  EXPECT_GT(most_kept, 16);
-  EXPECT_LE(most_dropped, 16);
-  EXPECT_LT(dropped.symmetries.size(), kept.symmetries.size());
-  for (const auto& s : dropped.symmetries) EXPECT_NE(s.kind, "rotation");
+  ZoomOutOptions no_retry;
+  no_retry.retry_turned_the_other_way = false;
+  const SymmetryResult dropped = refine_symmetries_spectrally(mesh, plain, basis, no_retry);
+  const SymmetryResult retried = refine_symmetries_spectrally(mesh, plain, basis, ZoomOutOptions{});
+  ASSERT_EQ(kept.symmetries.size(), 2u);
+  ASSERT_EQ(retried.symmetries.size(), 2u);
+  // d_C of the detected map itself (it is orientation-preserving, so no "reflection" to pick).
+  SymmetryResult as_reversing = plain;
+  as_reversing.symmetries[1].orientation_reversing = true;
+  const double before = tosca_reflection_dc("david1", as_reversing, mesh);
+  const double after = tosca_reflection_dc("david1", retried, mesh);
+  std::printf("david1: polished as detected tears %d edges; turned the other way first %d, d_C %.4f -> %.4f\n",
+              kept.symmetries[1].seam_edges, retried.symmetries[1].seam_edges, before, after);
+  EXPECT_GT(kept.symmetries[1].seam_edges, 16);
+  EXPECT_EQ(dropped.symmetries.size(), 1u);
+  EXPECT_EQ(retried.group.name, "C2");
+  EXPECT_EQ(retried.symmetries[1].kind, "reflection");
+  EXPECT_LE(retried.symmetries[1].seam_edges, 16);
+  EXPECT_GT(before, 0.05);  // 0.061 measured: the half-turned torso
+  EXPECT_LT(after, 0.03);   // 0.020 measured: the head stays half-turned
 }
 
 TEST(BaselineHybridRealData, MichaelReflectionSharperThanGmdsAlone) {
@@ -550,10 +564,21 @@ TEST(BaselineHybridRealData, PolishDropsAMapThatIsNoHomeomorphism) {
   const TriMesh mesh = read_mesh(path);
   const SymmetryResult detected = detect_symmetries(mesh);
   ASSERT_EQ(detected.symmetries.size(), 3u);
-  const SymmetryResult polished = refine_symmetries_spectrally(mesh, detected);
+  std::string log;
+  ZoomOutOptions logged;
+  logged.log = [&](const std::string& line) { log += line + "\n"; };
+  const SymmetryResult polished = refine_symmetries_spectrally(mesh, detected, logged);
   EXPECT_EQ(polished.group.name, "C2");
   ASSERT_EQ(polished.symmetries.size(), 2u);
   EXPECT_TRUE(polished.symmetries[1].orientation_reversing);
+  // The half-reflection tears; turned the other way it polishes without a tear but composes
+  // with nothing (an incomplete group), so the retried map is the one that goes.
+  EXPECT_NE(log.find("polished again turned the"), std::string::npos) << log;
+  EXPECT_NE(log.find("a map polished only once turned the other way"), std::string::npos) << log;
+  ZoomOutOptions no_retry;
+  no_retry.retry_turned_the_other_way = false;
+  EXPECT_EQ(refine_symmetries_spectrally(mesh, detected, no_retry).symmetries.back().map,
+            polished.symmetries[1].map);
   ZoomOutOptions keep_all;
   keep_all.polish_drop_relative = 1e9;
   keep_all.polish_require_group = false;

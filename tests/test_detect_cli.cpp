@@ -64,6 +64,7 @@ TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
   EXPECT_EQ(p["zoomout"]["k_final"].get<int>(), 200);
   EXPECT_EQ(p["gmds_weight_sigma_over_diameter"].get<double>(), 0.5);
   EXPECT_EQ(p["copy_agreement"].get<double>(), 0.9);
+  EXPECT_EQ(p["zoomout"]["retry_turned_the_other_way"].get<bool>(), true);
   // Identity first, then the reflection, each with its map, asymmetry and coloured mesh.
   const nlohmann::json& syms = r["symmetries"];
   ASSERT_EQ(syms.size(), 2u);

@@ -108,6 +108,11 @@ void add_zoomout_options(CLI::App& cmd, ZoomOutOptions& options) {
   cmd.add_flag_callback(
       "--no-seam-drop", [&options] { options.drop_seamed_maps = false; },
       "isosym: keep a polished map that tears edges apart (a fold; by default it is dropped)");
+  cmd.add_flag_callback(
+      "--no-retry-other-way", [&options] { options.retry_turned_the_other_way = false; },
+      "isosym: drop a map whose polish tears without polishing it once more turned the other way "
+      "(by default the orientation repair first turns it reversing if it was detected keeping the "
+      "orientation, and the other way round)");
   cmd.add_option("--seam-max-edges", options.seam_max_edges,
                  "isosym: a polished map is dropped when more edges than this (at 5000 vertices; "
                  "x #V/5000 otherwise) have images over 8 x max(mean edge length, own length) apart")

@@ -180,6 +180,10 @@ struct ZoomOutOptions {
   /// small glitches), david1's half-turn 387, SHREC 9's spurious rotation 224.
   bool drop_seamed_maps = true;
   int seam_max_edges = 16;
+  /// A detected map whose polish tears is polished once more after the orientation repair has
+  /// turned it the other way (reversing for a map detected as orientation-preserving, and so
+  /// on); the retry is kept when it tears fewer edges.
+  bool retry_turned_the_other_way = true;
   MapMeasureOptions measure;
   /// count is raised to k_final. ZoomOut needs no guard against a missed copy of a repeated
   /// eigenvalue near k_final, so the Lanczos margin is 5% (1.0 s instead of 1.7 s at 250).

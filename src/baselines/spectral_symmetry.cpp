@@ -600,11 +600,11 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
   const int seam_limit = std::max(4, static_cast<int>(std::lround(options.seam_max_edges * (n / 5000.0))));
   std::vector<std::vector<int>> maps;
   std::vector<double> detected_distortions;  // of maps[k], before the polish
+  std::vector<char> retried;                  // maps[k] came from the retry turned the other way
   double t_orientation = 0;
-  for (size_t k = 1; k < detected.symmetries.size(); ++k) {
-    report_progress(progress, "zoomout", double(k - 1) / detected.symmetries.size());
-    const std::vector<int>& T0 = detected.symmetries[k].map;
-    const bool involution = options.involutive_reflections && detected.symmetries[k].kind == "reflection";
+  // One polish of a dense map T0 (ZoomOut, the departure guard, the orientation repair):
+  // returns the map it ends with; `seams` its torn edges.
+  const auto polish = [&](size_t k, const std::vector<int>& T0, bool reversing, bool involution, int& seams) {
     const std::vector<int> T =
         zoomout_refine(basis, functional_map(basis, T0, k_init),
                        {k_final, options.step, involution, subsample, &mesh, local_rings,
@@ -639,24 +639,57 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
     }
     if (options.repair_orientation) {
       const auto t_repair = Clock::now();
-      const OrientationRepairResult rep = repair_map_orientation(
-          solver, fps.samples, final_map, detected.symmetries[k].orientation_reversing,
-          options.orientation_repair, fps.maps);
+      const OrientationRepairResult rep =
+          repair_map_orientation(solver, fps.samples, final_map, reversing, options.orientation_repair, fps.maps);
       logf(options.log,
            "orientation repair: symmetry %zu: wrongly turned faces %d -> %d, %d regions, %d vertices moved",
            k, rep.wrong_faces_before, rep.wrong_faces_after, rep.regions, rep.repaired_vertices);
       t_orientation += seconds_since(t_repair);
     }
-    if (options.drop_seamed_maps) {
-      const int seams = map_seam_edges(mesh, final_map, options.measure.seam_jump);
-      if (seams > seam_limit) {
-        logf(options.log, "spectral refinement: symmetry %zu tears %d edges (limit %d): no homeomorphism, dropped", k,
-             seams, seam_limit);
-        continue;
+    seams = map_seam_edges(mesh, final_map, options.measure.seam_jump);
+    return final_map;
+  };
+  for (size_t k = 1; k < detected.symmetries.size(); ++k) {
+    report_progress(progress, "zoomout", double(k - 1) / detected.symmetries.size());
+    const Symmetry& d = detected.symmetries[k];
+    int seams = 0;
+    bool was_retried = false;
+    std::vector<int> final_map =
+        polish(k, d.map, d.orientation_reversing, options.involutive_reflections && d.kind == "reflection", seams);
+    if (options.drop_seamed_maps && seams > seam_limit && options.retry_turned_the_other_way &&
+        options.repair_orientation) {
+      // A detected map can turn one way on one part and the other way on the rest (TOSCA
+      // david1: limbs swapped as by its reflection, torso and head half-turned, which is more
+      // isometric in that pose), and the polish then tears it. Turned the other way first,
+      // by the orientation repair, it may polish into a homeomorphism.
+      logf(options.log, "spectral refinement: symmetry %zu tears %d edges (limit %d): polished again turned the %s way",
+           k, seams, seam_limit, d.orientation_reversing ? "keeping" : "reversing");
+      std::vector<int> start = d.map;
+      const bool reversing = !d.orientation_reversing;
+      const auto t_repair = Clock::now();
+      const OrientationRepairResult rep =
+          repair_map_orientation(solver, fps.samples, start, reversing, options.orientation_repair, fps.maps);
+      t_orientation += seconds_since(t_repair);
+      logf(options.log, "orientation repair: symmetry %zu turned the other way: wrongly turned faces %d -> %d",
+           k, rep.wrong_faces_before, rep.wrong_faces_after);
+      if (rep.repaired_vertices > 0) {
+        int retry_seams = 0;
+        std::vector<int> retry = polish(k, start, reversing, options.involutive_reflections && reversing, retry_seams);
+        if (retry_seams < seams) {
+          final_map.swap(retry);
+          seams = retry_seams;
+          was_retried = seams <= seam_limit;
+        }
       }
     }
+    if (options.drop_seamed_maps && seams > seam_limit) {
+      logf(options.log, "spectral refinement: symmetry %zu tears %d edges (limit %d): no homeomorphism, dropped", k,
+           seams, seam_limit);
+      continue;
+    }
     maps.push_back(std::move(final_map));
-    detected_distortions.push_back(detected.symmetries[k].distortion_mean);
+    detected_distortions.push_back(d.distortion_mean);
+    retried.push_back(was_retried);
   }
   report_progress(progress, "zoomout", 1.0);
   const double t_zoomout = seconds_since(t);
@@ -680,24 +713,45 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
   // the detection found most distorted goes until the table is a group: the polish can
   // distort a true symmetry more than a half-symmetry (victoria1 at 20k vertices: the
   // reflection 0.0079 before, 0.029 after; the half-reflection 0.0104 before).
-  const auto detected_distortion = [&](const std::vector<int>& polished) {
+  const auto index_of = [&](const std::vector<int>& polished) {
     for (size_t k = 0; k < maps.size(); ++k)
-      if (maps[k] == polished) return detected_distortions[k];
-    return std::numeric_limits<double>::infinity();  // not reached: measure keeps maps as given
+      if (maps[k] == polished) return k;
+    return maps.size();  // not reached: measure keeps maps as given
   };
-  while (options.polish_require_group && r.group.name == "inconsistent" && r.symmetries.size() > 2) {
-    size_t worst = 1;
-    for (size_t k = 2; k < r.symmetries.size(); ++k)
-      if (detected_distortion(r.symmetries[k].map) > detected_distortion(r.symmetries[worst].map)) worst = k;
+  const auto detected_distortion = [&](const std::vector<int>& polished) {
+    const size_t k = index_of(polished);
+    return k < maps.size() ? detected_distortions[k] : std::numeric_limits<double>::infinity();
+  };
+  const auto drop = [&](size_t worst, const char* why) {
     logf(options.log,
-         "spectral refinement: the maps form no group; the one detected most distorted (%.5f of the diameter, "
-         "%.5f polished) dropped",
-         detected_distortion(r.symmetries[worst].map) / detected.diameter,
+         "spectral refinement: the maps form no group; %s (%.5f of the diameter detected, %.5f polished) dropped",
+         why, detected_distortion(r.symmetries[worst].map) / detected.diameter,
          r.symmetries[worst].distortion_mean / r.diameter);
     std::vector<std::vector<int>> kept;
     for (size_t k = 1; k < r.symmetries.size(); ++k)
       if (k != worst) kept.push_back(r.symmetries[k].map);
     r = measure_symmetries(solver, fps, kept, options.measure);
+  };
+  // A map saved by the retry is a guess: while the maps form no group (incomplete or
+  // inconsistent), such maps go first (victoria1: its half-reflection, turned the other way,
+  // polishes without a tear but composes with nothing).
+  const auto is_group = [&] { return r.group.name != "inconsistent" && r.group.name != "incomplete"; };
+  while (options.polish_require_group && !is_group() && r.symmetries.size() > 2) {
+    size_t worst = 0;
+    for (size_t k = 1; k < r.symmetries.size(); ++k) {
+      const size_t m = index_of(r.symmetries[k].map);
+      if (m < maps.size() && retried[m] &&
+          (worst == 0 || detected_distortion(r.symmetries[k].map) > detected_distortion(r.symmetries[worst].map)))
+        worst = k;
+    }
+    if (worst == 0) break;
+    drop(worst, "a map polished only once turned the other way");
+  }
+  while (options.polish_require_group && r.group.name == "inconsistent" && r.symmetries.size() > 2) {
+    size_t worst = 1;
+    for (size_t k = 2; k < r.symmetries.size(); ++k)
+      if (detected_distortion(r.symmetries[k].map) > detected_distortion(r.symmetries[worst].map)) worst = k;
+    drop(worst, "the one detected most distorted");
   }
   // What the detection used and found stays on record (report.json's parameters).
   r.epsilon = detected.epsilon;
