@@ -112,7 +112,7 @@ PYBIND11_MODULE(isosym, m) {
   m.def("method_names", &method_names, "Names accepted by detect(method=...).");
   m.def("detect", [](const MatrixV& V, const MatrixF& F, const std::string& method, int samples,
                      int candidates, double accept_cap, double accept_relative, unsigned seed,
-                     int simplify_above, int simplified_vertices) {
+                     int simplify_above, int simplified_vertices, double accept_fallback_cap) {
     const TriMesh mesh = mesh_of(V, F);
     MethodOptions mo;
     mo.simplify_above = simplify_above;
@@ -121,6 +121,7 @@ PYBIND11_MODULE(isosym, m) {
     mo.isosym.candidates = candidates;
     mo.isosym.accept_cap = accept_cap;
     mo.isosym.accept_relative = accept_relative;
+    mo.isosym.accept_fallback_cap = accept_fallback_cap;
     mo.isosym.seed = seed;
     SymmetryResult r;
     {
@@ -133,6 +134,7 @@ PYBIND11_MODULE(isosym, m) {
         py::arg("accept_relative") = SymmetryOptions{}.accept_relative, py::arg("seed") = 0u,
         py::arg("simplify_above") = MethodOptions{}.simplify_above,
         py::arg("simplified_vertices") = MethodOptions{}.simplified_vertices,
+        py::arg("accept_fallback_cap") = SymmetryOptions{}.accept_fallback_cap,
         "Finds the intrinsic symmetries and their group, as `isosym detect`: a dict with "
         "'symmetries' (identity first; kind, order, distortions / diameter, dense 'map', "
         "'local_asymmetry'), 'group' (name, order, generators, cayley), 'diameter', 'timings_s', "

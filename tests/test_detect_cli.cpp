@@ -65,6 +65,7 @@ TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
   EXPECT_EQ(p["gmds_weight_sigma_over_diameter"].get<double>(), 0.5);
   EXPECT_EQ(p["copy_agreement"].get<double>(), 0.9);
   EXPECT_EQ(p["zoomout"]["retry_turned_the_other_way"].get<bool>(), true);
+  EXPECT_EQ(p["accept_fallback_cap_over_diameter"].get<double>(), 0.016);
   // Identity first, then the reflection, each with its map, asymmetry and coloured mesh.
   const nlohmann::json& syms = r["symmetries"];
   ASSERT_EQ(syms.size(), 2u);
@@ -101,6 +102,12 @@ TEST(DetectCli, RequireSymmetryAndBadInput) {
   const CliRun plain = run_cli("detect " + off + " --out " + dir.file("d2") + " -q", dir);
   ASSERT_EQ(plain.code, 0) << plain.err;
   EXPECT_EQ(nlohmann::json::parse(iotest::read_raw(dir.file("d2/report.json")))["group"]["name"], "C1");
+  // Nothing passes the cap; the least distorted map, accepted under the fallback cap, forms no
+  // group with the identity and goes.
+  const CliRun logged = run_cli("detect " + off + " --out " + dir.file("d4") + " -q -v", dir);
+  ASSERT_EQ(logged.code, 0) << logged.err;
+  EXPECT_NE(logged.err.find("nothing under the cap"), std::string::npos) << logged.err;
+  EXPECT_NE(logged.err.find("form no group"), std::string::npos) << logged.err;
 
   iotest::write_raw(dir.file("bad.off"), "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
   const CliRun bad = run_cli("detect " + dir.file("bad.off") + " --out " + dir.file("d3") + " -q", dir);

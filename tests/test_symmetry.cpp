@@ -233,6 +233,27 @@ TEST(SymmetryRealData, FaustReflectionFound) {
   EXPECT_GE(e.within[2], 0.9);
 }
 
+// TOSCA's non-isometric gorilla_02: its reflection is the least distorted map the search
+// refines, at mean sample distortion 0.0155 of the diameter, above the 0.012 cap (spurious
+// maps sit from 0.010 up). Nothing else passes, so it is accepted alone under the fallback cap;
+// with no fallback the shape reads C1.
+TEST(SymmetryRealData, GorillaReflectionAcceptedUnderTheFallbackCap) {
+  const std::string path = shared_data("tosca_r_bcicp/Dataset/TOSCA_nonIsometric/vtx_5k/8_gorilla_02.off");
+  ISOSYM_REQUIRE_SHARED(path);
+  const std::string corres = shared_data("tosca_r_bcicp/Dataset/TOSCA_nonIsometric/vtx_5k/corres");
+  SymmetryResult r;
+  const auto e = reflection_error(path, corres, "8_gorilla_02", r);
+  ASSERT_FALSE(e.within.empty()) << "no reflection found";
+  std::printf("8_gorilla_02: d_C %.5f, within 0.05: %.3f, distortion %.4f\n", e.d_c, e.within[2],
+              r.symmetries[1].distortion_mean / r.diameter);
+  EXPECT_EQ(r.group.name, "C2");
+  EXPECT_GT(r.symmetries[1].distortion_mean, 0.012 * r.diameter);
+  EXPECT_LT(e.d_c, 0.06);  // 0.046 measured before the polish (0.027 after it)
+  SymmetryOptions no_fallback;
+  no_fallback.accept_fallback_cap = 0;
+  EXPECT_EQ(detect_symmetries(read_mesh(path), no_fallback).group.name, "C1");
+}
+
 namespace {
 
 // The SHREC'07 octopus 121 and what each found map does to its 18 landmarks (8 legs of two

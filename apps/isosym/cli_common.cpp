@@ -148,7 +148,12 @@ void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
                   "Also accept maps up to this multiple of the best map's distortion")
       ->capture_default_str();
   cmd.add_option("--accept-cap", options.accept_cap,
-                  "Never accept a map above this mean distortion (fraction of the diameter)")
+                  "Accept no map above this mean distortion (fraction of the diameter), but see "
+                  "--accept-fallback-cap")
+      ->capture_default_str();
+  cmd.add_option("--accept-fallback-cap", options.accept_fallback_cap,
+                  "When no refined map is under --accept-cap, accept the least distorted one alone if "
+                  "it is at most this and forms a group with the identity (<= the cap: never)")
       ->capture_default_str();
   cmd.add_option("--copy-agreement", options.copy_agreement,
                   "A coarse map whose sample images lie within R of a kept or refined map's at this "

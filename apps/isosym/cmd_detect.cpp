@@ -96,6 +96,7 @@ void add_detect_commands(CLI::App& app) {
         {"accept_distortion_floor_over_diameter", opts->accept_distortion},
         {"accept_relative", opts->accept_relative},
         {"accept_cap_over_diameter", opts->accept_cap},
+        {"accept_fallback_cap_over_diameter", opts->accept_fallback_cap},
         {"accept_distortion_used", r.accept_distortion},
         {"accept_distortion_used_over_diameter", r.accept_distortion / r.diameter},
         {"copy_agreement", opts->copy_agreement},

@@ -45,6 +45,11 @@ struct SymmetryOptions {
   double accept_distortion = 0.006;
   double accept_relative = 1.3;
   double accept_cap = 0.012;
+  /// When no refined map is under accept_cap, the least distorted one alone is accepted if it
+  /// is at most this (<= accept_cap: never). Poses far from isometric have their reflection
+  /// there (TOSCA gorilla_02: 0.0155, cat2: 0.0123); what is no symmetry is left to the
+  /// polish's tear and group rules.
+  double accept_fallback_cap = 0.016;
   /// A candidate whose mean distortion is above probe_factor × accept_cap after
   /// gmds_probe_iterations is dropped without full refinement.
   double probe_factor = 1.5;

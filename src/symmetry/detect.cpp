@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
 namespace isosym {
 namespace {
@@ -317,6 +318,9 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
   // the shape). A short probe drops hopeless candidates and copies before full refinement.
   const double cap = options.accept_cap * result.diameter;
   std::vector<Symmetry> pool, rejected;
+  // The least distorted map refined above the cap but within accept_fallback_cap.
+  const double fallback_cap = options.accept_fallback_cap * result.diameter;
+  std::optional<Symmetry> fallback;
   const auto near_any = [&](const std::vector<int>& imgs, const std::vector<Symmetry>& set,
                             double radius) {
     double dist;
@@ -364,8 +368,11 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
          probe_ok ? "refined" : built == Built::kDuplicate ? "a copy after the probe" : "rejected by the probe",
          s.distortion_mean / result.diameter);
     const std::vector<int> refined = vertices_of(s.sample_images);
-    if (!probe_ok || s.distortion_mean > cap || near_any(refined, syms, result.delta) ||
-        near_any(refined, pool, 0.25 * result.delta)) {
+    const bool far_from_found = !near_any(refined, syms, result.delta) && !near_any(refined, pool, 0.25 * result.delta);
+    if (probe_ok && s.distortion_mean > cap && s.distortion_mean <= fallback_cap && far_from_found &&
+        (!fallback || s.distortion_mean < fallback->distortion_mean))
+      fallback = s;
+    if (!probe_ok || s.distortion_mean > cap || !far_from_found) {
       rejected.push_back(std::move(s));
       return false;
     }
@@ -393,7 +400,7 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
   // symmetry is), floored at accept_distortion and capped at accept_cap.
   double best = std::numeric_limits<double>::infinity();
   for (const auto& s : pool) best = std::min(best, s.distortion_mean);
-  const double accept = std::min(
+  double accept = std::min(
       cap, std::max(options.accept_distortion * result.diameter, options.accept_relative * best));
   result.accept_distortion = accept;
   std::stable_sort(pool.begin(), pool.end(), [](const Symmetry& x, const Symmetry& y) {
@@ -410,6 +417,17 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
       rejected.push_back(std::move(s));
   }
   pool.clear();
+  // Nothing passed: poses far from isometric have their reflection above the cap.
+  const bool use_fallback = syms.size() == 1 && fallback && options.max_symmetries > 1;
+  const double cap_accept = accept;
+  if (use_fallback) {
+    logf(options.log, "nothing under the cap: the least distorted map (%.5f of the diameter) accepted alone",
+         fallback->distortion_mean / result.diameter);
+    // Its compositions (completion) get the tolerance it would have set as the best map.
+    accept = std::min(fallback_cap, options.accept_relative * fallback->distortion_mean);
+    result.accept_distortion = accept;
+    syms.push_back(std::move(*fallback));
+  }
   logf(options.log, "accepted %zu of %zu refined (threshold %.5f of the diameter); %zu vertex distance maps cached",
        syms.size() - 1, refined_total, accept / result.diameter, cache.size());
   result.refined_candidates = refined_count;
@@ -449,6 +467,14 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
       if (dist <= 2 * result.delta) cayley[a][b] = k;
     }
   result.group = classify_group(cayley, 0);
+  // The fallback map is a symmetry only if it and what completion added form a group with the
+  // identity (a bumpy sphere's least distorted map, at 0.013 of the diameter, does not).
+  if (use_fallback && (result.group.name == "inconsistent" || result.group.name == "incomplete")) {
+    logf(options.log, "the maps accepted above the cap form no group (%s): dropped", result.group.name.c_str());
+    syms.resize(1);
+    result.group = classify_group({{0}}, 0);
+    result.accept_distortion = cap_accept;
+  }
   // A one-parameter family (torus, knot) shows as many low-distortion maps: the cap is reached,
   // or the "group" has elements of high or undetermined order.
   name_continuous_family(result.group, static_cast<int>(syms.size()), std::max(2, options.max_symmetries / 4),
