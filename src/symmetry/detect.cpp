@@ -417,6 +417,8 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
       rejected.push_back(std::move(s));
   }
   pool.clear();
+  logf(options.log, "accepted %zu of %zu refined (threshold %.5f of the diameter); %zu vertex distance maps cached",
+       syms.size() - 1, refined_total, accept / result.diameter, cache.size());
   // Nothing passed: poses far from isometric have their reflection above the cap.
   const bool use_fallback = syms.size() == 1 && fallback && options.max_symmetries > 1;
   const double cap_accept = accept;
@@ -428,8 +430,6 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
     result.accept_distortion = accept;
     syms.push_back(std::move(*fallback));
   }
-  logf(options.log, "accepted %zu of %zu refined (threshold %.5f of the diameter); %zu vertex distance maps cached",
-       syms.size() - 1, refined_total, accept / result.diameter, cache.size());
   result.refined_candidates = refined_count;
   result.timings_s["refinement"] = seconds_since(t);
 
