@@ -708,11 +708,6 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
       logf(options.log, "spectral refinement: a map at mean distortion %.5f of the diameter dropped (limit %.5f)",
            s.distortion_mean / diameter, limit / diameter);
   }
-  // Symmetries form a group: a closed table that is no group (victoria1: reflection ∘ a
-  // half-reflection matched to the reflection) holds a map that is not a symmetry. The one
-  // the detection found most distorted goes until the table is a group: the polish can
-  // distort a true symmetry more than a half-symmetry (victoria1 at 20k vertices: the
-  // reflection 0.0079 before, 0.029 after; the half-reflection 0.0104 before).
   const auto index_of = [&](const std::vector<int>& polished) {
     for (size_t k = 0; k < maps.size(); ++k)
       if (maps[k] == polished) return k;
@@ -745,8 +740,13 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
         worst = k;
     }
     if (worst == 0) break;
-    drop(worst, "a map polished only once turned the other way");
+    drop(worst, "a map saved by the retry turned the other way");
   }
+  // Symmetries form a group: a closed table that is no group (victoria1: reflection ∘ a
+  // half-reflection matched to the reflection) holds a map that is not a symmetry. The one
+  // the detection found most distorted goes until the table is a group: the polish can
+  // distort a true symmetry more than a half-symmetry (victoria1 at 20k vertices: the
+  // reflection 0.0079 before, 0.029 after; the half-reflection 0.0104 before).
   while (options.polish_require_group && r.group.name == "inconsistent" && r.symmetries.size() > 2) {
     size_t worst = 1;
     for (size_t k = 2; k < r.symmetries.size(); ++k)
