@@ -675,6 +675,7 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
       if (rep.repaired_vertices > 0) {
         int retry_seams = 0;
         std::vector<int> retry = polish(k, start, reversing, options.involutive_reflections && reversing, retry_seams);
+        logf(options.log, "spectral refinement: symmetry %zu turned the other way tears %d edges", k, retry_seams);
         if (retry_seams < seams) {
           final_map.swap(retry);
           seams = retry_seams;
