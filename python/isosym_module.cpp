@@ -15,8 +15,6 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <set>
-
 namespace py = pybind11;
 using namespace isosym;
 
@@ -265,24 +263,14 @@ PYBIND11_MODULE(isosym, m) {
                                  double diameter) {
     const TriMesh mesh = mesh_of(V, F);
     std::vector<LandmarkPermutationFit> fits;
-    std::vector<LandmarkElementMatch> matches;
-    std::vector<LandmarkCheck> checks;
+    LandmarkMapsScore scored;
     {
       py::gil_scoped_release release;
       const GeodesicSolver solver(mesh);
       if (!(diameter > 0)) diameter = approximate_geodesic_diameter(solver);
       const LandmarkOrbits orbits = read_landmark_orbits(vts, sym_info, mesh.num_vertices());
       fits = fit_landmark_permutations(solver, orbits, shrec07_symmetry_permutations(shape_class, orbits), diameter);
-      std::vector<std::vector<int>> perms;
-      for (const auto& f : fits) perms.push_back(f.permutation);
-      for (const auto& map : maps) {
-        if (perms.empty()) {
-          checks.push_back(check_landmark_orbits(solver, map, orbits));
-        } else {
-          matches.push_back(match_landmark_element(solver, map, orbits, perms, diameter));
-          checks.push_back(matches.back().check);
-        }
-      }
+      scored = score_landmark_maps(solver, maps, orbits, fits, diameter);
     }
     py::list elements, per_map;
     for (const auto& f : fits) {
@@ -292,25 +280,23 @@ PYBIND11_MODULE(isosym, m) {
       e["supported"] = f.supported;
       elements.append(e);
     }
-    std::set<int> found;
-    for (size_t k = 0; k < checks.size(); ++k) {
+    for (size_t k = 0; k < scored.checks.size(); ++k) {
       py::dict d;
-      d["in_orbit"] = checks[k].in_orbit;
-      d["maps_orbits"] = checks[k].maps_orbits;
-      d["permutes"] = checks[k].permutes;
-      d["element"] = k < matches.size() ? matches[k].element : -1;
-      if (k < matches.size()) {
-        d["nearest"] = matches[k].nearest;
-        d["error"] = matches[k].error;
-        d["runner_up"] = matches[k].runner_up;
-        if (matches[k].element >= 0 && fits[matches[k].element].supported) found.insert(matches[k].element);
+      d["in_orbit"] = scored.checks[k].in_orbit;
+      d["maps_orbits"] = scored.checks[k].maps_orbits;
+      d["permutes"] = scored.checks[k].permutes;
+      d["element"] = k < scored.matches.size() ? scored.matches[k].element : -1;
+      if (k < scored.matches.size()) {
+        d["nearest"] = scored.matches[k].nearest;
+        d["error"] = scored.matches[k].error;
+        d["runner_up"] = scored.matches[k].runner_up;
       }
       per_map.append(d);
     }
     py::dict out;
     out["elements"] = elements;
     out["maps"] = per_map;
-    out["supported_found"] = static_cast<int>(found.size());
+    out["supported_found"] = scored.supported_found;
     return out;
   }, py::arg("V"), py::arg("F"), py::arg("maps"), py::arg("vts"), py::arg("sym_info"), py::arg("shape_class"),
         py::arg("diameter") = 0.0,

@@ -604,6 +604,25 @@ TEST(EvalLandmarks, MatchLandmarkElementNamesTheElementAMapRealises) {
   EXPECT_EQ(match_landmark_element(solver, off_corner, lo, perms, diameter, 2 * near.error, 1.0).element,
             mirror_element);
 
+  // All maps at once: the identity, the mirror twice and the collapse realise elements 0 and 5
+  // (each counted once); of those only the supported ones count as found.
+  std::vector<LandmarkPermutationFit> fits = fit_landmark_permutations(solver, lo, perms, diameter);
+  ASSERT_EQ(fits.size(), perms.size());
+  fits[mirror_element].supported = false;
+  const LandmarkMapsScore all =
+      score_landmark_maps(solver, {identity_map(mesh.num_vertices()), mirror, mirror, collapsed}, lo, fits, diameter);
+  ASSERT_EQ(all.checks.size(), 4u);
+  ASSERT_EQ(all.matches.size(), 4u);
+  EXPECT_EQ(all.matches[1].element, mirror_element);
+  EXPECT_EQ(all.matches[3].element, -1);
+  EXPECT_EQ(all.checks[1].maps_orbits, m.check.maps_orbits);
+  EXPECT_EQ(all.elements_realised, (std::vector<int>{0, mirror_element}));
+  EXPECT_EQ(all.supported_found, fits[0].supported ? 1 : 0);
+  const LandmarkMapsScore no_fits = score_landmark_maps(solver, {mirror}, lo, {}, diameter);
+  EXPECT_EQ(no_fits.checks.size(), 1u);
+  EXPECT_TRUE(no_fits.matches.empty());
+  EXPECT_EQ(no_fits.supported_found, 0);
+
   EXPECT_THROW(match_landmark_element(solver, std::vector<int>(3, 0), lo, perms, diameter), InvalidInput);
   EXPECT_THROW(match_landmark_element(solver, mirror, lo, {{0, 1, 2}}, diameter), InvalidInput);
   EXPECT_THROW(match_landmark_element(solver, mirror, lo, perms, 0.0), InvalidInput);

@@ -13,7 +13,6 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
-#include <set>
 #include <optional>
 #include <sstream>
 
@@ -123,29 +122,24 @@ struct LandmarkScore {
 LandmarkScore score_landmarks(const GeodesicSolver& solver, const SymmetryResult& r, const LandmarkOrbits& orbits,
                               const std::vector<LandmarkPermutationFit>& fits, double diameter, nlohmann::json& row) {
   LandmarkScore score;
-  std::vector<std::vector<int>> perms;
-  for (const auto& f : fits) perms.push_back(f.permutation);
-  std::set<int> realised;
-  nlohmann::json elements = nlohmann::json::array();
-  for (const auto& s : r.symmetries) {
-    const std::optional<LandmarkElementMatch> match =
-        perms.empty() ? std::nullopt
-                      : std::optional(match_landmark_element(solver, s.map, orbits, perms, diameter));
-    const LandmarkCheck check = match ? match->check : check_landmark_orbits(solver, s.map, orbits);
+  std::vector<std::vector<int>> maps;
+  for (const auto& s : r.symmetries) maps.push_back(s.map);
+  const LandmarkMapsScore scored = score_landmark_maps(solver, maps, orbits, fits, diameter);
+  for (const LandmarkCheck& check : scored.checks) {
     score.orbit_maps += check.maps_orbits;
     score.permutations += check.maps_orbits && check.permutes && !check.is_identity;
-    if (!match) continue;
-    elements.push_back({{"element", match->element},
-                        {"nearest", match->nearest},
-                        {"error", match->error},
-                        {"runner_up", match->runner_up}});
-    if (match->element >= 0) realised.insert(match->element);
   }
-  for (int e : realised) score.found += fits[e].supported;
+  nlohmann::json elements = nlohmann::json::array();
+  for (const LandmarkElementMatch& match : scored.matches)
+    elements.push_back({{"element", match.element},
+                        {"nearest", match.nearest},
+                        {"error", match.error},
+                        {"runner_up", match.runner_up}});
+  score.found = scored.supported_found;
   row["orbit_preserving_maps"] = score.orbit_maps;
   row["landmark_permutations"] = score.permutations;
   row["map_elements"] = elements;
-  row["elements_realised"] = std::vector<int>(realised.begin(), realised.end());
+  row["elements_realised"] = scored.elements_realised;
   row["supported_elements_found"] = score.found;
   return score;
 }

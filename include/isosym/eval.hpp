@@ -214,11 +214,26 @@ struct LandmarkElementMatch {
   std::vector<double> errors;  ///< per permutation
   LandmarkCheck check;         ///< check_landmark_orbits' test, on the same distances
 };
-/// 	hrows InvalidInput when the map's size differs from #V, an image is out of range, a
+/// \throws InvalidInput when the map's size differs from #V, an image is out of range, a
 ///   permutation does not fit the landmarks or the diameter is not positive.
 LandmarkElementMatch match_landmark_element(const GeodesicSolver& solver, const std::vector<int>& map,
                                             const LandmarkOrbits& orbits,
                                             const std::vector<std::vector<int>>& permutations, double diameter,
                                             double tolerance = 0.05, double margin = 0.5);
+
+/// Every map of a shape against its landmarks, as eval-dataset's SHREC'07 rows and Python's
+/// evaluate_landmarks report them: per map the per-landmark check and (when there are fits)
+/// the element it realises, and the distinct elements realised, of which supported_found
+/// counts the supported ones. `diameter`: the one the fits were measured with.
+struct LandmarkMapsScore {
+  std::vector<LandmarkCheck> checks;          ///< per map
+  std::vector<LandmarkElementMatch> matches;  ///< per map; empty when there are no fits
+  std::vector<int> elements_realised;         ///< ascending, each once
+  int supported_found = 0;
+};
+/// \throws InvalidInput as match_landmark_element / check_landmark_orbits.
+LandmarkMapsScore score_landmark_maps(const GeodesicSolver& solver, const std::vector<std::vector<int>>& maps,
+                                      const LandmarkOrbits& orbits, const std::vector<LandmarkPermutationFit>& fits,
+                                      double diameter);
 
 }  // namespace isosym

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <limits>
 #include <numeric>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -333,6 +334,27 @@ LandmarkElementMatch match_landmark_element(const GeodesicSolver& solver, const 
   const bool clear = !std::isfinite(second) || best <= margin * second;
   if (best <= tolerance && clear) match.element = match.nearest;
   return match;
+}
+
+LandmarkMapsScore score_landmark_maps(const GeodesicSolver& solver, const std::vector<std::vector<int>>& maps,
+                                      const LandmarkOrbits& orbits, const std::vector<LandmarkPermutationFit>& fits,
+                                      double diameter) {
+  std::vector<std::vector<int>> perms;
+  for (const auto& f : fits) perms.push_back(f.permutation);
+  LandmarkMapsScore score;
+  std::set<int> realised;
+  for (const auto& map : maps) {
+    if (perms.empty()) {
+      score.checks.push_back(check_landmark_orbits(solver, map, orbits));
+      continue;
+    }
+    score.matches.push_back(match_landmark_element(solver, map, orbits, perms, diameter));
+    score.checks.push_back(score.matches.back().check);
+    if (score.matches.back().element >= 0) realised.insert(score.matches.back().element);
+  }
+  score.elements_realised.assign(realised.begin(), realised.end());
+  for (int e : realised) score.supported_found += fits[e].supported;
+  return score;
 }
 
 }  // namespace isosym
