@@ -427,6 +427,19 @@ TEST(MapSeams, CountsTheEdgesATornMapPullsApart) {
   const int seams = map_seam_edges(mesh, torn);
   std::printf("torn humanoid: %d seam edges (%d edges)\n", seams, mesh.num_edges());
   EXPECT_EQ(seams, expected);
+  // The seam's vertices are the ends of exactly those edges, each once.
+  const std::vector<int> ends = map_seam_vertices(mesh, torn);
+  EXPECT_TRUE(std::is_sorted(ends.begin(), ends.end()));
+  EXPECT_EQ(std::adjacent_find(ends.begin(), ends.end()), ends.end());
+  std::vector<char> on_seam(mesh.num_vertices(), 0);
+  for (int v : ends) on_seam[v] = 1;
+  int edges_within = 0;
+  for (int e = 0; e < mesh.num_edges(); ++e) edges_within += on_seam[mesh.edges()[e][0]] && on_seam[mesh.edges()[e][1]];
+  EXPECT_GE(edges_within, seams);
+  EXPECT_LE(ends.size(), 2u * seams);
+  EXPECT_GT(ends.size(), 0u);
+  EXPECT_TRUE(map_seam_vertices(mesh, mirror).empty());
+  EXPECT_THROW(map_seam_vertices(mesh, std::vector<int>(10, 0)), InvalidInput);
   EXPECT_GT(seams, 16);  // above the polish's limit at this size
   EXPECT_LT(map_seam_edges(mesh, torn, 1e9), 1);
   EXPECT_THROW(map_seam_edges(mesh, std::vector<int>(10, 0)), InvalidInput);
@@ -472,6 +485,46 @@ TEST(BaselineHybridRealData, DavidHalfTurnTurnedTheOtherWayPolishesIntoItsReflec
   EXPECT_LE(retried.symmetries[1].seam_edges, 16);
   EXPECT_GT(before, 0.05);  // 0.061 measured: the half-turned torso
   EXPECT_LT(after, 0.03);   // 0.020 measured: the head stays half-turned
+}
+
+TEST(BaselineHybridRealData, CatReflectionTornByThePolishIsMendedFromTheDetectedMap) {
+  // TOSCA cat2 raises a front paw to its face, and its reflection maps that leg onto the
+  // standing one. The detected dense map tears nothing; ZoomOut tears it where the legs bend
+  // (35 edges before the orientation repair, more after), and the seam rule dropped it.
+  // Around the tears the polished map now takes the detected images back.
+  const std::string path = test::tosca("cat2");
+  ISOSYM_REQUIRE_SHARED(path);
+  const TriMesh mesh = read_mesh(path);
+  const SymmetryResult detected = detect_symmetries(mesh);
+  ASSERT_EQ(detected.symmetries.size(), 2u);
+  ASSERT_TRUE(detected.symmetries[1].orientation_reversing);
+  EXPECT_EQ(detected.symmetries[1].seam_edges, 0);
+  const LaplaceEigenbasis basis = laplace_eigenbasis(mesh, spectral_refinement_eigen_options(mesh, {}));
+  std::string log;
+  ZoomOutOptions logged;
+  logged.log = [&log](const std::string& line) { log += line + "\n"; };
+  const SymmetryResult mended = refine_symmetries_spectrally(mesh, detected, basis, logged);
+  ZoomOutOptions keep_all;
+  keep_all.drop_seamed_maps = false;
+  const SymmetryResult torn = refine_symmetries_spectrally(mesh, detected, basis, keep_all);
+  ZoomOutOptions no_mend;
+  no_mend.keep_seamless_detected = false;
+  const SymmetryResult dropped = refine_symmetries_spectrally(mesh, detected, basis, no_mend);
+  ASSERT_EQ(torn.symmetries.size(), 2u);
+  const double before = tosca_reflection_dc("cat2", detected, mesh);
+  const double after = tosca_reflection_dc("cat2", mended, mesh);
+  std::printf("cat2: polished map tears %d edges; mended %d; d_C detected %.4f, mended %.4f\n",
+              torn.symmetries[1].seam_edges, mended.symmetries.size() > 1 ? mended.symmetries[1].seam_edges : -1,
+              before, after);
+  EXPECT_GT(torn.symmetries[1].seam_edges, 16);
+  EXPECT_EQ(dropped.symmetries.size(), 1u);
+  ASSERT_EQ(mended.symmetries.size(), 2u) << log;
+  EXPECT_EQ(mended.group.name, "C2");
+  EXPECT_EQ(mended.symmetries[1].kind, "reflection");
+  EXPECT_LE(mended.symmetries[1].seam_edges, 1);
+  EXPECT_NE(log.find("mended"), std::string::npos) << log;
+  EXPECT_GT(before, 0.02);  // 0.027 measured
+  EXPECT_LT(after, 0.016);  // 0.012 measured
 }
 
 TEST(BaselineHybridRealData, MichaelReflectionSharperThanGmdsAlone) {
@@ -574,7 +627,7 @@ TEST(BaselineHybridRealData, PolishDropsAMapThatIsNoHomeomorphism) {
   // The half-reflection tears; turned the other way it polishes without a tear but composes
   // with nothing (an incomplete group), so the retried map is the one that goes.
   EXPECT_NE(log.find("polished again turned the"), std::string::npos) << log;
-  EXPECT_NE(log.find("a map saved by the retry turned the other way"), std::string::npos) << log;
+  EXPECT_NE(log.find("a map saved by the retry or kept unpolished"), std::string::npos) << log;
   ZoomOutOptions no_retry;
   no_retry.retry_turned_the_other_way = false;
   EXPECT_EQ(refine_symmetries_spectrally(mesh, detected, no_retry).symmetries.back().map,

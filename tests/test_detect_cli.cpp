@@ -65,6 +65,8 @@ TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
   EXPECT_EQ(p["gmds_weight_sigma_over_diameter"].get<double>(), 0.5);
   EXPECT_EQ(p["copy_agreement"].get<double>(), 0.9);
   EXPECT_EQ(p["zoomout"]["retry_turned_the_other_way"].get<bool>(), true);
+  EXPECT_EQ(p["zoomout"]["keep_seamless_detected"].get<bool>(), true);
+  EXPECT_EQ(p["zoomout"]["mend_radii_over_covering_radius"].size(), 4u);
   EXPECT_EQ(p["accept_fallback_cap_over_diameter"].get<double>(), 0.016);
   // Identity first, then the reflection, each with its map, asymmetry and coloured mesh.
   const nlohmann::json& syms = r["symmetries"];
@@ -98,10 +100,15 @@ TEST(DetectCli, RequireSymmetryAndBadInput) {
   const CliRun none = run_cli("detect " + off + " --out " + dir.file("d") + " -q --require-symmetry", dir);
   EXPECT_EQ(none.code, 3) << none.out << none.err;
   EXPECT_NE(none.err.find("no symmetry other than the identity"), std::string::npos) << none.err;
-  // Without --require-symmetry the same run succeeds with the identity alone.
-  const CliRun plain = run_cli("detect " + off + " --out " + dir.file("d2") + " -q", dir);
+  // Without --require-symmetry the same run succeeds with the identity alone; the polish's
+  // switches reach the report.
+  const CliRun plain =
+      run_cli("detect " + off + " --out " + dir.file("d2") + " -q --no-mend --no-retry-other-way", dir);
   ASSERT_EQ(plain.code, 0) << plain.err;
-  EXPECT_EQ(nlohmann::json::parse(iotest::read_raw(dir.file("d2/report.json")))["group"]["name"], "C1");
+  const nlohmann::json plain_report = nlohmann::json::parse(iotest::read_raw(dir.file("d2/report.json")));
+  EXPECT_EQ(plain_report["group"]["name"], "C1");
+  EXPECT_EQ(plain_report["parameters"]["zoomout"]["keep_seamless_detected"].get<bool>(), false);
+  EXPECT_EQ(plain_report["parameters"]["zoomout"]["retry_turned_the_other_way"].get<bool>(), false);
   // Nothing passes the cap; the least distorted map, accepted under the fallback cap, forms no
   // group with the identity and goes.
   const CliRun logged = run_cli("detect " + off + " --out " + dir.file("d4") + " -q -v", dir);

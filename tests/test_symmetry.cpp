@@ -11,6 +11,8 @@
 #include <cmath>
 #include <cstdio>
 #include <set>
+#include <sstream>
+#include <string>
 
 using namespace isosym;
 using namespace isosym::test;
@@ -248,10 +250,44 @@ TEST(SymmetryRealData, GorillaReflectionAcceptedUnderTheFallbackCap) {
               r.symmetries[1].distortion_mean / r.diameter);
   EXPECT_EQ(r.group.name, "C2");
   EXPECT_GT(r.symmetries[1].distortion_mean, 0.012 * r.diameter);
-  EXPECT_LT(e.d_c, 0.06);  // 0.046 measured before the polish (0.027 after it)
+  EXPECT_LT(e.d_c, 0.06);  // 0.043 measured before the polish (0.027 after it)
   SymmetryOptions no_fallback;
   no_fallback.accept_fallback_cap = 0;
   EXPECT_EQ(detect_symmetries(read_mesh(path), no_fallback).group.name, "C1");
+}
+
+TEST(SymmetryRealData, CatFallbackIsTheMapThatTearsNothing) {
+  // TOSCA cat2's least distorted map (0.0123 of the diameter) reflects the body but maps each
+  // front leg onto itself, a fold that tears the dense map at the shoulders; its reflection
+  // (0.014) tears nothing. Both are above the cap: the fallback is the one that tears less.
+  const std::string path = tosca("cat2");
+  ISOSYM_REQUIRE_SHARED(path);
+  const TriMesh mesh = read_mesh(path);
+  SymmetryOptions o;
+  std::string log;
+  o.log = [&log](const std::string& line) { log += line + "\n"; };
+  const SymmetryResult r = detect_symmetries(mesh, o);
+  ASSERT_EQ(r.symmetries.size(), 2u) << log;
+  EXPECT_EQ(r.group.name, "C2");
+  EXPECT_EQ(r.symmetries[1].seam_edges, 0);
+  // A refined candidate less distorted than the one taken, but torn, was passed over.
+  bool passed_over = false;
+  std::istringstream lines(log);
+  for (std::string line; std::getline(lines, line);) {
+    double distortion = 0;
+    int id = 0, torn = 0;
+    if (std::sscanf(line.c_str(), "candidate %d: refined, mean distortion %lf of the diameter, %d torn edges", &id,
+                    &distortion, &torn) == 3)
+      passed_over = passed_over || (torn > 0 && distortion * r.diameter < r.symmetries[1].distortion_mean);
+  }
+  EXPECT_TRUE(passed_over) << log;
+  const std::string corres = shared_data("tosca_r_bcicp/Dataset/TOSCA_Isometric/vtx_5k/corres");
+  const GroundTruthPairs gt =
+      read_ground_truth_pairs(corres + "/cat2.vts", corres + "/cat2.sym.vts", mesh.num_vertices());
+  const double d_c = evaluate_map(GeodesicSolver(mesh), r.symmetries[1].map, gt, r.diameter).d_c;
+  std::printf("cat2: fallback map at %.4f of the diameter, d_C %.4f\n", r.symmetries[1].distortion_mean / r.diameter,
+              d_c);
+  EXPECT_LT(d_c, 0.035);  // 0.027 measured; the fold scores 0.047
 }
 
 namespace {

@@ -113,6 +113,10 @@ void add_zoomout_options(CLI::App& cmd, ZoomOutOptions& options) {
       "isosym: drop a map whose polish tears without polishing it once more turned the other way "
       "(by default the orientation repair first turns it reversing if it was detected keeping the "
       "orientation, and the other way round)");
+  cmd.add_flag_callback(
+      "--no-mend", [&options] { options.keep_seamless_detected = false; },
+      "isosym: drop a map whose polish tears even when its detected map tears nothing (by default the "
+      "polished map takes the detected images back round its tears, or the detected map is kept)");
   cmd.add_option("--seam-max-edges", options.seam_max_edges,
                  "isosym: a polished map is dropped when more edges than this (at 5000 vertices; "
                  "x #V/5000 otherwise) have images over 8 x max(mean edge length, own length) apart")
@@ -152,8 +156,8 @@ void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
                   "--accept-fallback-cap")
       ->capture_default_str();
   cmd.add_option("--accept-fallback-cap", options.accept_fallback_cap,
-                  "When no refined map is under --accept-cap, accept the least distorted one alone if "
-                  "it is at most this and forms a group with the identity (<= the cap: never)")
+                  "When no refined map is under --accept-cap, accept one alone (fewest torn edges, then least "
+                  "distorted) if it is at most this and forms a group with the identity (<= the cap: never)")
       ->capture_default_str();
   cmd.add_option("--copy-agreement", options.copy_agreement,
                   "A coarse map whose sample images lie within R of a kept or refined map's at this "

@@ -121,6 +121,8 @@ void add_detect_commands(CLI::App& app) {
                                          {"guard_tolerance_over_R", z.guard_tolerance_factor},
                                          {"drop_seamed_maps", z.drop_seamed_maps},
                                          {"retry_turned_the_other_way", z.retry_turned_the_other_way},
+                                         {"keep_seamless_detected", z.keep_seamless_detected},
+                                         {"mend_radii_over_covering_radius", z.mend_radii},
                                          {"seam_max_edges_at_5000_vertices", z.seam_max_edges},
                                          {"seam_jump", z.measure.seam_jump}};
     }

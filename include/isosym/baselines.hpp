@@ -184,6 +184,16 @@ struct ZoomOutOptions {
   /// turned it the other way (reversing for a map detected as orientation-preserving, and so
   /// on); the retry is kept when it tears fewer edges.
   bool retry_turned_the_other_way = true;
+  /// A map whose polish (and retry) still tears, but whose detected dense map tears at most
+  /// seam limit / 16 edges (none at 5000 vertices), is mended: the polished map (before or
+  /// after the orientation repair) takes the detected images back within the smallest of
+  /// mend_radii × R of its tears that leaves no more torn edges than that, the one reverting
+  /// fewer vertices kept; if no radius does, the detected map is kept unpolished. The polish
+  /// failed there, not the detection (TOSCA cat2: its reflection maps the raised front leg
+  /// onto the standing one, and ZoomOut tears it at 35 edges; mended within 0.5 R, d_C 0.0118,
+  /// against 0.0273 detected).
+  bool keep_seamless_detected = true;
+  std::vector<double> mend_radii = {0.25, 0.5, 1.0, 2.0};
   MapMeasureOptions measure;
   /// count is raised to k_final. ZoomOut needs no guard against a missed copy of a repeated
   /// eigenvalue near k_final, so the Lanczos margin is 5% (1.0 s instead of 1.7 s at 250).

@@ -45,10 +45,12 @@ struct SymmetryOptions {
   double accept_distortion = 0.006;
   double accept_relative = 1.3;
   double accept_cap = 0.012;
-  /// When no refined map is under accept_cap, the least distorted one alone is accepted if it
-  /// is at most this (<= accept_cap: never). Poses far from isometric have their reflection
-  /// there (TOSCA gorilla_02: 0.0155, cat2: 0.0123); what is no symmetry is left to the
-  /// polish's tear and group rules.
+  /// When no refined map is under accept_cap, one refined above it is accepted alone if it is
+  /// at most this (<= accept_cap: never): the one whose dense map tears fewest edges
+  /// (Symmetry::seam_edges), then the least distorted. Poses far from isometric have their
+  /// reflection there (TOSCA gorilla_02: 0.0155; cat2: 0.0141 with no torn edge, where a fold
+  /// of both front legs onto themselves scores 0.0123 with 6); what is no symmetry is left to
+  /// the group rule below and the polish's tear and group rules.
   double accept_fallback_cap = 0.016;
   /// A candidate whose mean distortion is above probe_factor × accept_cap after
   /// gmds_probe_iterations is dropped without full refinement.
@@ -256,5 +258,10 @@ OrientationRepairResult repair_map_orientation(const GeodesicSolver& solver, con
 /// 0-3, folds and half-turns glued to reflections 7-35.
 /// \throws InvalidInput when the map has not #V entries or an index is out of range.
 int map_seam_edges(const TriMesh& mesh, const std::vector<int>& map, double jump_edge_lengths = 8.0);
+
+/// The ends of the edges map_seam_edges counts, sorted, each once.
+/// \throws InvalidInput as map_seam_edges.
+std::vector<int> map_seam_vertices(const TriMesh& mesh, const std::vector<int>& map,
+                                   double jump_edge_lengths = 8.0);
 
 }  // namespace isosym

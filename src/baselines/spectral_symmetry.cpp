@@ -600,11 +600,12 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
   const int seam_limit = std::max(4, static_cast<int>(std::lround(options.seam_max_edges * (n / 5000.0))));
   std::vector<std::vector<int>> maps;
   std::vector<double> detected_distortions;  // of maps[k], before the polish
-  std::vector<char> retried;                  // maps[k] came from the retry turned the other way
+  std::vector<char> second_choice;            // maps[k] came from the retry or is kept unpolished
   double t_orientation = 0;
   // One polish of a dense map T0 (ZoomOut, the departure guard, the orientation repair):
   // returns the map it ends with; `seams` its torn edges.
-  const auto polish = [&](size_t k, const std::vector<int>& T0, bool reversing, bool involution, int& seams) {
+  const auto polish = [&](size_t k, const std::vector<int>& T0, bool reversing, bool involution, int& seams,
+                          std::vector<int>* before_repair = nullptr) {
     const std::vector<int> T =
         zoomout_refine(basis, functional_map(basis, T0, k_init),
                        {k_final, options.step, involution, subsample, &mesh, local_rings,
@@ -637,6 +638,7 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
       logf(options.log, "spectral refinement: symmetry %zu: %d vertices departed from the detected fit, reverted", k,
            reverted);
     }
+    if (before_repair) *before_repair = final_map;
     if (options.repair_orientation) {
       const auto t_repair = Clock::now();
       const OrientationRepairResult rep =
@@ -653,9 +655,10 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
     report_progress(progress, "zoomout", double(k - 1) / detected.symmetries.size());
     const Symmetry& d = detected.symmetries[k];
     int seams = 0;
-    bool was_retried = false;
-    std::vector<int> final_map =
-        polish(k, d.map, d.orientation_reversing, options.involutive_reflections && d.kind == "reflection", seams);
+    bool second_choice_taken = false;
+    std::vector<int> unrepaired;
+    std::vector<int> final_map = polish(k, d.map, d.orientation_reversing,
+                                        options.involutive_reflections && d.kind == "reflection", seams, &unrepaired);
     if (options.drop_seamed_maps && seams > seam_limit && options.retry_turned_the_other_way &&
         options.repair_orientation) {
       // A detected map can turn one way on one part and the other way on the rest (TOSCA
@@ -679,8 +682,53 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
         if (retry_seams < seams) {
           final_map.swap(retry);
           seams = retry_seams;
-          was_retried = seams <= seam_limit;
+          second_choice_taken = seams <= seam_limit;
         }
+      }
+    }
+    if (options.drop_seamed_maps && seams > seam_limit && options.keep_seamless_detected) {
+      const int allowance = seam_limit / 16;
+      const int detected_seams = map_seam_edges(mesh, d.map, options.measure.seam_jump);
+      if (detected_seams <= allowance) {
+        // The polish failed where it tears, not the detection: around its tears the polished
+        // map (before or after the orientation repair, whichever needs less) takes the detected
+        // images back, in the smallest ball that leaves it as whole as the detected map (cat2:
+        // 0.5 R round 35 tears of the unrepaired polish, d_C 0.0273 detected -> 0.0118).
+        std::vector<int> mended = d.map;
+        int mended_seams = detected_seams, reverted = n;
+        double radius_used = -1;
+        for (const std::vector<int>* polished : {&unrepaired, &final_map}) {
+          const Eigen::VectorXd from_tears =
+              solver.distances_from(map_seam_vertices(mesh, *polished, options.measure.seam_jump));
+          for (const double factor : options.mend_radii) {
+            std::vector<int> m = *polished;
+            int moved = 0;
+            for (int v = 0; v < n; ++v)
+              if (from_tears[v] <= factor * fps.covering_radius) {
+                m[v] = d.map[v];
+                ++moved;
+              }
+            const int torn = map_seam_edges(mesh, m, options.measure.seam_jump);
+            if (torn > allowance) continue;
+            if (moved < reverted) {
+              mended.swap(m);
+              mended_seams = torn;
+              reverted = moved;
+              radius_used = factor;
+            }
+            break;
+          }
+        }
+        if (radius_used >= 0)
+          logf(options.log,
+               "spectral refinement: symmetry %zu tears %d edges polished, %d detected: mended, %d vertices within %.2f R of the tears take their detected image (%d torn)",
+               k, seams, detected_seams, reverted, radius_used, mended_seams);
+        else
+          logf(options.log, "spectral refinement: symmetry %zu tears %d edges polished, %d detected: kept unpolished", k,
+               seams, detected_seams);
+        final_map.swap(mended);
+        seams = mended_seams;
+        second_choice_taken = true;
       }
     }
     if (options.drop_seamed_maps && seams > seam_limit) {
@@ -690,7 +738,7 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
     }
     maps.push_back(std::move(final_map));
     detected_distortions.push_back(d.distortion_mean);
-    retried.push_back(was_retried);
+    second_choice.push_back(second_choice_taken);
   }
   report_progress(progress, "zoomout", 1.0);
   const double t_zoomout = seconds_since(t);
@@ -728,20 +776,20 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
       if (k != worst) kept.push_back(r.symmetries[k].map);
     r = measure_symmetries(solver, fps, kept, options.measure);
   };
-  // A map saved by the retry is a guess: while the maps form no group (incomplete or
-  // inconsistent), such maps go first (victoria1: its half-reflection, turned the other way,
-  // polishes without a tear but composes with nothing).
+  // A map saved by the retry, or kept unpolished, is a guess: while the maps form no group
+  // (incomplete or inconsistent), such maps go first (victoria1: its half-reflection, turned
+  // the other way, polishes without a tear but composes with nothing).
   const auto is_group = [&] { return r.group.name != "inconsistent" && r.group.name != "incomplete"; };
   while (options.polish_require_group && !is_group() && r.symmetries.size() > 2) {
     size_t worst = 0;
     for (size_t k = 1; k < r.symmetries.size(); ++k) {
       const size_t m = index_of(r.symmetries[k].map);
-      if (m < maps.size() && retried[m] &&
+      if (m < maps.size() && second_choice[m] &&
           (worst == 0 || detected_distortion(r.symmetries[k].map) > detected_distortion(r.symmetries[worst].map)))
         worst = k;
     }
     if (worst == 0) break;
-    drop(worst, "a map saved by the retry turned the other way");
+    drop(worst, "a map saved by the retry or kept unpolished");
   }
   // Symmetries form a group: a closed table that is no group (victoria1: reflection ∘ a
   // half-reflection matched to the reflection) holds a map that is not a symmetry. The one

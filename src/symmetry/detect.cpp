@@ -364,13 +364,21 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
     ++refined_count;
     const Built built = build_symmetry(c, imgs, options.probe_factor * cap, is_duplicate, s);
     const bool probe_ok = built == Built::kRefined;
-    logf(options.log, "candidate %d: %s, mean distortion %.5f of the diameter", refined_count,
+    logf(options.log, "candidate %d: %s, mean distortion %.5f of the diameter, %d torn edges", refined_count,
          probe_ok ? "refined" : built == Built::kDuplicate ? "a copy after the probe" : "rejected by the probe",
-         s.distortion_mean / result.diameter);
+         s.distortion_mean / result.diameter, s.seam_edges);
     const std::vector<int> refined = vertices_of(s.sample_images);
     const bool far_from_found = !near_any(refined, syms, result.delta) && !near_any(refined, pool, 0.25 * result.delta);
+    // A map that tears the surface (a part folded onto itself) is the worse fallback whatever
+    // its distortion: cat2's front legs mapped each onto itself score 0.0123 with 6 torn edges,
+    // its reflection 0.0142 with none.
+    const auto better_fallback = [&] {
+      if (!fallback) return true;
+      if (s.seam_edges != fallback->seam_edges) return s.seam_edges < fallback->seam_edges;
+      return s.distortion_mean < fallback->distortion_mean;
+    };
     if (probe_ok && s.distortion_mean > cap && s.distortion_mean <= fallback_cap && far_from_found &&
-        (!fallback || s.distortion_mean < fallback->distortion_mean))
+        better_fallback())
       fallback = s;
     if (!probe_ok || s.distortion_mean > cap || !far_from_found) {
       rejected.push_back(std::move(s));
