@@ -27,6 +27,38 @@ double mean_image_gap(const TriMesh& mesh, const std::vector<int>& a, const std:
   return sum / mesh.num_vertices();
 }
 
+// A closed thin slab: the rectangle plate as top and bottom, `thickness` apart, its rims
+// joined by a band of triangles.
+TriMesh thin_slab(double thickness) {
+  RectangleOptions ro;
+  ro.subdivisions = 60;
+  const GeneratedShape rect = make_rectangle(ro);
+  const int n = static_cast<int>(rect.V.rows());
+  MatrixV V(2 * n, 3);
+  V << rect.V, rect.V;
+  V.topRows(n).col(2).array() += 0.5 * thickness;
+  V.bottomRows(n).col(2).array() -= 0.5 * thickness;
+  std::vector<Eigen::RowVector3i> faces;
+  for (int f = 0; f < rect.F.rows(); ++f) {
+    faces.emplace_back(rect.F(f, 0), rect.F(f, 1), rect.F(f, 2));
+    faces.emplace_back(rect.F(f, 0) + n, rect.F(f, 2) + n, rect.F(f, 1) + n);
+  }
+  const std::vector<int> rim = TriMesh(rect.V, rect.F).boundary_loops().at(0);
+  for (size_t k = 0; k < rim.size(); ++k) {
+    const int a = rim[k], b = rim[(k + 1) % rim.size()];
+    faces.emplace_back(a, a + n, b);
+    faces.emplace_back(b, a + n, b + n);
+  }
+  MatrixF F(static_cast<Eigen::Index>(faces.size()), 3);
+  for (size_t f = 0; f < faces.size(); ++f) F.row(static_cast<Eigen::Index>(f)) = faces[f];
+  TriMesh slab(V, F);
+  // The band's turn follows the rim's direction; the plates' is fixed: flip the band if the
+  // two disagree (the mesh must be orientable to be closed).
+  if (slab.boundary_loops().empty()) return slab;
+  for (size_t f = rect.F.rows() * 2; f < faces.size(); ++f) std::swap(F(f, 1), F(f, 2));
+  return TriMesh(V, F);
+}
+
 GeneratedShape fine_humanoid() {
   HumanoidOptions o;
   o.target_vertices = 20000;
@@ -81,6 +113,39 @@ TEST(Multiresolution, TransferCarriesTheMirrorAndTheIdentityToTheFullMesh) {
   EXPECT_LT(mirror_gap, 0.25 * h);
   EXPECT_LT(identity_gap, 0.15 * h);
   EXPECT_THROW(transfer(fine_identity), InvalidInput);
+}
+
+// A table top is a thin slab, and edge collapse leaves its flat faces few, far corners: the
+// coarse vertex nearest a fine vertex is then often on the other side, where the carried map
+// used to send it (SHREC'07 table 142: one fine vertex in five). The transfer weighs normals.
+TEST(Multiresolution, TransferKeepsEachVertexOnItsSideOfAThinSlab) {
+  const TriMesh fine = thin_slab(0.03);
+  ASSERT_TRUE(fine.boundary_loops().empty());
+  ASSERT_EQ(fine.euler_characteristic(), 2);
+  const TriMesh coarse = simplify_mesh(fine, fine.num_vertices() / 8);
+  std::vector<int> coarse_identity(coarse.num_vertices());
+  for (int v = 0; v < coarse.num_vertices(); ++v) coarse_identity[v] = v;
+  const SelfMapTransfer transfer(coarse, fine);
+  const std::vector<int> carried = transfer(coarse_identity);
+  const Eigen::MatrixXd normals = area_weighted_vertex_normals(fine);
+  const double h = mean_edge_length(coarse);
+  int other_side = 0, far = 0;
+  for (int v = 0; v < fine.num_vertices(); ++v) {
+    other_side += normals.row(v).dot(normals.row(carried[v])) < 0;
+    far += (fine.V().row(carried[v]) - fine.V().row(v)).norm() > h;
+  }
+  std::printf("slab %d -> %d vertices (coarse edge %.3f, thickness 0.03): %d carried to the other side, %d over an edge away\n",
+              fine.num_vertices(), coarse.num_vertices(), h, other_side, far);
+  EXPECT_EQ(other_side, 0);
+  EXPECT_EQ(far, 0);
+  // The same for points of the coarse surface snapped to the fine mesh.
+  std::vector<SurfacePoint> corners;
+  for (int u = 0; u < coarse.num_vertices(); ++u) corners.push_back(vertex_point(coarse, u));
+  const std::vector<int> snapped = transfer.nearest_fine_vertices(corners);
+  const Eigen::MatrixXd coarse_normals = area_weighted_vertex_normals(coarse);
+  int snapped_across = 0;
+  for (int u = 0; u < coarse.num_vertices(); ++u) snapped_across += coarse_normals.row(u).dot(normals.row(snapped[u])) < 0;
+  EXPECT_EQ(snapped_across, 0);
 }
 
 // ZoomOut's last step rounds each image to the vertex nearest Φ(x) C; precise_map_images

@@ -199,8 +199,10 @@ class NearestRowSearch;
 /// Carries self-maps of a simplified mesh (`coarse`, see simplify_mesh) over to the full one
 /// (`fine`): each fine vertex is projected once to its closest point on the coarse surface; a
 /// map then sends it to the fine vertex nearest the blend, with the projection's barycentric
-/// coordinates, of the images of that coarse face's corners. Both meshes must outlive it. It
-/// works the other way too, from a mesh onto its simplified copy (`isosym space` does so).
+/// coordinates, of the images of that coarse face's corners. "Nearest" weighs the normals
+/// too (6-d points: position, coarse mean edge length × unit normal), so that neither step
+/// crosses a thin slab to its other side. Both meshes must outlive it. It works the other way
+/// too, from a mesh onto its simplified copy (`isosym space` does so).
 class SelfMapTransfer {
  public:
   SelfMapTransfer(const TriMesh& coarse, const TriMesh& fine);
@@ -215,12 +217,18 @@ class SelfMapTransfer {
   /// Per-vertex values of the coarse mesh, interpolated at each fine vertex's closest point.
   /// \throws InvalidInput when there is not one value per coarse vertex.
   Eigen::VectorXd interpolate(const Eigen::VectorXd& coarse_values) const;
-  /// The fine vertex nearest to each row of `points` (k by 3).
-  std::vector<int> nearest_fine_vertices(const Eigen::MatrixXd& points) const;
+  /// The fine vertex nearest to each point of the coarse surface, on the same side (by
+  /// position and normal, as the maps' images are snapped).
+  /// \throws InvalidInput when a point's face is out of range.
+  std::vector<int> nearest_fine_vertices(const std::vector<SurfacePoint>& coarse_points) const;
 
  private:
-  std::vector<int> carry_positions(const Eigen::MatrixXd& image_positions) const;
+  // Rows (position, normal_scale_ × unit normal) of coarse surface points.
+  Eigen::MatrixXd keys_of(const std::vector<SurfacePoint>& coarse_points) const;
+  std::vector<int> carry_images(const Eigen::MatrixXd& image_keys) const;
   const TriMesh* coarse_;
+  Eigen::MatrixXd coarse_normals_;        // unit, area-weighted
+  double normal_scale_ = 1;               // the coarse mean edge length
   std::vector<int> face_;                 // per fine vertex: its closest coarse face
   std::vector<Eigen::Vector3d> bary_;     // and the barycentric coordinates there
   std::unique_ptr<NearestRowSearch> fine_vertices_;

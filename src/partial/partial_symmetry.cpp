@@ -346,10 +346,7 @@ PartialResult PartialSymmetrySolver::solve(const PartialOptions& options) const 
   r.fuzzy_partiality = (a.array() * (1.0 - r.membership.array())).sum();
   r.boundary_length = level_set_length(fine, r.membership, 0.5);
   r.boundary_length_relative = r.boundary_length / std::sqrt(fine.total_area());
-  Eigen::MatrixXd positions(r.sample_images.size(), 3);
-  for (size_t j = 0; j < r.sample_images.size(); ++j)
-    positions.row(j) = point_position(coarse, r.sample_images[j]).transpose();
-  const std::vector<int> nearest = transfer.nearest_fine_vertices(positions);
+  const std::vector<int> nearest = transfer.nearest_fine_vertices(r.sample_images);
   for (size_t j = 0; j < nearest.size(); ++j) r.sample_images[j] = vertex_point(fine, nearest[j]);
   r.timings_s["transfer"] = seconds_since(t);
   r.timings_s["total"] += r.timings_s["transfer"];
