@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <random>
 
@@ -66,6 +67,29 @@ GeneratedShape fine_humanoid() {
 }
 
 }  // namespace
+
+// Shortest edges first keeps the faces even; least change of shape leaves a flat part few,
+// long ones (SHREC'07 table 143 at 2500 of its 9270 vertices).
+TEST(MultiresolutionRealData, EvenCollapseKeepsATableTopsFacesEven) {
+  const std::string off = test::shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/Meshes/143.off");
+  ISOSYM_REQUIRE_SHARED(off);
+  const TriMesh table = read_mesh(off);
+  const TriMesh by_shape = simplify_mesh(table, 2500);
+  const TriMesh even = simplify_mesh(table, 2500, CollapseCost::kEdgeLength);
+  const auto spread = [](const TriMesh& m) {
+    const Eigen::VectorXd L = m.edge_lengths();
+    return std::sqrt((L.array() - L.mean()).square().mean()) / L.mean();
+  };
+  std::printf("table 143 %d -> %d (shape) and %d (even) vertices: edge length sd / mean %.2f and %.2f, longest / mean %.1f and %.1f\n",
+              table.num_vertices(), by_shape.num_vertices(), even.num_vertices(), spread(by_shape), spread(even),
+              by_shape.edge_lengths().maxCoeff() / by_shape.edge_lengths().mean(),
+              even.edge_lengths().maxCoeff() / even.edge_lengths().mean());
+  EXPECT_NEAR(even.num_vertices(), 2500, 250);
+  EXPECT_EQ(even.euler_characteristic(), table.euler_characteristic());
+  EXPECT_EQ(even.num_components(), 1);
+  EXPECT_LT(spread(even), 0.5);       // 0.29 measured
+  EXPECT_GT(spread(by_shape), 1.0);   // 2.03
+}
 
 TEST(Multiresolution, SimplifyKeepsTheTopologyAndReachesTheTarget) {
   const GeneratedShape shape = fine_humanoid();
@@ -292,11 +316,13 @@ TEST(MultiresolutionRealData, SubdividedFaustKeepsItsHands) {
   EXPECT_GE(e.within[4], 0.99);  // within 0.25 sqrt(area): nothing sent across the body
 }
 
-// SHREC'07 table 143 Loop-subdivided (37k vertices): edge collapse turns its flat top into
-// slivers, the copy's geodesics go wrong there, and its reflection carries back as junk (mean
-// distortion 0.056 of the diameter, 1800 torn edges; 0.0022 on the original mesh). It is
-// dropped with a warning instead of being reported; at full resolution the group is C2xC2.
-TEST(MultiresolutionRealData, JunkCarriedBackFromTheCopyIsDroppedWithAWarning) {
+// SHREC'07 table 143 Loop-subdivided (37k vertices): edge collapse by least change of shape
+// leaves its flat top few, large faces, and its reflection found on that copy carries back too
+// distorted (0.0205 of the diameter, 270 torn edges, limit 0.0197; 0.056 and 1800 before the
+// transfer weighed normals; 0.0022 on the original mesh). It is dropped with a warning; the
+// mesh is then simplified again with even edges, and there the group is C2xC2, as at full
+// resolution.
+TEST(MultiresolutionRealData, TableTopCarriedBackAsJunkIsDetectedOnAnEvenCopy) {
   const std::string off = test::shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/Meshes/143.off");
   ISOSYM_REQUIRE_SHARED(off);
   const TriMesh original = read_mesh(off);
@@ -304,18 +330,33 @@ TEST(MultiresolutionRealData, JunkCarriedBackFromTheCopyIsDroppedWithAWarning) {
   MatrixF F = original.F();
   subdivide_loop(V, F);
   const TriMesh fine(std::move(V), std::move(F));
+  MethodOptions first_copy_only;
+  first_copy_only.even_copy_retry = false;
+  const SymmetryResult first = detect_symmetries_with("isosym", fine, first_copy_only);
   const SymmetryResult r = detect_symmetries_with("isosym", fine);
-  std::printf("table 143 at %d vertices (detected on %d): %s, %zu warning(s)%s%s\n", fine.num_vertices(),
-              r.detected_on_vertices, r.group.name.c_str(), r.warnings.size(), r.warnings.empty() ? "" : ": ",
-              r.warnings.empty() ? "" : r.warnings[0].c_str());
-  EXPECT_GT(r.detected_on_vertices, 0);
-  ASSERT_FALSE(r.warnings.empty());
-  EXPECT_NE(r.warnings[0].find("was dropped"), std::string::npos);
-  EXPECT_NE(r.warnings[0].find("--simplify-above 0"), std::string::npos);
-  // What is left is no junk: within the polish's own limit, twice the copy's acceptance
+  const auto print = [&](const char* what, const SymmetryResult& x) {
+    std::printf("table 143 at %d vertices, %s (detected on %d): %s, %zu warning(s)%s%s\n", fine.num_vertices(), what,
+                x.detected_on_vertices, x.group.name.c_str(), x.warnings.size(), x.warnings.empty() ? "" : ": ",
+                x.warnings.empty() ? "" : x.warnings[0].c_str());
+  };
+  print("first copy", first);
+  print("with the retry", r);
+  EXPECT_GT(first.detected_on_vertices, 0);
+  ASSERT_FALSE(first.warnings.empty());
+  EXPECT_NE(first.warnings[0].find("was dropped"), std::string::npos);
+  EXPECT_NE(first.warnings[0].find("--simplify-above 0"), std::string::npos);
+  EXPECT_EQ(r.group.name, "C2xC2");
+  EXPECT_GT(r.symmetries.size(), first.symmetries.size());
+  EXPECT_GT(r.detected_on_vertices, 4000);
+  EXPECT_LT(r.detected_on_vertices, 6000);
+  bool says_so = false;
+  for (const std::string& w : r.warnings) says_so = says_so || w.find("even copy") != std::string::npos;
+  EXPECT_TRUE(says_so);
+  // What either keeps is no junk: within the polish's own limit, twice the copy's acceptance
   // threshold, which is at most accept_cap (0.012 of the diameter).
-  for (size_t k = 1; k < r.symmetries.size(); ++k)
-    EXPECT_LE(r.symmetries[k].distortion_mean / r.diameter, 2 * SymmetryOptions{}.accept_cap) << k;
+  for (const SymmetryResult* x : {&first, &r})
+    for (size_t k = 1; k < x->symmetries.size(); ++k)
+      EXPECT_LE(x->symmetries[k].distortion_mean / x->diameter, 2 * SymmetryOptions{}.accept_cap) << k;
 }
 
 // Two plates touching at one corner (a non-manifold vertex): simplified and detected without

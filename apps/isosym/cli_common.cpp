@@ -133,6 +133,14 @@ void add_simplify_options(CLI::App& cmd, int& simplify_above, int& simplified_ve
       ->capture_default_str();
 }
 
+void add_even_copy_option(CLI::App& cmd, bool& even_copy_retry) {
+  cmd.add_flag_callback(
+      "--no-even-copy", [&even_copy_retry] { even_copy_retry = false; },
+      "Keep the first simplified copy's result even when maps carried back from it are dropped (by "
+      "default the mesh is simplified again, shortest edges first, and that result kept if more "
+      "symmetries survive)");
+}
+
 void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
   cmd.add_option("-m,--samples", options.samples, "Farthest-point samples M")->capture_default_str();
   cmd.add_option("--epsilon", options.epsilon_relative,

@@ -343,6 +343,10 @@ struct MethodOptions {
   /// subdivided to 20k vertices took 19 s and 435 MB at full resolution. 0: never simplify.
   int simplify_above = 10000;
   int simplified_vertices = 5000;
+  /// When maps found on the copy carry back too distorted and are dropped, the mesh is
+  /// simplified once more, shortest edges first (CollapseCost::kEdgeLength), and that copy's
+  /// result is kept if more symmetries survive (SHREC'07 tables Loop-subdivided: C1 -> C2×C2).
+  bool even_copy_retry = true;
 };
 
 /// "isosym" (detect_symmetries, then refine_symmetries_spectrally: the default pipeline),

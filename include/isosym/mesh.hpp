@@ -114,16 +114,21 @@ void subdivide_midpoint(MatrixV& V, MatrixF& F);
 /// scan of the same shape). The original vertices keep their indices, moved by the smoothing.
 /// \throws InvalidInput on a face CGAL cannot add (non-manifold).
 void subdivide_loop(MatrixV& V, MatrixF& F);
-/// Simplifies by edge collapse (CGAL, Lindstrom-Turk) to about `target_vertices` vertices; a
-/// mesh already that small is returned as it is. The topology (genus, boundary loops) is kept.
+/// Which edge goes first in simplify_mesh.
+enum class CollapseCost {
+  kShape,       ///< Lindstrom-Turk: the least change of shape (flat parts keep few, large faces)
+  kEdgeLength,  ///< the shortest edge, placed by Lindstrom-Turk with bounded normal change: even edges
+};
+/// Simplifies by edge collapse (CGAL) to about `target_vertices` vertices; a mesh already that
+/// small is returned as it is. The topology (genus, boundary loops) is kept.
 /// \throws InvalidInput on a target below 4 or a face CGAL cannot add (non-manifold).
-TriMesh simplify_mesh(const TriMesh& mesh, int target_vertices);
+TriMesh simplify_mesh(const TriMesh& mesh, int target_vertices, CollapseCost cost = CollapseCost::kShape);
 /// The simplified copy a large mesh is worked on (MethodOptions::simplify_above):
 /// simplify_mesh(mesh, target_vertices) when the mesh has more than `above` vertices (above > 0).
 /// Empty when it has not, or when no faithful copy can be made (CGAL refuses a face, or the
 /// copy has another number of components); `why` then says which, and the caller works at full
 /// resolution.
 std::optional<TriMesh> simplified_copy(const TriMesh& mesh, int above, int target_vertices,
-                                       std::string* why = nullptr);
+                                       std::string* why = nullptr, CollapseCost cost = CollapseCost::kShape);
 
 }  // namespace isosym

@@ -86,55 +86,87 @@ SymmetryResult detect_symmetries_with(const std::string& method, const TriMesh& 
       detail::logf(options.isosym.log, "simplification skipped (%s): detecting at full resolution", why.c_str());
       return detect_symmetries_with(method, mesh, at_coarse, progress);
     }
-    const TriMesh& coarse = *copy;
-    const double t_simplify = seconds_since(t_all);
-    // The copy's eigenbasis serves the default pipeline's refinement and, for every method,
-    // the sub-vertex images the maps are carried back with (precise_map_images).
-    const std::shared_future<TimedBasis> basis = eigenbasis_beside(coarse, options.zoomout);
-    const SymmetryResult found = method == "isosym" ? isosym_pipeline(coarse, at_coarse, progress, basis)
-                                                    : detect_symmetries_with(method, coarse, at_coarse, progress);
-    const auto t = Clock::now();
-    report_progress(progress, "transfer", 0);
-    const LaplaceEigenbasis& b = basis.get().basis;
-    const SelfMapTransfer transfer(coarse, mesh);
-    std::vector<std::vector<int>> maps;
-    for (size_t k = 1; k < found.symmetries.size(); ++k)
-      maps.push_back(transfer(precise_map_images(coarse, b, found.symmetries[k].map)));
-    const FullResolution measured_on = full.get();
-    const GeodesicSolver& solver = *measured_on.solver;
-    const FarthestPointSamples& fps = measured_on.fps;
-    SymmetryResult r = measure_symmetries(solver, fps, maps, options.zoomout.measure);
-    // The copy's geodesics can be wrong where edge collapse leaves slivers (SHREC'07 tables'
-    // flat tops): a map fine on the copy may carry back as junk. The polish's distortion rule,
-    // measured on the mesh itself: SHREC 142/143 Loop-subdivided, 0.046-0.056 of the diameter
-    // carried back, tearing 1560-2230 edges; victoria1's reflection 0.0153 (448 torn, d_C 0.017,
-    // kept); true maps elsewhere 0.0017-0.019.
-    std::vector<std::string> warnings;
-    if (found.diameter > 0 && r.symmetries.size() > 1) {
-      const double limit = options.zoomout.polish_drop_floor * found.accept_distortion / found.diameter * r.diameter;
-      const double diameter = r.diameter;
-      for (const Symmetry& s : detail::drop_maps_above(solver, fps, r, limit, options.zoomout.measure)) {
-        char line[320];
-        std::snprintf(line, sizeof line,
-                      "a %s found on the %d-vertex copy carried back at mean distortion %.4f of the diameter "
-                      "(%d torn edges, limit %.4f) and was dropped; --simplify-above 0 detects at full resolution",
-                      s.kind.c_str(), coarse.num_vertices(), s.distortion_mean / diameter, s.seam_edges,
-                      limit / diameter);
-        warnings.push_back(line);
-        detail::logf(options.isosym.log, "transfer: %s", line);
+    double t_simplify = seconds_since(t_all);
+    // The mesh's solver and samples, once ready, for both copies.
+    std::optional<FullResolution> measured_on;
+    // Detects on one copy and carries the maps back; `dropped`: maps lost on the way.
+    const auto detect_on_copy = [&](const TriMesh& coarse, int& dropped) {
+      // The copy's eigenbasis serves the default pipeline's refinement and, for every method,
+      // the sub-vertex images the maps are carried back with (precise_map_images).
+      const std::shared_future<TimedBasis> basis = eigenbasis_beside(coarse, options.zoomout);
+      const SymmetryResult found = method == "isosym" ? isosym_pipeline(coarse, at_coarse, progress, basis)
+                                                      : detect_symmetries_with(method, coarse, at_coarse, progress);
+      const auto t = Clock::now();
+      report_progress(progress, "transfer", 0);
+      const LaplaceEigenbasis& b = basis.get().basis;
+      const SelfMapTransfer transfer(coarse, mesh);
+      std::vector<std::vector<int>> maps;
+      for (size_t k = 1; k < found.symmetries.size(); ++k)
+        maps.push_back(transfer(precise_map_images(coarse, b, found.symmetries[k].map)));
+      if (!measured_on) measured_on = full.get();
+      const GeodesicSolver& solver = *measured_on->solver;
+      const FarthestPointSamples& fps = measured_on->fps;
+      SymmetryResult r = measure_symmetries(solver, fps, maps, options.zoomout.measure);
+      // The copy's geodesics can be wrong where edge collapse leaves slivers (SHREC'07 tables'
+      // flat tops): a map fine on the copy may carry back as junk. The polish's distortion rule,
+      // measured on the mesh itself: SHREC 142/143 Loop-subdivided, 0.020-0.028 of the diameter
+      // carried back (0.046-0.056 before the transfer weighed normals); true maps elsewhere
+      // 0.0017-0.019.
+      std::vector<std::string> warnings;
+      if (found.diameter > 0 && r.symmetries.size() > 1) {
+        const double limit = options.zoomout.polish_drop_floor * found.accept_distortion / found.diameter * r.diameter;
+        const double diameter = r.diameter;
+        for (const Symmetry& s : detail::drop_maps_above(solver, fps, r, limit, options.zoomout.measure)) {
+          char line[320];
+          std::snprintf(line, sizeof line,
+                        "a %s found on the %d-vertex copy carried back at mean distortion %.4f of the diameter "
+                        "(%d torn edges, limit %.4f) and was dropped; --simplify-above 0 detects at full resolution",
+                        s.kind.c_str(), coarse.num_vertices(), s.distortion_mean / diameter, s.seam_edges,
+                        limit / diameter);
+          warnings.push_back(line);
+          detail::logf(options.isosym.log, "transfer: %s", line);
+        }
       }
+      r.warnings = found.warnings;
+      r.warnings.insert(r.warnings.end(), warnings.begin(), warnings.end());
+      r.timings_s = found.timings_s;
+      r.timings_s["simplify"] = t_simplify;
+      r.timings_s["transfer_and_measure"] = seconds_since(t);
+      r.timings_s["total"] = seconds_since(t_all);
+      r.epsilon = found.epsilon;
+      r.accept_distortion = found.accept_distortion;
+      r.coarse_candidates = found.coarse_candidates;
+      r.refined_candidates = found.refined_candidates;
+      r.detected_on_vertices = coarse.num_vertices();
+      dropped = static_cast<int>(warnings.size());
+      return r;
+    };
+    int dropped = 0;
+    SymmetryResult r = detect_on_copy(*copy, dropped);
+    if (dropped > 0 && options.even_copy_retry) {
+      // Edge collapse by least change of shape leaves a flat part (a table top) few, large
+      // faces, and maps found there can carry back too distorted (SHREC'07 table 142 Loop-
+      // subdivided: 0.020-0.028 of the diameter, limit 0.015). A copy with even edges is tried
+      // once more, and kept if more symmetries survive.
+      detail::logf(options.isosym.log, "transfer: %d maps dropped; simplifying again, shortest edges first", dropped);
+      const auto t_even = Clock::now();
+      const std::optional<TriMesh> even =
+          simplified_copy(mesh, options.simplify_above, options.simplified_vertices, &why, CollapseCost::kEdgeLength);
+      if (even) {
+        t_simplify = seconds_since(t_even);
+        int dropped_even = 0;
+        SymmetryResult second = detect_on_copy(*even, dropped_even);
+        const bool better = second.symmetries.size() > r.symmetries.size();
+        detail::logf(options.isosym.log, "transfer: the even copy keeps %zu symmetries (%d dropped), the first %zu: %s",
+                     second.symmetries.size(), dropped_even, r.symmetries.size(),
+                     better ? "the even copy's kept" : "the first kept");
+        if (better) {
+          second.warnings.push_back("detected on an even copy (shortest edges collapsed first): the first copy's maps carried back too distorted");
+          r = std::move(second);
+        }
+      }
+      r.timings_s["total"] = seconds_since(t_all);
     }
-    r.warnings = found.warnings;
-    r.warnings.insert(r.warnings.end(), warnings.begin(), warnings.end());
-    r.timings_s = found.timings_s;
-    r.timings_s["simplify"] = t_simplify;
-    r.timings_s["transfer_and_measure"] = seconds_since(t);
-    r.timings_s["total"] = seconds_since(t_all);
-    r.epsilon = found.epsilon;
-    r.accept_distortion = found.accept_distortion;
-    r.coarse_candidates = found.coarse_candidates;
-    r.refined_candidates = found.refined_candidates;
-    r.detected_on_vertices = coarse.num_vertices();
     return r;
   }
   if (method == "isosym-gmds") return detect_symmetries(mesh, options.isosym, progress);

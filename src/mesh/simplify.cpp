@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: MPL-2.0
-// Mesh simplification by CGAL's edge collapse (Lindstrom-Turk cost and placement).
+// Mesh simplification by CGAL's edge collapse (Lindstrom-Turk, or shortest edge first).
 #include "isosym/mesh.hpp"
 
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Count_stop_predicate.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Edge_length_cost.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/LindstromTurk_placement.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Bounded_normal_change_placement.h>
 #include <CGAL/Surface_mesh_simplification/edge_collapse.h>
 
 #include <string>
@@ -12,7 +15,7 @@
 
 namespace isosym {
 
-TriMesh simplify_mesh(const TriMesh& mesh, int target_vertices) {
+TriMesh simplify_mesh(const TriMesh& mesh, int target_vertices, CollapseCost cost) {
   if (target_vertices < 4)
     throw InvalidInput("simplify_mesh: target of " + std::to_string(target_vertices) + " vertices (need >= 4)");
   if (mesh.num_vertices() <= target_vertices) return mesh;
@@ -30,7 +33,14 @@ TriMesh simplify_mesh(const TriMesh& mesh, int target_vertices) {
   const double edges_per_vertex = double(mesh.num_edges()) / mesh.num_vertices();
   CGAL::Surface_mesh_simplification::Count_stop_predicate<Surface> stop(
       static_cast<std::size_t>(edges_per_vertex * target_vertices));
-  CGAL::Surface_mesh_simplification::edge_collapse(sm, stop);
+  namespace SMS = CGAL::Surface_mesh_simplification;
+  if (cost == CollapseCost::kEdgeLength) {
+    const SMS::Bounded_normal_change_placement<SMS::LindstromTurk_placement<Surface>> placement;
+    SMS::edge_collapse(sm, stop,
+                       CGAL::parameters::get_cost(SMS::Edge_length_cost<Surface>()).get_placement(placement));
+  } else {
+    SMS::edge_collapse(sm, stop);
+  }
   sm.collect_garbage();
   MatrixV V(sm.number_of_vertices(), 3);
   for (Surface::Vertex_index v : sm.vertices()) {
@@ -47,10 +57,11 @@ TriMesh simplify_mesh(const TriMesh& mesh, int target_vertices) {
   return TriMesh(std::move(V), std::move(F));
 }
 
-std::optional<TriMesh> simplified_copy(const TriMesh& mesh, int above, int target_vertices, std::string* why) {
+std::optional<TriMesh> simplified_copy(const TriMesh& mesh, int above, int target_vertices, std::string* why,
+                                       CollapseCost cost) {
   if (above <= 0 || mesh.num_vertices() <= above) return std::nullopt;
   try {
-    TriMesh coarse = simplify_mesh(mesh, target_vertices);
+    TriMesh coarse = simplify_mesh(mesh, target_vertices, cost);
     if (coarse.num_components() != mesh.num_components())
       throw InvalidInput("the simplified copy has " + std::to_string(coarse.num_components()) + " components, the mesh " +
                          std::to_string(mesh.num_components()));
