@@ -627,7 +627,7 @@ TEST(BaselineHybridRealData, PolishDropsAMapThatIsNoHomeomorphism) {
   // The half-reflection tears; turned the other way it polishes without a tear but composes
   // with nothing (an incomplete group), so the retried map is the one that goes.
   EXPECT_NE(log.find("polished again turned the"), std::string::npos) << log;
-  EXPECT_NE(log.find("a map saved by the retry or kept unpolished"), std::string::npos) << log;
+  EXPECT_NE(log.find("a map saved by the retry or the mending"), std::string::npos) << log;
   ZoomOutOptions no_retry;
   no_retry.retry_turned_the_other_way = false;
   EXPECT_EQ(refine_symmetries_spectrally(mesh, detected, no_retry).symmetries.back().map,

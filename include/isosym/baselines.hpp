@@ -190,8 +190,9 @@ struct ZoomOutOptions {
   /// mend_radii × R of its tears that leaves no more torn edges than that, the one reverting
   /// fewer vertices kept; if no radius does, the detected map is kept unpolished. The polish
   /// failed there, not the detection (TOSCA cat2: its reflection maps the raised front leg
-  /// onto the standing one, and ZoomOut tears it at 35 edges; mended within 0.5 R, d_C 0.0118,
-  /// against 0.0273 detected).
+  /// onto the standing one, and ZoomOut tears it at 35-137 edges; mended within 1 R, d_C
+  /// 0.0122, against 0.0273 detected). Such a map is a guess like a retried one (see
+  /// polish_require_group).
   bool keep_seamless_detected = true;
   std::vector<double> mend_radii = {0.25, 0.5, 1.0, 2.0};
   MapMeasureOptions measure;

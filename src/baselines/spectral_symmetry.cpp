@@ -600,7 +600,7 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
   const int seam_limit = std::max(4, static_cast<int>(std::lround(options.seam_max_edges * (n / 5000.0))));
   std::vector<std::vector<int>> maps;
   std::vector<double> detected_distortions;  // of maps[k], before the polish
-  std::vector<char> second_choice;            // maps[k] came from the retry or is kept unpolished
+  std::vector<char> second_choice;            // maps[k] came from the retry or the mending
   double t_orientation = 0;
   // One polish of a dense map T0 (ZoomOut, the departure guard, the orientation repair):
   // returns the map it ends with; `seams` its torn edges.
@@ -693,7 +693,7 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
         // The polish failed where it tears, not the detection: around its tears the polished
         // map (before or after the orientation repair, whichever needs less) takes the detected
         // images back, in the smallest ball that leaves it as whole as the detected map (cat2:
-        // 0.5 R round 35 tears of the unrepaired polish, d_C 0.0273 detected -> 0.0118).
+        // 429 vertices within 1 R of the tears, d_C 0.0273 detected -> 0.0122).
         std::vector<int> mended = d.map;
         int mended_seams = detected_seams, reverted = n;
         double radius_used = -1;
@@ -776,7 +776,7 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
       if (k != worst) kept.push_back(r.symmetries[k].map);
     r = measure_symmetries(solver, fps, kept, options.measure);
   };
-  // A map saved by the retry, or kept unpolished, is a guess: while the maps form no group
+  // A map saved by the retry or the mending is a guess: while the maps form no group
   // (incomplete or inconsistent), such maps go first (victoria1: its half-reflection, turned
   // the other way, polishes without a tear but composes with nothing).
   const auto is_group = [&] { return r.group.name != "inconsistent" && r.group.name != "incomplete"; };
@@ -789,7 +789,7 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
         worst = k;
     }
     if (worst == 0) break;
-    drop(worst, "a map saved by the retry or kept unpolished");
+    drop(worst, "a map saved by the retry or the mending");
   }
   // Symmetries form a group: a closed table that is no group (victoria1: reflection ∘ a
   // half-reflection matched to the reflection) holds a map that is not a symmetry. The one

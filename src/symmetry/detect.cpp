@@ -364,9 +364,10 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
     ++refined_count;
     const Built built = build_symmetry(c, imgs, options.probe_factor * cap, is_duplicate, s);
     const bool probe_ok = built == Built::kRefined;
-    logf(options.log, "candidate %d: %s, mean distortion %.5f of the diameter, %d torn edges", refined_count,
+    logf(options.log, "candidate %d: %s, mean distortion %.5f of the diameter%s", refined_count,
          probe_ok ? "refined" : built == Built::kDuplicate ? "a copy after the probe" : "rejected by the probe",
-         s.distortion_mean / result.diameter, s.seam_edges);
+         s.distortion_mean / result.diameter,
+         probe_ok ? (", " + std::to_string(s.seam_edges) + " torn edges").c_str() : "");
     const std::vector<int> refined = vertices_of(s.sample_images);
     const bool far_from_found = !near_any(refined, syms, result.delta) && !near_any(refined, pool, 0.25 * result.delta);
     // A map that tears the surface (a part folded onto itself) is the worse fallback whatever
@@ -431,8 +432,10 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
   const bool use_fallback = syms.size() == 1 && fallback && options.max_symmetries > 1;
   const double cap_accept = accept;
   if (use_fallback) {
-    logf(options.log, "nothing under the cap: the least distorted map (%.5f of the diameter) accepted alone",
-         fallback->distortion_mean / result.diameter);
+    logf(options.log,
+         "nothing under the cap: the map tearing fewest edges, then least distorted (%.5f of the diameter, %d torn "
+         "edges), accepted alone",
+         fallback->distortion_mean / result.diameter, fallback->seam_edges);
     // Its compositions (completion) get the tolerance it would have set as the best map.
     accept = std::min(fallback_cap, options.accept_relative * fallback->distortion_mean);
     result.accept_distortion = accept;
