@@ -290,6 +290,35 @@ TEST(SymmetryRealData, CatFallbackIsTheMapThatTearsNothing) {
   EXPECT_LT(d_c, 0.035);  // 0.027 measured; the fold scores 0.047
 }
 
+// SHREC'07 octopus 124's legs come in two lengths with 0.1 of spread within each, so its
+// symmetries' pair distortions exceed 2.5 R: nothing is found there. Searched again at 3 R,
+// its half turn is.
+TEST(SymmetryRealData, OctopusWithUnequalLegsIsSearchedAgainWithAWiderEpsilon) {
+  const std::string path =
+      shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/Meshes/124.off");
+  ISOSYM_REQUIRE_SHARED(path);
+  const TriMesh mesh = read_mesh(path);
+  SymmetryOptions once;
+  once.epsilon_retry_factor = 0;
+  const SymmetryResult narrow = detect_symmetries(mesh, once);
+  SymmetryOptions o;
+  std::string log;
+  o.log = [&log](const std::string& line) { log += line + "\n"; };
+  const SymmetryResult r = detect_symmetries(mesh, o);
+  std::printf("octopus 124: %s at 2.5 R, %s (%zu maps) with the retry, epsilon %.3f R\n", narrow.group.name.c_str(),
+              r.group.name.c_str(), r.symmetries.size(), r.epsilon / r.covering_radius);
+  EXPECT_EQ(narrow.group.name, "C1");
+  ASSERT_GT(r.symmetries.size(), 1u) << log;
+  EXPECT_NE(log.find("searched again at 3.00 R"), std::string::npos) << log;
+  EXPECT_NEAR(r.epsilon, 3.0 * r.covering_radius, 1e-9 * r.diameter);
+  EXPECT_FALSE(r.symmetries[1].orientation_reversing);  // the half turn
+  EXPECT_GT(r.timings_s.at("epsilon_retry"), 0);
+  // An explicit ε is used as given.
+  SymmetryOptions fixed;
+  fixed.epsilon_relative = narrow.epsilon / narrow.diameter;
+  EXPECT_EQ(detect_symmetries(mesh, fixed).symmetries.size(), 1u);
+}
+
 namespace {
 
 // The SHREC'07 octopus 121 and what each found map does to its 18 landmarks (8 legs of two

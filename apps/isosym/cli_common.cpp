@@ -147,6 +147,10 @@ void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
                   "Branch-and-bound distortion bound as a fraction of the diameter "
                   "(default: --epsilon-factor times the covering radius R)");
   cmd.add_option("--epsilon-factor", options.epsilon_factor, "ε in units of R")->capture_default_str();
+  cmd.add_option("--epsilon-retry-factor", options.epsilon_retry_factor,
+                 "When nothing but the identity is found, search once more with ε this many R (<= "
+                 "--epsilon-factor: never; not with --epsilon)")
+      ->capture_default_str();
   cmd.add_option("--max-symmetries", options.max_symmetries, "At most K symmetries (identity included)")
       ->capture_default_str();
   cmd.add_option("--anchors", options.anchors, "Anchor samples searched by branch and bound")

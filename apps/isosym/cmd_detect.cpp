@@ -87,6 +87,7 @@ void add_detect_commands(CLI::App& app) {
         {"candidates", opts->candidates},
         {"epsilon", r.epsilon},
         {"epsilon_factor", opts->epsilon_factor},
+        {"epsilon_retry_factor", opts->epsilon_retry_factor},
         {"epsilon_over_diameter", r.epsilon / r.diameter},
         {"epsilon_over_R", r.epsilon / r.covering_radius},
         {"delta", r.delta},

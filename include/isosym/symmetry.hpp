@@ -26,6 +26,11 @@ struct SymmetryOptions {
   double epsilon_relative = -1;  ///< the same as a fraction of the diameter (used if >= 0)
   double epsilon_factor = 2.5; ///< ε = factor × covering radius R (an exact symmetry maps a
                                ///< sample to within R of a sample, so 2R is the honest floor)
+  /// When nothing but the identity is found with ε from epsilon_factor, the search runs once
+  /// more at this factor (<= epsilon_factor: never). Legs of unequal length put a symmetry's
+  /// pair distortions above 2.5 R: SHREC'07 octopus 124 finds nothing at 2.5 R, its half turn
+  /// at 3 R. Only shapes that would read C1 pay for it.
+  double epsilon_retry_factor = 3.0;
   double delta_factor = 1.5;   ///< δ for "same map" (d_Π, mean form) = factor × R
   int max_symmetries = 32;     ///< cap on reported symmetries (identity included)
   unsigned seed = 0;           ///< for every randomised step

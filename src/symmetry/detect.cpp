@@ -228,8 +228,40 @@ int nearest_symmetry(Context& c, const std::vector<int>& imgs, const std::vector
 
 }  // namespace
 
+namespace {
+
+SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, const SymmetryOptions& options,
+                                     const ProgressFn& progress);
+
+}  // namespace
+
 SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& options,
                                  const ProgressFn& progress) {
+  SymmetryResult result = detect_at_one_epsilon(mesh, options, progress);
+  const bool epsilon_from_factor = options.epsilon < 0 && options.epsilon_relative < 0;
+  if (result.symmetries.size() > 1 || !epsilon_from_factor || options.max_symmetries < 2 ||
+      !(options.epsilon_retry_factor > options.epsilon_factor))
+    return result;
+  logf(options.log, "nothing but the identity at epsilon %.2f R: searched again at %.2f R", options.epsilon_factor,
+       options.epsilon_retry_factor);
+  SymmetryOptions wider = options;
+  wider.epsilon_factor = options.epsilon_retry_factor;
+  SymmetryResult second = detect_at_one_epsilon(mesh, wider, progress);
+  const double first_total = result.timings_s["total"];
+  if (second.symmetries.size() == 1) {
+    result.timings_s["epsilon_retry"] = second.timings_s["total"];
+    result.timings_s["total"] = first_total + second.timings_s["total"];
+    return result;
+  }
+  second.timings_s["epsilon_retry"] = second.timings_s["total"];
+  second.timings_s["total"] += first_total;
+  return second;
+}
+
+namespace {
+
+SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, const SymmetryOptions& options,
+                                     const ProgressFn& progress) {
   SymmetryResult result;
   const auto t_all = Clock::now();
   if (mesh.num_components() != 1)
@@ -496,6 +528,8 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
   report_progress(progress, "done", 1.0);
   return result;
 }
+
+}  // namespace
 
 Eigen::VectorXd local_asymmetry(const MatrixXfR& sample_maps, const MatrixXfR& image_maps,
                                 const std::vector<int>& map, double* global) {
