@@ -448,19 +448,36 @@ TEST(MapSeams, CountsTheEdgesATornMapPullsApart) {
   EXPECT_THROW(map_seam_edges(mesh, out_of_range), InvalidInput);
 }
 
+namespace {
+
+// A TOSCA shape, its default detection and the eigenbasis the polish works in.
+struct DetectedShape {
+  TriMesh mesh;
+  SymmetryResult detected;
+  LaplaceEigenbasis basis;
+};
+DetectedShape detected_tosca(const std::string& name) {
+  DetectedShape d{read_mesh(test::tosca(name)), {}, {}};
+  d.detected = detect_symmetries(d.mesh);
+  d.basis = laplace_eigenbasis(d.mesh, spectral_refinement_eigen_options(d.mesh, {}));
+  return d;
+}
+
+}  // namespace
+
 TEST(BaselineHybridRealData, DavidHalfTurnTurnedTheOtherWayPolishesIntoItsReflection) {
   // TOSCA david1's detection finds one map (mean sample distortion 0.012 of the diameter, as
   // isometric as the pose's own reflection): its limbs swapped as by the reflection, its torso
   // and head half-turned front to back. Polished, it tears 35 edges where the two meet, and
   // the seam rule drops it. Turned the reversing way first by the orientation repair, it
   // polishes into the reflection.
-  const std::string path = test::tosca("david1");
-  ISOSYM_REQUIRE_SHARED(path);
-  const TriMesh mesh = read_mesh(path);
-  const SymmetryResult plain = detect_symmetries(mesh);
+  ISOSYM_REQUIRE_SHARED(test::tosca("david1"));
+  const DetectedShape shape = detected_tosca("david1");
+  const TriMesh& mesh = shape.mesh;
+  const SymmetryResult& plain = shape.detected;
+  const LaplaceEigenbasis& basis = shape.basis;
   ASSERT_EQ(plain.symmetries.size(), 2u);
   EXPECT_FALSE(plain.symmetries[1].orientation_reversing);
-  const LaplaceEigenbasis basis = laplace_eigenbasis(mesh, spectral_refinement_eigen_options(mesh, {}));
   ZoomOutOptions keep_all;
   keep_all.drop_seamed_maps = false;
   keep_all.retry_turned_the_other_way = false;
@@ -492,14 +509,14 @@ TEST(BaselineHybridRealData, CatReflectionTornByThePolishIsMendedFromTheDetected
   // standing one. The detected dense map tears nothing; ZoomOut tears it where the legs bend
   // (35 edges before the orientation repair, more after), and the seam rule dropped it.
   // Around the tears the polished map now takes the detected images back.
-  const std::string path = test::tosca("cat2");
-  ISOSYM_REQUIRE_SHARED(path);
-  const TriMesh mesh = read_mesh(path);
-  const SymmetryResult detected = detect_symmetries(mesh);
+  ISOSYM_REQUIRE_SHARED(test::tosca("cat2"));
+  const DetectedShape shape = detected_tosca("cat2");
+  const TriMesh& mesh = shape.mesh;
+  const SymmetryResult& detected = shape.detected;
+  const LaplaceEigenbasis& basis = shape.basis;
   ASSERT_EQ(detected.symmetries.size(), 2u);
   ASSERT_TRUE(detected.symmetries[1].orientation_reversing);
   EXPECT_EQ(detected.symmetries[1].seam_edges, 0);
-  const LaplaceEigenbasis basis = laplace_eigenbasis(mesh, spectral_refinement_eigen_options(mesh, {}));
   std::string log;
   ZoomOutOptions logged;
   logged.log = [&log](const std::string& line) { log += line + "\n"; };
