@@ -69,6 +69,9 @@ TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
   EXPECT_EQ(p["even_copy_retry"].get<bool>(), true);
   EXPECT_EQ(p["epsilon_retry_factor"].get<double>(), 3.0);
   EXPECT_EQ(p["zoomout"]["mend_radii_over_covering_radius"].size(), 4u);
+  EXPECT_EQ(p["max_refined"].get<int>(), 32);
+  EXPECT_EQ(p["max_completion_refined"].get<int>(), 32);
+  EXPECT_EQ(p["max_rejections"].get<int>(), 12);
   EXPECT_EQ(p["accept_fallback_cap_over_diameter"].get<double>(), 0.016);
   // Identity first, then the reflection, each with its map, asymmetry and coloured mesh.
   const nlohmann::json& syms = r["symmetries"];

@@ -880,6 +880,39 @@ TEST(EvalDatasetCli, RowsFloorAndSummary) {
   EXPECT_NE(bad.err.find("unknown method 'nope'"), std::string::npos) << bad.err;
 }
 
+// The cone's row: its ground truth built from coordinates (D3) and every element found.
+TEST(EvalDatasetCli, ConeRowCountsItsDihedralElements) {
+  if (std::string(ISOSYM_CLI_PATH).empty()) GTEST_SKIP() << "CLI not built";
+  const std::string data = shared_data("");
+  ISOSYM_REQUIRE_SHARED(shared_data("iglict_cone3/data/demo/objs/cone3.obj"));
+  TempDir dir;
+  const iotest::CliRun run =
+      iotest::run_cli("eval-dataset --data " + data + " --only cone3 -q --json " + dir.file("c.json"), dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_NE(run.out.find("cone3          CONE"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("D3"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find(" 6/6/6 "), std::string::npos) << run.out;
+  const nlohmann::json j = nlohmann::json::parse(iotest::read_raw(dir.file("c.json")));
+  ASSERT_EQ(j["rows"].size(), 1u);
+  const auto& row = j["rows"][0];
+  EXPECT_EQ(row["ground_truth_group"], "D3");
+  EXPECT_EQ(row["supported_elements"], 6);
+  ASSERT_EQ(row["ground_truth_elements"].size(), 6u);
+  EXPECT_EQ(row["ground_truth_elements"][3]["name"], "s0");
+  EXPECT_FALSE(row["ground_truth_elements"][3]["bijective"].get<bool>());
+  const auto& cell = row["isosym"];
+  EXPECT_EQ(cell["group"], "D3");
+  EXPECT_EQ(cell["supported_elements_found"], 6);
+  ASSERT_EQ(cell["elements"].size(), 6u);
+  std::set<int> maps;
+  for (const auto& e : cell["elements"]) {
+    EXPECT_TRUE(e["realised"].get<bool>()) << e.dump();
+    EXPECT_LT(e["d_c"].get<double>(), 0.002) << e.dump();
+    maps.insert(e["nearest_map"].get<int>());
+  }
+  EXPECT_EQ(maps.size(), 6u);  // each element by a map of its own
+}
+
 // `--loop-subdivide 1`: the same shape at 20k vertices, detected on a simplified copy; the
 // ground-truth columns, which describe the original mesh, are left out.
 TEST(EvalDatasetCli, LoopSubdividedShapesAreDetectedOnACopy) {
@@ -899,4 +932,130 @@ TEST(EvalDatasetCli, LoopSubdividedShapesAreDetectedOnACopy) {
   EXPECT_GE(row["isosym"]["within_0.05"].get<double>(), 0.95);
   const iotest::CliRun bad = iotest::run_cli("eval-dataset --data " + data + " --loop-subdivide 7 -q", dir);
   EXPECT_NE(bad.code, 0);
+}
+
+namespace {
+
+// A closed prism over a regular n-gon about the y axis through `centre`, `rows` rings from
+// y = -1 to 1, the top ring turned by `twist` radians more than the bottom one (linearly
+// between); caps are fans round their centres. Untwisted its surface has D_n; twisted, C_n.
+TriMesh prism(int n, int rows, double twist, const Eigen::Vector3d& centre = Eigen::Vector3d::Zero()) {
+  std::vector<Eigen::Vector3d> pts;
+  for (int r = 0; r < rows; ++r) {
+    const double y = -1 + 2.0 * r / (rows - 1), turn = twist * r / (rows - 1);
+    for (int k = 0; k < n; ++k) {
+      const double a = 2 * M_PI * k / n + turn;
+      pts.emplace_back(std::cos(a), y, std::sin(a));
+    }
+  }
+  const int bottom = static_cast<int>(pts.size()), top = bottom + 1;
+  pts.emplace_back(0, -1, 0);
+  pts.emplace_back(0, 1, 0);
+  std::vector<std::array<int, 3>> tris;
+  for (int r = 0; r + 1 < rows; ++r)
+    for (int k = 0; k < n; ++k) {
+      const int a = r * n + k, b = r * n + (k + 1) % n, c = a + n, d = b + n;
+      tris.push_back({a, c, b});  // outward normals
+      tris.push_back({b, c, d});
+    }
+  for (int k = 0; k < n; ++k) {
+    tris.push_back({bottom, k, (k + 1) % n});
+    tris.push_back({top, (rows - 1) * n + (k + 1) % n, (rows - 1) * n + k});
+  }
+  MatrixV V(static_cast<Eigen::Index>(pts.size()), 3);
+  for (size_t i = 0; i < pts.size(); ++i) V.row(static_cast<Eigen::Index>(i)) = (pts[i] + centre).transpose();
+  MatrixF F(static_cast<Eigen::Index>(tris.size()), 3);
+  for (size_t f = 0; f < tris.size(); ++f)
+    for (int j = 0; j < 3; ++j) F(static_cast<Eigen::Index>(f), j) = tris[f][j];
+  return TriMesh(V, F);
+}
+
+}  // namespace
+
+// Ground truth from coordinates: a square prism's surface keeps its four turns and four mirror
+// planes (D4); twisted, only the turns (C4). An axis off the origin is followed.
+TEST(EvalRigidTruth, PrismHasTurnsAndMirrorsTwistedPrismOnlyTurns) {
+  const Eigen::Vector3d c(1, 2, 3);
+  const TriMesh straight = prism(4, 4, 0, c);
+  const AxialSymmetryTruth d4 = axial_symmetry_truth(straight, c, Eigen::Vector3d::UnitY(), 4);
+  EXPECT_EQ(d4.group, "D4");
+  EXPECT_EQ(d4.turns, 4);
+  EXPECT_EQ(d4.mirrors, 4);
+  ASSERT_EQ(d4.elements.size(), 8u);
+  EXPECT_EQ(d4.names[1], "r1");
+  EXPECT_EQ(d4.names[4], "s0");
+  for (const RigidMotionMap& m : d4.elements) {
+    EXPECT_TRUE(m.bijective);
+    EXPECT_LT(m.max_vertex_offset, 1e-9);
+    EXPECT_LT(m.max_surface_offset, 1e-9);
+  }
+  EXPECT_EQ(d4.elements[0].map, identity_map(straight.num_vertices()));
+  // A quarter turn moves every ring vertex one step round and keeps the cap centres.
+  EXPECT_EQ(d4.elements[1].map[0] % 2, 1);
+  EXPECT_EQ(d4.elements[1].map[straight.num_vertices() - 1], straight.num_vertices() - 1);
+
+  const TriMesh twisted = prism(4, 4, 0.35, c);
+  const AxialSymmetryTruth c4 = axial_symmetry_truth(twisted, c, Eigen::Vector3d(0, -2, 0), 4);
+  EXPECT_EQ(c4.group, "C4");
+  EXPECT_EQ(c4.mirrors, 0);
+  ASSERT_EQ(c4.elements.size(), 4u);
+  for (const RigidMotionMap& m : c4.elements) EXPECT_TRUE(m.bijective);
+  // The best vertex map of a mirror the twisted surface does not keep lies off it.
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  R(2, 2) = -1;
+  const RigidMotionMap off = rigid_motion_vertex_map(twisted, R, Eigen::Vector3d(0, 0, 2 * c.z()));
+  EXPECT_GT(off.max_surface_offset, 0.05);
+
+  expect_error<InvalidInput>([&] { axial_symmetry_truth(straight, c, Eigen::Vector3d::UnitY(), 0); },
+                             {"n must be at least 1"});
+  expect_error<InvalidInput>([&] { axial_symmetry_truth(straight, c, Eigen::Vector3d::Zero(), 4); },
+                             {"axis direction is zero"});
+}
+
+// Maps scored element by element: each element's nearest map and its d_C over every vertex.
+TEST(EvalRigidTruth, MapsScoredAgainstElements) {
+  const TriMesh mesh = prism(6, 5, 0);
+  const GeodesicSolver solver(mesh);
+  const AxialSymmetryTruth d6 = axial_symmetry_truth(mesh, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY(), 6);
+  ASSERT_EQ(d6.group, "D6");
+  std::vector<std::vector<int>> elements;
+  for (const auto& e : d6.elements) elements.push_back(e.map);
+  // The identity and the third turn, given in the other order.
+  const std::vector<std::vector<int>> maps = {elements[3], elements[0]};
+  const double diameter = approximate_geodesic_diameter(solver);
+  const ElementsScore s = score_maps_against_elements(solver, maps, elements, diameter);
+  ASSERT_EQ(s.elements.size(), 12u);
+  EXPECT_EQ(s.found, 2);
+  EXPECT_EQ(s.elements[0].nearest_map, 1);
+  EXPECT_TRUE(s.elements[0].realised);
+  EXPECT_EQ(s.elements[3].nearest_map, 0);
+  EXPECT_DOUBLE_EQ(s.elements[3].error.d_c, 0.0);
+  for (int k : {1, 2, 4, 5, 6, 9}) {
+    EXPECT_FALSE(s.elements[k].realised) << d6.names[k];
+    EXPECT_GT(s.elements[k].error.d_c, 0.05) << d6.names[k];
+  }
+  std::vector<int> short_map(5, 0);
+  expect_error<InvalidInput>([&] { score_maps_against_elements(solver, {short_map}, elements, diameter); },
+                             {"map 0 has 5 entries"});
+}
+
+// cone3 (data README §4): its vertex set keeps the turns about y; its surface also keeps three
+// mirror planes through the axis, which its chiral triangulation hides from the vertices.
+TEST(EvalRigidTruthRealData, ConeSurfaceIsDihedral) {
+  const std::string path = shared_data("iglict_cone3/data/demo/objs/cone3.obj");
+  ISOSYM_REQUIRE_SHARED(path);
+  const TriMesh mesh = read_mesh(path);
+  const AxialSymmetryTruth t = axial_symmetry_truth(mesh, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY(), 3);
+  EXPECT_EQ(t.group, "D3");
+  ASSERT_EQ(t.elements.size(), 6u);
+  const double edge = mesh.edge_lengths().mean();
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_TRUE(t.elements[k].bijective);
+    EXPECT_LT(t.elements[k].max_vertex_offset, 1e-5);
+  }
+  for (int k = 3; k < 6; ++k) {
+    EXPECT_FALSE(t.elements[k].bijective);               // the vertices are not mirrored...
+    EXPECT_GT(t.elements[k].mean_vertex_offset, 0.05 * edge);
+    EXPECT_LT(t.elements[k].max_surface_offset, 1e-5);  // ...the surface is
+  }
 }

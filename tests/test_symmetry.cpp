@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MPL-2.0
+#include "isosym/baselines.hpp"
 #include "isosym/eval.hpp"
 #include "isosym/io.hpp"
 #include "isosym/sampling.hpp"
@@ -542,4 +543,41 @@ TEST(BranchAndBound, ExcessDistortionRanksASnappedReflectionBeforeANearIdentity)
   CoarseMap partial = reflection;
   partial.images[3] = -1;
   EXPECT_THROW(mean_excess_distortion(partial, D, 1.0), InvalidInput);
+}
+
+// cone3 (data README §4): its surface keeps three turns about y and three mirror planes (D3,
+// EvalRigidTruthRealData.ConeSurfaceIsDihedral). Every element is found, the turns vertex for
+// vertex. The search spends its whole GMDS budget on the cone's many near-copies and finds only
+// the 240° turn; the 120° one is its square, which completion adds on a budget of its own.
+TEST(SymmetryRealData, ConeIsDihedralAndCompletionAddsTheSecondTurn) {
+  const std::string path = shared_data("iglict_cone3/data/demo/objs/cone3.obj");
+  ISOSYM_REQUIRE_SHARED(path);
+  const TriMesh mesh = read_mesh(path);
+  const SymmetryResult found = detect_symmetries(mesh, SymmetryOptions{});
+  EXPECT_EQ(found.group.name, "D3");
+  EXPECT_GT(found.refined_candidates, SymmetryOptions{}.max_refined);  // completion went past the search's budget
+  // Without completion's own budget the 120° turn is missing and the maps form no group.
+  SymmetryOptions shared_budget;
+  shared_budget.max_completion_refined = 0;
+  const SymmetryResult old = detect_symmetries(mesh, shared_budget);
+  EXPECT_EQ(old.group.name, "incomplete");
+  EXPECT_EQ(old.symmetries.size(), 5u);
+
+  // The default pipeline's maps (polished) against the ground truth built from coordinates.
+  const SymmetryResult r = detect_symmetries_with("isosym", mesh, MethodOptions{});
+  EXPECT_EQ(r.group.name, "D3");
+  ASSERT_EQ(r.symmetries.size(), 6u);
+  const AxialSymmetryTruth truth = axial_symmetry_truth(mesh, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY(), 3);
+  std::vector<std::vector<int>> maps, elements;
+  for (const auto& s : r.symmetries) maps.push_back(s.map);
+  for (const auto& e : truth.elements) elements.push_back(e.map);
+  const GeodesicSolver solver(mesh);
+  const ElementsScore score = score_maps_against_elements(solver, maps, elements, r.diameter);
+  EXPECT_EQ(score.found, 6);
+  for (size_t k = 0; k < score.elements.size(); ++k) {
+    std::printf("  %s: map %d, d_C %.5f\n", truth.names[k].c_str(), score.elements[k].nearest_map,
+                score.elements[k].error.d_c);
+    // Turns exact; mirrors about as far as the nearest-vertex ground truth is from the mirror.
+    EXPECT_LT(score.elements[k].error.d_c, k < 3 ? 1e-9 : 0.002) << truth.names[k];
+  }
 }

@@ -25,6 +25,10 @@ struct Shape {
   std::string name, family, mesh, src_vts, dst_vts, landmarks, orbits;
   int expected = 0;  // group order where known
   int shape_class = 0;  // SHREC'07 class
+  // Rigid ground truth (cone3): turns about this axis, then the mirror planes through it that
+  // keep the surface (axial_symmetry_truth).
+  int axial_order = 0;
+  Eigen::Vector3d axis_point = Eigen::Vector3d::Zero(), axis_direction = Eigen::Vector3d::UnitY();
 };
 
 std::vector<Shape> dataset_shapes(const fs::path& data) {
@@ -56,6 +60,13 @@ std::vector<Shape> dataset_shapes(const fs::path& data) {
     if (fs::exists(mesh) && fs::exists(vts) && fs::exists(orb))
       shapes.push_back({"shrec" + std::to_string(id), "SHREC07", mesh.string(), "", "", vts.string(),
                         orb.string(), cls == 7 ? 16 : cls == 8 ? 8 : 2, cls});
+  }
+  // cone3: invariant under 120° about the y axis through the origin (data README §4).
+  const fs::path cone = data / "iglict_cone3/data/demo/objs/cone3.obj";
+  if (fs::exists(cone)) {
+    Shape c{"cone3", "CONE", cone.string(), "", "", "", "", 6, 0};
+    c.axial_order = 3;
+    shapes.push_back(c);
   }
   return shapes;
 }
@@ -212,7 +223,25 @@ void run_methods_table(const std::vector<Shape>& shapes, const std::vector<std::
     std::optional<LandmarkOrbits> orbits;
     std::vector<LandmarkPermutationFit> fits;
     int supported = 0;
-    if (!pairs) {
+    // Rigid shapes: the elements built from coordinates, every one a symmetry of the surface.
+    std::optional<AxialSymmetryTruth> axial;
+    std::vector<std::vector<int>> element_maps;
+    if (shape.axial_order > 0) {
+      axial = axial_symmetry_truth(mesh, shape.axis_point, shape.axis_direction, shape.axial_order);
+      nlohmann::json e = nlohmann::json::array();
+      for (size_t k = 0; k < axial->elements.size(); ++k) {
+        const RigidMotionMap& m = axial->elements[k];
+        element_maps.push_back(m.map);
+        e.push_back({{"name", axial->names[k]},
+                     {"bijective", m.bijective},
+                     {"mean_vertex_offset", m.mean_vertex_offset},
+                     {"max_surface_offset", m.max_surface_offset}});
+      }
+      supported = static_cast<int>(axial->elements.size());
+      row["supported_elements"] = supported;
+      row["ground_truth_group"] = axial->group;
+      row["ground_truth_elements"] = e;
+    } else if (!pairs) {
       orbits = read_landmark_orbits(shape.landmarks, shape.orbits, mesh.num_vertices());
       fits = fit_landmark_permutations(solver, *orbits, shrec07_symmetry_permutations(shape.shape_class, *orbits),
                                        diameter);
@@ -244,6 +273,27 @@ void run_methods_table(const std::vector<Shape>& shapes, const std::vector<std::
         std::printf(" | %-10s %7.4f %6.3f %3zu %6.1f", r.group.name.substr(0, 10).c_str(), score.d_c,
                     score.within_05,
                     r.symmetries.size(), seconds);
+      } else if (axial) {
+        std::vector<std::vector<int>> maps;
+        for (const auto& s : r.symmetries) maps.push_back(s.map);
+        const ElementsScore score = score_maps_against_elements(solver, maps, element_maps, diameter);
+        nlohmann::json elements = nlohmann::json::array();
+        double worst = 0;
+        for (size_t k = 0; k < score.elements.size(); ++k) {
+          const ElementScore& e = score.elements[k];
+          elements.push_back({{"element", axial->names[k]},
+                              {"nearest_map", e.nearest_map},
+                              {"d_c", e.error.d_c},
+                              {"within_0.05", within_at(e.error, 0.05)},
+                              {"realised", e.realised}});
+          if (e.realised) worst = std::max(worst, e.error.d_c);
+        }
+        cell["elements"] = elements;
+        cell["supported_elements_found"] = score.found;
+        cell["expected_order"] = shape.expected;
+        cell["worst_realised_d_c"] = worst;
+        std::printf(" | %-10s %2d/%d/%-2d elt %3zu %6.1f", r.group.name.substr(0, 10).c_str(), score.found,
+                    supported, shape.expected, r.symmetries.size(), seconds);
       } else {
         const LandmarkScore score = score_landmarks(solver, r, *orbits, fits, diameter, cell);
         cell["expected_order"] = shape.expected;

@@ -3,6 +3,8 @@
 // "% within geodesic error e" curve, landmark orbits for rotation groups.
 #pragma once
 
+#include <Eigen/Core>
+
 #include "isosym/baselines.hpp"
 #include "isosym/geodesic.hpp"
 
@@ -235,5 +237,56 @@ struct LandmarkMapsScore {
 LandmarkMapsScore score_landmark_maps(const GeodesicSolver& solver, const std::vector<std::vector<int>>& maps,
                                       const LandmarkOrbits& orbits, const std::vector<LandmarkPermutationFit>& fits,
                                       double diameter);
+
+/// A rigid motion x -> R x + t as a vertex map: ground truth built from coordinates for a shape
+/// whose symmetries are extrinsic (cone3, data README §4). Vertex i goes to the vertex nearest
+/// R v_i + t. Where the motion keeps the vertex set (cone3's turns about y) the map is exact;
+/// where it keeps the surface but not the vertices (cone3's mirror planes: a chiral
+/// triangulation of a mirror-symmetric surface), it is as close as a vertex map can be.
+struct RigidMotionMap {
+  std::vector<int> map;
+  double mean_vertex_offset = 0, max_vertex_offset = 0;  ///< |R v_i + t - v_map(i)|
+  /// Distance from R v_i + t to the surface, at most over i (closest point on the faces round
+  /// the nearest vertex's two rings): about 0 when the motion keeps the surface.
+  double max_surface_offset = 0;
+  bool bijective = false;  ///< no two vertices share an image
+};
+RigidMotionMap rigid_motion_vertex_map(const TriMesh& mesh, const Eigen::Matrix3d& R,
+                                       const Eigen::Vector3d& t = Eigen::Vector3d::Zero());
+
+/// The dihedral (or cyclic) ground truth of a shape symmetric about an axis: the n turns by
+/// 2πk/n, then every mirror plane through the axis that keeps the surface. Mirror angles are
+/// scanned in `scan_step_deg` steps over [0°, 180°) from a fixed direction normal to the axis
+/// and refined by golden section; a plane is kept when every mirrored vertex lies within
+/// `surface_tolerance` × the mean edge length of the surface. cone3 about y: three planes at
+/// 30°, 90°, 150° from +x keep its surface to 7e-7, so its intrinsic group is D3, not only the
+/// C3 its vertex set shows.
+struct AxialSymmetryTruth {
+  std::vector<RigidMotionMap> elements;  ///< turns r0 (identity) .. r(n-1), then mirrors
+  std::vector<std::string> names;        ///< "r0".."r(n-1)", "s0".. (s_k: the k-th plane found)
+  int turns = 0, mirrors = 0;
+  std::string group;                     ///< "C<n>" or "D<n>" (n = 2 with mirrors: "C2xC2")
+};
+/// \throws InvalidInput when n < 1 or the axis direction is zero.
+AxialSymmetryTruth axial_symmetry_truth(const TriMesh& mesh, const Eigen::Vector3d& axis_point,
+                                        const Eigen::Vector3d& axis_direction, int n,
+                                        double surface_tolerance = 1e-3, double scan_step_deg = 0.5);
+
+/// Every map of a shape against ground-truth vertex maps (each vertex a pair): per element, the
+/// map that realises it best and its d_C. An element is realised when that d_C is at most
+/// `tolerance` of the diameter; `found` counts the elements realised, each once.
+struct ElementScore {
+  int nearest_map = -1;   ///< the map of least d_C to this element
+  CorrespondenceError error;  ///< of that map (d_c, within)
+  bool realised = false;
+};
+struct ElementsScore {
+  std::vector<ElementScore> elements;
+  int found = 0;
+};
+/// \throws InvalidInput as evaluate_map.
+ElementsScore score_maps_against_elements(const GeodesicSolver& solver, const std::vector<std::vector<int>>& maps,
+                                          const std::vector<std::vector<int>>& elements, double diameter,
+                                          double tolerance = 0.05);
 
 }  // namespace isosym

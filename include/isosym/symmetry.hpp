@@ -60,7 +60,11 @@ struct SymmetryOptions {
   /// A candidate whose mean distortion is above probe_factor × accept_cap after
   /// gmds_probe_iterations is dropped without full refinement.
   double probe_factor = 1.5;
-  int max_refined = 32;        ///< at most this many candidates go through GMDS
+  int max_refined = 32;        ///< at most this many candidates of the search go through GMDS
+  /// Compositions refined by completion, a budget of their own: the search can spend all of
+  /// max_refined on one shape's many copies and near-copies (cone3: 32 before completion ran,
+  /// so its 120° rotation, the square of the 240° one it found, was never added).
+  int max_completion_refined = 32;
   int max_rejections = 12;      ///< stop refining coarse candidates after this many rejected in a
                                ///< row (they come best first; completion finds the rest)
   int max_finite_order = 12;   ///< an element of higher order means a continuous family

@@ -481,11 +481,16 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, const SymmetryOptions&
   t = Clock::now();
   if (options.complete) {
     bool added = true;
+    const int search_refined = refined_count;
+    const auto completion_room = [&] {
+      return syms.size() < size_t(options.max_symmetries) &&
+             refined_count - search_refined < options.max_completion_refined;
+    };
     for (int round = 0; added && round < 8; ++round) {
       added = false;
       const size_t N = syms.size();
-      for (size_t a = 1; a < N && room(); ++a)
-        for (size_t b = 1; b < N && room(); ++b) {
+      for (size_t a = 1; a < N && completion_room(); ++a)
+        for (size_t b = 1; b < N && completion_room(); ++b) {
           report_progress(progress, "completion", double(a * N + b) / double(N * N));
           Symmetry s;
           if (refine_candidate(compose_on_samples(c, syms[a], syms[b]), s) &&
