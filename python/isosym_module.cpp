@@ -15,6 +15,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <array>
+
 namespace py = pybind11;
 using namespace isosym;
 
@@ -305,4 +307,50 @@ PYBIND11_MODULE(isosym, m) {
         "shape supports it), 'maps' (per map: the per-landmark orbit check and the group element it "
         "realises, -1 for none, with its mean landmark error and the runner-up's) and "
         "'supported_found' (distinct supported elements realised). diameter <= 0: approximated.");
+
+  m.def("evaluate_axial", [](const MatrixV& V, const MatrixF& F, const std::vector<std::vector<int>>& maps,
+                             const std::array<double, 3>& point, const std::array<double, 3>& direction, int n,
+                             double diameter) {
+    // (std::array, not Eigen::Vector3d: pybind11's fixed-size Eigen caster trips GCC 12's
+    // -Wmaybe-uninitialized.)
+    const Eigen::Vector3d axis_point(point[0], point[1], point[2]);
+    const Eigen::Vector3d axis_direction(direction[0], direction[1], direction[2]);
+    const TriMesh mesh = mesh_of(V, F);
+    AxialSymmetryTruth truth;
+    ElementsScore scored;
+    {
+      py::gil_scoped_release release;
+      const GeodesicSolver solver(mesh);
+      if (!(diameter > 0)) diameter = approximate_geodesic_diameter(solver);
+      truth = axial_symmetry_truth(mesh, axis_point, axis_direction, n);
+      std::vector<std::vector<int>> elements;
+      for (const auto& e : truth.elements) elements.push_back(e.map);
+      scored = score_maps_against_elements(solver, maps, elements, diameter);
+    }
+    py::list elements;
+    for (size_t k = 0; k < truth.elements.size(); ++k) {
+      const RigidMotionMap& e = truth.elements[k];
+      py::dict d;
+      d["name"] = truth.names[k];
+      d["map"] = e.map;
+      d["bijective"] = e.bijective;
+      d["mean_vertex_offset"] = e.mean_vertex_offset;
+      d["max_surface_offset"] = e.max_surface_offset;
+      d["nearest_map"] = scored.elements[k].nearest_map;
+      d["d_c"] = scored.elements[k].error.d_c;
+      d["realised"] = scored.elements[k].realised;
+      elements.append(d);
+    }
+    py::dict out;
+    out["group"] = truth.group;
+    out["elements"] = elements;
+    out["found"] = scored.found;
+    return out;
+  }, py::arg("V"), py::arg("F"), py::arg("maps"), py::arg("axis_point"), py::arg("axis_direction"), py::arg("n"),
+        py::arg("diameter") = 0.0,
+        "Dense self-maps against the ground truth of a shape symmetric about an axis, as `eval-dataset` "
+        "scores cone3: 'group' (C<n> or D<n>: the n turns, then the mirror planes through the axis that "
+        "keep the surface), 'elements' (each with its nearest-vertex map, offsets, the map of maps "
+        "nearest it and that map's d_C, and whether it is realised, d_C <= 0.05) and 'found'. "
+        "diameter <= 0: approximated.");
 }

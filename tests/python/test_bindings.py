@@ -167,6 +167,17 @@ if args.shared and os.path.exists(off):
         check(False, "a map of the wrong size raises")
     except ValueError as err:
         check("entries" in str(err), "a map of the wrong size raises ValueError: %s" % err)
+    # cone3: D3, its turns and mirrors (planes that keep the surface) each realised by a map.
+    cone = os.path.join(args.shared, "data/iglict_cone3/data/demo/objs/cone3.obj")
+    V, F = isosym.read_mesh(cone)
+    r = isosym.detect(V, F)
+    A = isosym.evaluate_axial(V, F, [s["map"] for s in r["symmetries"]], [0, 0, 0], [0, 1, 0], 3, r["diameter"])
+    check(r["group"]["name"] == "D3" and A["group"] == "D3" and A["found"] == 6,
+          "cone3: D3 found, D3 in the ground truth, %d of 6 realised" % A["found"])
+    check(all(e["d_c"] < 0.002 for e in A["elements"]), "cone3: every element at d_C < 0.002 (%s)" %
+          ["%.4f" % e["d_c"] for e in A["elements"]])
+    check([e["bijective"] for e in A["elements"]] == [True] * 3 + [False] * 3,
+          "cone3: turns permute the vertices, mirrors do not")
 else:
     print("SKIPPED real-data part: ../shared/data not found")
 
