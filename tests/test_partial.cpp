@@ -454,3 +454,27 @@ TEST(PartialCli, LargeMeshIsSolvedOnASimplifiedCopy) {
               error / kept / mesh.edge_lengths().mean());
   EXPECT_LT(error / kept, 2 * mesh.edge_lengths().mean());
 }
+
+// A shape that is exactly symmetric keeps all of itself. cone3's 120° turn leaves a map with
+// next to no noise (0.00012 of the diameter), and τ set from that alone (3 × noise, 0.012 of a
+// mean edge) dropped 11% of the surface round a corner; τ is now at least 0.15 mean edges.
+TEST(PartialRealData, ExactlySymmetricConeKeepsItsWholeSurface) {
+  const std::string path = shared_data("iglict_cone3/data/demo/objs/cone3.obj");
+  ISOSYM_REQUIRE_SHARED(path);
+  const TriMesh mesh = read_mesh(path);
+  const SymmetryResult full = detect_symmetries(mesh, partial_start_options());
+  const int best = least_distorted_symmetry(full);
+  ASSERT_GT(best, 0);
+  const PartialSymmetrySolver solver(mesh, full, best);
+  const PartialResult r = solver.solve({});
+  const double edge = mesh.edge_lengths().mean() / full.diameter;
+  std::printf("cone3: area kept %.4f, tau %.5f (%.2f edges), noise %.5f\n", r.area_fraction, r.tolerance,
+              r.tolerance / edge, r.start_asymmetry_median);
+  EXPECT_GT(r.area_fraction, 0.999);
+  EXPECT_NEAR(r.tolerance, PartialOptions{}.tolerance_floor_edges * edge, 1e-12);
+  PartialOptions unfloored;
+  unfloored.tolerance_floor_edges = 0;
+  const PartialResult old = solver.solve(unfloored);
+  EXPECT_LT(old.tolerance, 0.1 * r.tolerance);
+  EXPECT_LT(old.area_fraction, 0.95);  // the discretisation's noise dropped as asymmetry
+}

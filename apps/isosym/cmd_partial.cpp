@@ -78,7 +78,12 @@ void add_partial_commands(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--tolerance", po->tolerance,
                     "τ: RMS distortion (fraction of the diameter) above which a vertex is dropped; "
-                    "0: --tolerance-factor × the full map's median RMS distortion")
+                    "0: --tolerance-factor × the full map's median RMS distortion, at least "
+                    "--tolerance-floor-edges mean edge lengths")
+        ->capture_default_str();
+    cmd->add_option("--tolerance-floor-edges", po->tolerance_floor_edges,
+                    "With --tolerance 0: τ is at least this many mean edge lengths (an exact symmetry's map has "
+                    "no noise to set τ from)")
         ->capture_default_str();
     cmd->add_option("--tolerance-factor", po->tolerance_factor,
                     "With --tolerance 0: τ as a multiple of the full map's median RMS distortion")
@@ -166,6 +171,7 @@ void add_partial_commands(CLI::App& app) {
                               {"eta", po->eta},
                               {"tolerance_over_diameter", po->tolerance},
                               {"tolerance_factor", po->tolerance_factor},
+                              {"tolerance_floor_edges", po->tolerance_floor_edges},
                               {"asymmetry_smoothing", po->asymmetry_smoothing},
                               {"restart_membership", po->restart_membership},
                               {"bump_width", po->bump_width},

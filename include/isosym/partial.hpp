@@ -40,6 +40,13 @@ struct PartialOptions {
   /// centaur0 with a foot cut off (2.5 and 3.5 score alike on average); at 4 the generated
   /// humanoid without a leg keeps its other leg (its start map is compromised by the cut).
   double tolerance_factor = 3.0;
+  /// With tolerance = 0: τ is at least this many mean edge lengths (over the diameter). A map
+  /// of an exact symmetry has next to no noise, and τ set from it alone drops whatever the
+  /// discretisation leaves: cone3's 120° turn (noise 0.00012 of the diameter, τ 0.012 of an
+  /// edge) dropped 11% of the surface round a corner, TOSCA cat0 and dog0 uncut 1.4% and 1.2%
+  /// (0%, 0.9% now). Every row of bench_partial (a foot cut off, at 5k, on 20k copies and at
+  /// full resolution) is unchanged at 0.15; at 0.2 the copies lost IoU (michael0 0.864 -> 0.784).
+  double tolerance_floor_edges = 0.15;
   /// Width of the bump h around 0.5 (Eq. 31): a narrow bump sampled at vertices lets a crisp u
   /// hide its boundary (h(0) = h(1) ≈ 0), so the default is wide, h(0)/h(0.5) = e^-1.
   double bump_width = 0.5;

@@ -372,7 +372,9 @@ PartialResult PartialSymmetrySolver::solve_on_working_mesh(const PartialOptions&
   result.timings_s["map"] += seconds_since(t);
   result.start_asymmetry_median = median_asymmetry(g.E2, s.a);
   PartialOptions o = given;
-  if (!(o.tolerance > 0)) o.tolerance = o.tolerance_factor * result.start_asymmetry_median;
+  if (!(o.tolerance > 0))
+    o.tolerance = std::max(o.tolerance_factor * result.start_asymmetry_median,
+                           o.tolerance_floor_edges * mesh.edge_lengths().mean() / s.diameter);
   if (!(o.tolerance > 0)) throw InvalidInput("partial: the full map has no distortion to set a tolerance from");
   result.tolerance = o.tolerance;
   const Objective f(mesh, s.cell, s.a, s.b, s.inverse_metric, o);
