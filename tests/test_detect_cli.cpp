@@ -72,6 +72,7 @@ TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
   EXPECT_EQ(p["max_refined"].get<int>(), 32);
   EXPECT_EQ(p["max_completion_refined"].get<int>(), 32);
   EXPECT_EQ(p["max_rejections"].get<int>(), 12);
+  EXPECT_EQ(p["gmds_iterations"].get<int>(), 30);
   EXPECT_EQ(p["accept_fallback_cap_over_diameter"].get<double>(), 0.016);
   // Identity first, then the reflection, each with its map, asymmetry and coloured mesh.
   const nlohmann::json& syms = r["symmetries"];
@@ -114,6 +115,9 @@ TEST(DetectCli, RequireSymmetryAndBadInput) {
   EXPECT_EQ(plain_report["group"]["name"], "C1");
   EXPECT_EQ(plain_report["parameters"]["zoomout"]["keep_seamless_detected"].get<bool>(), false);
   EXPECT_EQ(plain_report["parameters"]["zoomout"]["retry_turned_the_other_way"].get<bool>(), false);
+  const CliRun no_steps = run_cli("detect " + off + " --out " + dir.file("d3") + " -q --gmds-iterations 0", dir);
+  EXPECT_NE(no_steps.code, 0);
+  EXPECT_NE(no_steps.err.find("--gmds-iterations"), std::string::npos) << no_steps.err;
   // Nothing passes the cap; the least distorted map, accepted under the fallback cap, forms no
   // group with the identity and goes.
   const CliRun logged = run_cli("detect " + off + " --out " + dir.file("d4") + " -q -v", dir);

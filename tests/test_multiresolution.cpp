@@ -316,6 +316,29 @@ TEST(MultiresolutionRealData, SubdividedFaustKeepsItsHands) {
   EXPECT_GE(e.within[4], 0.99);  // within 0.25 sqrt(area): nothing sent across the body
 }
 
+namespace {
+
+// A shared-data mesh Loop-subdivided `times` times, detected on its simplified copy with and
+// without the even copy's retry.
+struct CopyRuns {
+  TriMesh fine;
+  SymmetryResult first, retried;
+};
+CopyRuns detect_subdivided_copies(const std::string& path, int times) {
+  const TriMesh original = read_mesh(path);
+  MatrixV V = original.V();
+  MatrixF F = original.F();
+  for (int k = 0; k < times; ++k) subdivide_loop(V, F);
+  CopyRuns runs{TriMesh(std::move(V), std::move(F)), {}, {}};
+  MethodOptions first_copy_only;
+  first_copy_only.even_copy_retry = false;
+  runs.first = detect_symmetries_with("isosym", runs.fine, first_copy_only);
+  runs.retried = detect_symmetries_with("isosym", runs.fine);
+  return runs;
+}
+
+}  // namespace
+
 // SHREC'07 table 143 Loop-subdivided (37k vertices): edge collapse by least change of shape
 // leaves its flat top few, large faces, and its reflection found on that copy carries back too
 // distorted (0.0205 of the diameter, 270 torn edges, limit 0.0197; 0.056 and 1800 before the
@@ -325,15 +348,10 @@ TEST(MultiresolutionRealData, SubdividedFaustKeepsItsHands) {
 TEST(MultiresolutionRealData, TableTopCarriedBackAsJunkIsDetectedOnAnEvenCopy) {
   const std::string off = test::shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/Meshes/143.off");
   ISOSYM_REQUIRE_SHARED(off);
-  const TriMesh original = read_mesh(off);
-  MatrixV V = original.V();
-  MatrixF F = original.F();
-  subdivide_loop(V, F);
-  const TriMesh fine(std::move(V), std::move(F));
-  MethodOptions first_copy_only;
-  first_copy_only.even_copy_retry = false;
-  const SymmetryResult first = detect_symmetries_with("isosym", fine, first_copy_only);
-  const SymmetryResult r = detect_symmetries_with("isosym", fine);
+  const CopyRuns runs = detect_subdivided_copies(off, 1);
+  const TriMesh& fine = runs.fine;
+  const SymmetryResult& first = runs.first;
+  const SymmetryResult& r = runs.retried;
   const auto print = [&](const char* what, const SymmetryResult& x) {
     std::printf("table 143 at %d vertices, %s (detected on %d): %s, %zu warning(s)%s%s\n", fine.num_vertices(), what,
                 x.detected_on_vertices, x.group.name.c_str(), x.warnings.size(), x.warnings.empty() ? "" : ": ",
@@ -357,6 +375,33 @@ TEST(MultiresolutionRealData, TableTopCarriedBackAsJunkIsDetectedOnAnEvenCopy) {
   for (const SymmetryResult* x : {&first, &r})
     for (size_t k = 1; k < x->symmetries.size(); ++k)
       EXPECT_LE(x->symmetries[k].distortion_mean / x->diameter, 2 * SymmetryOptions{}.accept_cap) << k;
+}
+
+// cone3 Loop-subdivided twice (24578 vertices): on its least-change-of-shape copy every
+// candidate is at 0.032 of the diameter or more and nothing but the identity is found; the
+// copy with even edges finds the turns and the (now approximate) mirrors, and the turns carried
+// back land near the exact vertex permutations (EvalRigidTruth: measured d_C 0.0026, 0.0020).
+TEST(MultiresolutionRealData, ConeWithNothingFoundOnTheFirstCopyIsDetectedOnAnEvenCopy) {
+  const std::string obj = test::shared_data("iglict_cone3/data/demo/objs/cone3.obj");
+  ISOSYM_REQUIRE_SHARED(obj);
+  const CopyRuns c = detect_subdivided_copies(obj, 2);
+  std::printf("cone3 at %d vertices: first copy %s, with the retry %s (%zu maps)\n", c.fine.num_vertices(),
+              c.first.group.name.c_str(), c.retried.group.name.c_str(), c.retried.symmetries.size());
+  EXPECT_EQ(c.first.group.name, "C1");
+  EXPECT_EQ(c.retried.group.name, "D3");
+  bool says_so = false;
+  for (const std::string& w : c.retried.warnings)
+    says_so = says_so || w.find("nothing but the identity") != std::string::npos;
+  EXPECT_TRUE(says_so);
+  const AxialSymmetryTruth truth = axial_symmetry_truth(c.fine, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY(), 3);
+  EXPECT_EQ(truth.turns, 3);
+  std::vector<std::vector<int>> maps, turns;
+  for (const auto& s : c.retried.symmetries) maps.push_back(s.map);
+  for (int k = 0; k < 3; ++k) turns.push_back(truth.elements[k].map);
+  const GeodesicSolver solver(c.fine);
+  const ElementsScore score = score_maps_against_elements(solver, maps, turns, c.retried.diameter);
+  EXPECT_EQ(score.found, 3);
+  for (const auto& e : score.elements) EXPECT_LT(e.error.d_c, 0.006);
 }
 
 // Two plates touching at one corner (a non-manifold vertex): simplified and detected without

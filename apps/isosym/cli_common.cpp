@@ -179,6 +179,10 @@ void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
                   "GMDS stress weights exp(-(d_ij / sigma)^2), sigma as a fraction of the diameter "
                   "(<= 0: unweighted)")
       ->capture_default_str();
+  cmd.add_option("--gmds-iterations", options.gmds_iterations,
+                 "GMDS steps per refined candidate (the first 6 of them a probe)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd.add_option("--seed", options.seed, "Seed of every randomised step")->capture_default_str();
   cmd.add_flag("--no-refine", [&options](int64_t) { options.refine = false; }, "Skip GMDS refinement");
   cmd.add_flag("--no-completion", [&options](int64_t) { options.complete = false; },

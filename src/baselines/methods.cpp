@@ -143,12 +143,17 @@ SymmetryResult detect_symmetries_with(const std::string& method, const TriMesh& 
     };
     int dropped = 0;
     SymmetryResult r = detect_on_copy(*copy, dropped);
-    if (dropped > 0 && options.even_copy_retry) {
-      // Edge collapse by least change of shape leaves a flat part (a table top) few, large
-      // faces, and maps found there can carry back too distorted (SHREC'07 table 142 Loop-
-      // subdivided: 0.020-0.028 of the diameter, limit 0.015). A copy with even edges is tried
-      // once more, and kept if more symmetries survive.
-      detail::logf(options.isosym.log, "transfer: %d maps dropped; simplifying again, shortest edges first", dropped);
+    const bool found_nothing = dropped == 0 && r.symmetries.size() <= 1;
+    if ((dropped > 0 || found_nothing) && options.even_copy_retry) {
+      // Edge collapse by least change of shape leaves a flat part (a table top, a cone's sides)
+      // few, large faces. Maps found there can carry back too distorted (SHREC'07 table 142
+      // Loop-subdivided: 0.020-0.028 of the diameter, limit 0.015), or the copy's geodesics are
+      // too far off for any map to pass (cone3 twice Loop-subdivided, 24578 vertices: every
+      // candidate at 0.032 of the diameter or more, C1). A copy with even edges is tried once
+      // more, and kept if more symmetries survive.
+      detail::logf(options.isosym.log, "transfer: %s; simplifying again, shortest edges first",
+                   found_nothing ? "nothing but the identity found on the copy"
+                                 : (std::to_string(dropped) + " maps dropped").c_str());
       const auto t_even = Clock::now();
       const std::optional<TriMesh> even =
           simplified_copy(mesh, options.simplify_above, options.simplified_vertices, &why, CollapseCost::kEdgeLength);
@@ -161,7 +166,10 @@ SymmetryResult detect_symmetries_with(const std::string& method, const TriMesh& 
                      second.symmetries.size(), dropped_even, r.symmetries.size(),
                      better ? "the even copy's kept" : "the first kept");
         if (better) {
-          second.warnings.push_back("detected on an even copy (shortest edges collapsed first): the first copy's maps carried back too distorted");
+          second.warnings.push_back(found_nothing ? "detected on an even copy (shortest edges collapsed first): the "
+                                                    "first copy showed nothing but the identity"
+                                                  : "detected on an even copy (shortest edges collapsed first): the "
+                                                    "first copy's maps carried back too distorted");
           r = std::move(second);
         }
       }
