@@ -683,6 +683,37 @@ TEST(BaselineHybridRealData, PolishDropsAMapThatIsNoHomeomorphism) {
   EXPECT_EQ(seam_ruled.symmetries[1].map, polished.symmetries[1].map);
 }
 
+// SHREC'07 octopus 125 with GMDS run twice as long (60 steps): a spurious map of kind "other"
+// (its square not among the maps, order undetermined) polishes without tearing, at 0.024 of
+// the diameter beside the 0.013 reflection, and the maps form no group. It is dropped as the
+// most distorted map of undetermined order, and the reflection stays (C2).
+TEST(BaselineHybridRealData, IncompleteSetLosesItsMapOfUndeterminedOrder) {
+  const std::string path =
+      test::shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/Meshes/125.off");
+  ISOSYM_REQUIRE_SHARED(path);
+  const TriMesh mesh = read_mesh(path);
+  SymmetryOptions longer;
+  longer.gmds_iterations = 60;
+  const SymmetryResult detected = detect_symmetries(mesh, longer);
+  std::string log;
+  ZoomOutOptions logged;
+  logged.log = [&](const std::string& line) { log += line + "\n"; };
+  const SymmetryResult polished = refine_symmetries_spectrally(mesh, detected, logged);
+  EXPECT_NE(detected.group.name, "incomplete");
+  EXPECT_EQ(polished.group.name, "C2");
+  ASSERT_EQ(polished.symmetries.size(), 2u);
+  EXPECT_TRUE(polished.symmetries[1].orientation_reversing);
+  EXPECT_NE(log.find("the most distorted map of undetermined order"), std::string::npos) << log;
+  ZoomOutOptions no_group_rule;
+  no_group_rule.polish_require_group = false;
+  const SymmetryResult kept = refine_symmetries_spectrally(mesh, detected, no_group_rule);
+  EXPECT_EQ(kept.group.name, "incomplete");
+  ASSERT_EQ(kept.symmetries.size(), 3u);
+  int undetermined = 0;
+  for (const auto& x : kept.symmetries) undetermined += x.order == 0;
+  EXPECT_EQ(undetermined, 1);
+}
+
 // An open surface, as a face or head scan is: michael0 cropped to the geodesic ball of a
 // quarter of its extent round the top of the head (about 1000 vertices, one boundary loop).
 // The default pipeline still finds the reflection, measured on the ground-truth pairs that

@@ -802,6 +802,25 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
       if (detected_distortion(r.symmetries[k].map) > detected_distortion(r.symmetries[worst].map)) worst = k;
     drop(worst, "the one detected most distorted");
   }
+  // An incomplete set with a map whose powers are not all there (order 0: kind "other" or a
+  // turn without its square) holds a map that is no symmetry, unless the detection itself left
+  // it so: the most distorted such map, polished, goes while that is the case (SHREC 125 at
+  // --gmds-iterations 60: a map of kind "other" at 0.024 of the diameter beside its 0.013
+  // reflection).
+  const auto undetermined_orders = [](const SymmetryResult& x) {
+    int n = 0;
+    for (size_t k = 1; k < x.symmetries.size(); ++k) n += x.symmetries[k].order == 0;
+    return n;
+  };
+  while (options.polish_require_group && r.group.name == "incomplete" && r.symmetries.size() > 2 &&
+         detected.group.name != "incomplete" && undetermined_orders(r) > 0) {
+    size_t worst = 0;
+    for (size_t k = 1; k < r.symmetries.size(); ++k)
+      if (r.symmetries[k].order == 0 &&
+          (worst == 0 || r.symmetries[k].distortion_mean > r.symmetries[worst].distortion_mean))
+        worst = k;
+    drop(worst, "the most distorted map of undetermined order");
+  }
   // What the detection used and found stays on record (report.json's parameters).
   r.epsilon = detected.epsilon;
   r.accept_distortion = detected.accept_distortion;
