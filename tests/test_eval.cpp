@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MPL-2.0
 // Evaluation against ground truth: d_C and "% within" on generated meshes (known answers), the
 // stop-radius fast path, TOSCA pairs and SHREC'07 landmark orbits, and the `eval` command.
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <omp.h>
 #include <sys/wait.h>
@@ -993,6 +994,16 @@ TEST(EvalRigidTruth, PrismHasTurnsAndMirrorsTwistedPrismOnlyTurns) {
   // A quarter turn moves every ring vertex one step round and keeps the cap centres.
   EXPECT_EQ(d4.elements[1].map[0] % 2, 1);
   EXPECT_EQ(d4.elements[1].map[straight.num_vertices() - 1], straight.num_vertices() - 1);
+
+  // Turned by half a scan step, each plane lies midway between two scan angles: still found,
+  // once each.
+  const Eigen::Matrix3d half_step = Eigen::AngleAxisd(0.25 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const TriMesh at_origin = prism(4, 4, 0);
+  const MatrixV turned = at_origin.V() * half_step.transpose();
+  const AxialSymmetryTruth tied = axial_symmetry_truth(TriMesh(turned, at_origin.F()), Eigen::Vector3d::Zero(),
+                                                       Eigen::Vector3d::UnitY(), 4);
+  EXPECT_EQ(tied.mirrors, 4);
+  EXPECT_EQ(tied.group, "D4");
 
   const TriMesh twisted = prism(4, 4, 0.35, c);
   const AxialSymmetryTruth c4 = axial_symmetry_truth(twisted, c, Eigen::Vector3d(0, -2, 0), 4);

@@ -112,17 +112,15 @@ AxialSymmetryTruth axial_symmetry_truth(const TriMesh& mesh, const Eigen::Vector
   // Mirror planes: the mean surface offset of a few hundred vertices, scanned, then each local
   // minimum refined by golden section and kept when every vertex lies on the surface mirrored.
   const MatrixV& V = mesh.V();
-  std::vector<int> probe(static_cast<size_t>(mesh.num_vertices()));
-  std::iota(probe.begin(), probe.end(), 0);
-  const size_t stride = std::max<size_t>(1, probe.size() / 256);
+  const Eigen::Index stride = std::max<Eigen::Index>(1, V.rows() / 256);
   const auto cost = [&](double theta) {
     const Eigen::Vector3d nrm = std::cos(theta) * u + std::sin(theta) * w;
     Eigen::Matrix3d R;
     Eigen::Vector3d t;
     mirror(axis_point, nrm, R, t);
-    Eigen::MatrixXd P(static_cast<Eigen::Index>((probe.size() + stride - 1) / stride), 3);
-    for (size_t i = 0, r = 0; i < probe.size(); i += stride, ++r)
-      P.row(static_cast<Eigen::Index>(r)) = (R * V.row(probe[i]).transpose() + t).transpose();
+    Eigen::MatrixXd P((V.rows() + stride - 1) / stride, 3);
+    for (Eigen::Index i = 0, r = 0; i < V.rows(); i += stride, ++r)
+      P.row(r) = (R * V.row(i).transpose() + t).transpose();
     const std::vector<int> near = nearest_rows(P, V);
     double sum = 0;
     for (Eigen::Index r = 0; r < P.rows(); ++r) sum += surface_offset(mesh, P.row(r).transpose(), near[r]);
@@ -132,6 +130,7 @@ AxialSymmetryTruth axial_symmetry_truth(const TriMesh& mesh, const Eigen::Vector
   const int steps = static_cast<int>(std::ceil(M_PI / step));
   std::vector<double> scan(static_cast<size_t>(steps));
   for (int i = 0; i < steps; ++i) scan[i] = cost(i * step);
+  std::vector<double> planes;  // angles kept: two scan steps tied either side of one plane find it twice
   for (int i = 0; i < steps; ++i) {
     const double prev = scan[(i + steps - 1) % steps], next = scan[(i + 1) % steps];
     if (scan[i] > prev || scan[i] > next || scan[i] > 10 * tolerance + 0.5 * step * mesh.bounding_box_diagonal())
@@ -147,11 +146,17 @@ AxialSymmetryTruth axial_symmetry_truth(const TriMesh& mesh, const Eigen::Vector
       }
     }
     const double theta = 0.5 * (lo + hi);
+    const auto same_plane = [&](double kept) {
+      const double d = std::fmod(std::abs(theta - kept), M_PI);
+      return std::min(d, M_PI - d) < step;
+    };
+    if (std::any_of(planes.begin(), planes.end(), same_plane)) continue;
     Eigen::Matrix3d R;
     Eigen::Vector3d t;
     mirror(axis_point, std::cos(theta) * u + std::sin(theta) * w, R, t);
     RigidMotionMap m = rigid_motion_vertex_map(mesh, R, t);
     if (m.max_surface_offset > tolerance) continue;
+    planes.push_back(theta);
     truth.elements.push_back(std::move(m));
     truth.names.push_back(numbered("s", truth.mirrors++));
   }
