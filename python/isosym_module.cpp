@@ -323,9 +323,7 @@ PYBIND11_MODULE(isosym, m) {
       const GeodesicSolver solver(mesh);
       if (!(diameter > 0)) diameter = approximate_geodesic_diameter(solver);
       truth = axial_symmetry_truth(mesh, axis_point, axis_direction, n);
-      std::vector<std::vector<int>> elements;
-      for (const auto& e : truth.elements) elements.push_back(e.map);
-      scored = score_maps_against_elements(solver, maps, elements, diameter);
+      scored = score_maps_against_elements(solver, maps, truth, diameter);
     }
     py::list elements;
     for (size_t k = 0; k < truth.elements.size(); ++k) {

@@ -472,10 +472,7 @@ TEST(BaselineHybridRealData, DavidHalfTurnTurnedTheOtherWayPolishesIntoItsReflec
   // the seam rule drops it. Turned the reversing way first by the orientation repair, it
   // polishes into the reflection.
   ISOSYM_REQUIRE_SHARED(test::tosca("david1"));
-  const DetectedShape shape = detected_tosca("david1");
-  const TriMesh& mesh = shape.mesh;
-  const SymmetryResult& plain = shape.detected;
-  const LaplaceEigenbasis& basis = shape.basis;
+  const auto [mesh, plain, basis] = detected_tosca("david1");
   ASSERT_EQ(plain.symmetries.size(), 2u);
   EXPECT_FALSE(plain.symmetries[1].orientation_reversing);
   ZoomOutOptions keep_all;
@@ -510,10 +507,7 @@ TEST(BaselineHybridRealData, CatReflectionTornByThePolishIsMendedFromTheDetected
   // (35 edges before the orientation repair, more after), and the seam rule dropped it.
   // Around the tears the polished map now takes the detected images back.
   ISOSYM_REQUIRE_SHARED(test::tosca("cat2"));
-  const DetectedShape shape = detected_tosca("cat2");
-  const TriMesh& mesh = shape.mesh;
-  const SymmetryResult& detected = shape.detected;
-  const LaplaceEigenbasis& basis = shape.basis;
+  const auto [mesh, detected, basis] = detected_tosca("cat2");
   ASSERT_EQ(detected.symmetries.size(), 2u);
   ASSERT_TRUE(detected.symmetries[1].orientation_reversing);
   EXPECT_EQ(detected.symmetries[1].seam_edges, 0);

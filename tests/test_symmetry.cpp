@@ -568,11 +568,10 @@ TEST(SymmetryRealData, ConeIsDihedralAndCompletionAddsTheSecondTurn) {
   EXPECT_EQ(r.group.name, "D3");
   ASSERT_EQ(r.symmetries.size(), 6u);
   const AxialSymmetryTruth truth = axial_symmetry_truth(mesh, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY(), 3);
-  std::vector<std::vector<int>> maps, elements;
+  std::vector<std::vector<int>> maps;
   for (const auto& s : r.symmetries) maps.push_back(s.map);
-  for (const auto& e : truth.elements) elements.push_back(e.map);
   const GeodesicSolver solver(mesh);
-  const ElementsScore score = score_maps_against_elements(solver, maps, elements, r.diameter);
+  const ElementsScore score = score_maps_against_elements(solver, maps, truth, r.diameter);
   EXPECT_EQ(score.found, 6);
   for (size_t k = 0; k < score.elements.size(); ++k) {
     std::printf("  %s: map %d, d_C %.5f\n", truth.names[k].c_str(), score.elements[k].nearest_map,

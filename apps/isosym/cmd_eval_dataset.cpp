@@ -225,13 +225,11 @@ void run_methods_table(const std::vector<Shape>& shapes, const std::vector<std::
     int supported = 0;
     // Rigid shapes: the elements built from coordinates, every one a symmetry of the surface.
     std::optional<AxialSymmetryTruth> axial;
-    std::vector<std::vector<int>> element_maps;
     if (shape.axial_order > 0) {
       axial = axial_symmetry_truth(mesh, shape.axis_point, shape.axis_direction, shape.axial_order);
       nlohmann::json e = nlohmann::json::array();
       for (size_t k = 0; k < axial->elements.size(); ++k) {
         const RigidMotionMap& m = axial->elements[k];
-        element_maps.push_back(m.map);
         e.push_back({{"name", axial->names[k]},
                      {"bijective", m.bijective},
                      {"mean_vertex_offset", m.mean_vertex_offset},
@@ -276,7 +274,7 @@ void run_methods_table(const std::vector<Shape>& shapes, const std::vector<std::
       } else if (axial) {
         std::vector<std::vector<int>> maps;
         for (const auto& s : r.symmetries) maps.push_back(s.map);
-        const ElementsScore score = score_maps_against_elements(solver, maps, element_maps, diameter);
+        const ElementsScore score = score_maps_against_elements(solver, maps, *axial, diameter);
         nlohmann::json elements = nlohmann::json::array();
         double worst = 0;
         for (size_t k = 0; k < score.elements.size(); ++k) {

@@ -288,5 +288,8 @@ struct ElementsScore {
 ElementsScore score_maps_against_elements(const GeodesicSolver& solver, const std::vector<std::vector<int>>& maps,
                                           const std::vector<std::vector<int>>& elements, double diameter,
                                           double tolerance = 0.05);
+/// The same against every element of an axial ground truth, in its order.
+ElementsScore score_maps_against_elements(const GeodesicSolver& solver, const std::vector<std::vector<int>>& maps,
+                                          const AxialSymmetryTruth& truth, double diameter, double tolerance = 0.05);
 
 }  // namespace isosym

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MPL-2.0
 // One interface over isosym's detector and the baselines.
+#include "../detail/detection_record.hpp"
 #include "../detail/drop_distorted_maps.hpp"
 #include "../detail/stage_log.hpp"
 #include "isosym/baselines.hpp"
@@ -127,16 +128,11 @@ SymmetryResult detect_symmetries_with(const std::string& method, const TriMesh& 
           detail::logf(options.isosym.log, "transfer: %s", line);
         }
       }
-      r.warnings = found.warnings;
+      detail::keep_detection_record(found, r);
       r.warnings.insert(r.warnings.end(), warnings.begin(), warnings.end());
-      r.timings_s = found.timings_s;
       r.timings_s["simplify"] = t_simplify;
       r.timings_s["transfer_and_measure"] = seconds_since(t);
       r.timings_s["total"] = seconds_since(t_all);
-      r.epsilon = found.epsilon;
-      r.accept_distortion = found.accept_distortion;
-      r.coarse_candidates = found.coarse_candidates;
-      r.refined_candidates = found.refined_candidates;
       r.detected_on_vertices = coarse.num_vertices();
       dropped = static_cast<int>(warnings.size());
       return r;

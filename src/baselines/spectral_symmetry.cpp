@@ -2,6 +2,7 @@
 // Spectral self-symmetry baselines: Ovsjanikov et al. 2008 (sign signatures of the GPS
 // embedding) and functional maps refined by ZoomOut (Melzi et al. 2019).
 #include "../detail/closest_point.hpp"
+#include "../detail/detection_record.hpp"
 #include "../detail/drop_distorted_maps.hpp"
 #include "../detail/stage_log.hpp"
 #include "isosym/baselines.hpp"
@@ -821,13 +822,7 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
         worst = k;
     drop(worst, "the most distorted map of undetermined order");
   }
-  // What the detection used and found stays on record (report.json's parameters).
-  r.epsilon = detected.epsilon;
-  r.accept_distortion = detected.accept_distortion;
-  r.coarse_candidates = detected.coarse_candidates;
-  r.refined_candidates = detected.refined_candidates;
-  r.warnings = detected.warnings;
-  r.timings_s = detected.timings_s;
+  detail::keep_detection_record(detected, r);
   r.timings_s["spectral_zoomout"] = t_zoomout - t_orientation;
   r.timings_s["spectral_orientation_repair"] = t_orientation;
   r.timings_s["spectral_measure"] = seconds_since(t);

@@ -69,13 +69,13 @@ std::string numbered(const char* prefix, int k) {
   return s;
 }
 
-}  // namespace
-
-RigidMotionMap rigid_motion_vertex_map(const TriMesh& mesh, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
+// `vertices`: a search over the mesh's vertices, built once for every motion of one mesh.
+RigidMotionMap motion_vertex_map(const TriMesh& mesh, const NearestRowSearch& vertices, const Eigen::Matrix3d& R,
+                                 const Eigen::Vector3d& t) {
   RigidMotionMap out;
   const Eigen::MatrixXd P = moved(mesh.V(), R, t);
   std::vector<double> offsets;
-  out.map = nearest_rows(P, mesh.V(), &offsets);
+  out.map = vertices.query(P, &offsets);
   const int n = mesh.num_vertices();
   if (n == 0) return out;
   for (int i = 0; i < n; ++i) {
@@ -90,6 +90,12 @@ RigidMotionMap rigid_motion_vertex_map(const TriMesh& mesh, const Eigen::Matrix3
   return out;
 }
 
+}  // namespace
+
+RigidMotionMap rigid_motion_vertex_map(const TriMesh& mesh, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
+  return motion_vertex_map(mesh, NearestRowSearch(mesh.V()), R, t);
+}
+
 AxialSymmetryTruth axial_symmetry_truth(const TriMesh& mesh, const Eigen::Vector3d& axis_point,
                                         const Eigen::Vector3d& axis_direction, int n, double surface_tolerance,
                                         double scan_step_deg) {
@@ -101,10 +107,11 @@ AxialSymmetryTruth axial_symmetry_truth(const TriMesh& mesh, const Eigen::Vector
   Eigen::Index least;
   a.cwiseAbs().minCoeff(&least);
   const Eigen::Vector3d u = a.cross(Eigen::Vector3d::Unit(least)).normalized(), w = a.cross(u);
+  const NearestRowSearch vertices(mesh.V());
   AxialSymmetryTruth truth;
   for (int k = 0; k < n; ++k) {
     const Eigen::Matrix3d R = Eigen::AngleAxisd(2 * M_PI * k / n, a).toRotationMatrix();
-    truth.elements.push_back(rigid_motion_vertex_map(mesh, R, axis_point - R * axis_point));
+    truth.elements.push_back(motion_vertex_map(mesh, vertices, R, axis_point - R * axis_point));
     truth.names.push_back(numbered("r", k));
   }
   truth.turns = n;
@@ -121,7 +128,7 @@ AxialSymmetryTruth axial_symmetry_truth(const TriMesh& mesh, const Eigen::Vector
     Eigen::MatrixXd P((V.rows() + stride - 1) / stride, 3);
     for (Eigen::Index i = 0, r = 0; i < V.rows(); i += stride, ++r)
       P.row(r) = (R * V.row(i).transpose() + t).transpose();
-    const std::vector<int> near = nearest_rows(P, V);
+    const std::vector<int> near = vertices.query(P);
     double sum = 0;
     for (Eigen::Index r = 0; r < P.rows(); ++r) sum += surface_offset(mesh, P.row(r).transpose(), near[r]);
     return sum / static_cast<double>(P.rows());
@@ -154,7 +161,7 @@ AxialSymmetryTruth axial_symmetry_truth(const TriMesh& mesh, const Eigen::Vector
     Eigen::Matrix3d R;
     Eigen::Vector3d t;
     mirror(axis_point, std::cos(theta) * u + std::sin(theta) * w, R, t);
-    RigidMotionMap m = rigid_motion_vertex_map(mesh, R, t);
+    RigidMotionMap m = motion_vertex_map(mesh, vertices, R, t);
     if (m.max_surface_offset > tolerance) continue;
     planes.push_back(theta);
     truth.elements.push_back(std::move(m));
@@ -209,6 +216,13 @@ ElementsScore score_maps_against_elements(const GeodesicSolver& solver, const st
     score.elements.push_back(std::move(e));
   }
   return score;
+}
+
+ElementsScore score_maps_against_elements(const GeodesicSolver& solver, const std::vector<std::vector<int>>& maps,
+                                          const AxialSymmetryTruth& truth, double diameter, double tolerance) {
+  std::vector<std::vector<int>> elements;
+  for (const RigidMotionMap& e : truth.elements) elements.push_back(e.map);
+  return score_maps_against_elements(solver, maps, elements, diameter, tolerance);
 }
 
 }  // namespace isosym
