@@ -621,12 +621,22 @@ namespace isosym {
 // ZoomOut turns into a map about twice as distorted as the reflection (0.025 against 0.013;
 // 0.052 from the half-reflection found before the ranking of coarse maps changed). Kept, it
 // makes the group inconsistent (reflection ∘ half-reflection = reflection): the group rule
-// drops it when the distortion rule does not, judged by the detection's distortion.
+// drops it when the distortion rule does not, judged by the detection's distortion. The maps
+// are detected without settling (gmds_settle_iterations 0): settled, the half-reflection's
+// retry tears 19 edges and goes at once, and the rule for saved maps below is not reached.
 TEST(BaselineHybridRealData, PolishDropsAMapThatIsNoHomeomorphism) {
   const std::string path = test::tosca("victoria1");
   ISOSYM_REQUIRE_SHARED(path);
   const TriMesh mesh = read_mesh(path);
-  const SymmetryResult detected = detect_symmetries(mesh);
+  {
+    const SymmetryResult settled = refine_symmetries_spectrally(mesh, detect_symmetries(mesh), ZoomOutOptions{});
+    EXPECT_EQ(settled.group.name, "C2");
+    ASSERT_EQ(settled.symmetries.size(), 2u);
+    EXPECT_TRUE(settled.symmetries[1].orientation_reversing);
+  }
+  SymmetryOptions unsettled;
+  unsettled.gmds_settle_iterations = 0;
+  const SymmetryResult detected = detect_symmetries(mesh, unsettled);
   ASSERT_EQ(detected.symmetries.size(), 3u);
   std::string log;
   ZoomOutOptions logged;
@@ -706,6 +716,36 @@ TEST(BaselineHybridRealData, IncompleteSetLosesItsMapOfUndeterminedOrder) {
   int undetermined = 0;
   for (const auto& x : kept.symmetries) undetermined += x.order == 0;
   EXPECT_EQ(undetermined, 1);
+}
+
+// FAUST tr_reg_000 with its reflection settled by 60 plain GMDS steps (not the default 30
+// over-relaxed ones): at 0.0029 of the diameter it polishes with 18 torn edges, two over the
+// limit, and is polished again turned the keeping way. That tears 4 edges but at 0.0116 of the
+// diameter against 0.0047, a leg swap, not the reflection repaired, and it used to be kept
+// (no reflection left). It is refused as more distorted; the mending keeps the reflection.
+TEST(BaselineHybridRealData, RetryTurnedTheOtherWayIsRefusedWhenMoreDistorted) {
+  const std::string path = test::faust("tr_reg_000");
+  ISOSYM_REQUIRE_SHARED(path);
+  const TriMesh mesh = read_mesh(path);
+  SymmetryOptions plain_settling;
+  plain_settling.gmds_settle_iterations = 60;
+  plain_settling.gmds_settle_step_scale = 1.0;
+  const SymmetryResult detected = detect_symmetries(mesh, plain_settling);
+  std::string log;
+  ZoomOutOptions logged;
+  logged.log = [&](const std::string& line) { log += line + "\n"; };
+  const SymmetryResult polished = refine_symmetries_spectrally(mesh, detected, logged);
+  EXPECT_NE(log.find("turned the other way tears 4 edges"), std::string::npos) << log;
+  EXPECT_NE(log.find("mended"), std::string::npos) << log;
+  EXPECT_EQ(polished.group.name, "C2");
+  ASSERT_EQ(polished.symmetries.size(), 2u);
+  EXPECT_TRUE(polished.symmetries[1].orientation_reversing);
+  const std::string dir = test::shared_data("faust_r_bcicp/Dataset/FAUST/vtx_5k/corres");
+  const GroundTruthPairs gt =
+      read_ground_truth_pairs(dir + "/tr_reg_000.vts", dir + "/tr_reg_000.sym.vts", mesh.num_vertices());
+  const double d_c = evaluate_map(GeodesicSolver(mesh), polished.symmetries[1].map, gt, polished.diameter).d_c;
+  std::printf("  tr_reg_000 reflection d_C %.5f\n", d_c);
+  EXPECT_LT(d_c, 0.0135);  // measured 0.0130; the leg swap kept by the old rule scored no reflection
 }
 
 // An open surface, as a face or head scan is: michael0 cropped to the geodesic ball of a

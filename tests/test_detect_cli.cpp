@@ -73,6 +73,8 @@ TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
   EXPECT_EQ(p["max_completion_refined"].get<int>(), 32);
   EXPECT_EQ(p["max_rejections"].get<int>(), 12);
   EXPECT_EQ(p["gmds_iterations"].get<int>(), 30);
+  EXPECT_EQ(p["gmds_settle_iterations"].get<int>(), 30);
+  EXPECT_EQ(p["gmds_settle_step_scale"].get<double>(), 4.0);
   EXPECT_EQ(p["accept_fallback_cap_over_diameter"].get<double>(), 0.016);
   // Identity first, then the reflection, each with its map, asymmetry and coloured mesh.
   const nlohmann::json& syms = r["symmetries"];
@@ -118,6 +120,10 @@ TEST(DetectCli, RequireSymmetryAndBadInput) {
   const CliRun no_steps = run_cli("detect " + off + " --out " + dir.file("d3") + " -q --gmds-iterations 0", dir);
   EXPECT_NE(no_steps.code, 0);
   EXPECT_NE(no_steps.err.find("--gmds-iterations"), std::string::npos) << no_steps.err;
+  const CliRun negative =
+      run_cli("detect " + off + " --out " + dir.file("d5") + " -q --gmds-settle-iterations -1", dir);
+  EXPECT_NE(negative.code, 0);
+  EXPECT_NE(negative.err.find("--gmds-settle-iterations"), std::string::npos) << negative.err;
   // Nothing passes the cap; the least distorted map, accepted under the fallback cap, forms no
   // group with the identity and goes.
   const CliRun logged = run_cli("detect " + off + " --out " + dir.file("d4") + " -q -v", dir);

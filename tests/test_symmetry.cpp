@@ -580,3 +580,36 @@ TEST(SymmetryRealData, ConeIsDihedralAndCompletionAddsTheSecondTurn) {
     EXPECT_LT(score.elements[k].error.d_c, k < 3 ? 1e-9 : 0.002) << truth.names[k];
   }
 }
+
+// cone3 Loop-subdivided once (6146 vertices, detected at full resolution): its turns converge
+// slowly under GMDS (a near-continuous symmetry), at 0.0049 and 0.0054 of the diameter after
+// the search's 30 steps, and polished they missed the exact turns (d_C 0.012 and 0.007).
+// Settled by the over-relaxed steps (SymmetryOptions::gmds_settle_iterations) they are exact.
+TEST(SymmetryRealData, SlowTurnsOfTheFinerConeSettleOntoTheExactTurns) {
+  const std::string path = shared_data("iglict_cone3/data/demo/objs/cone3.obj");
+  ISOSYM_REQUIRE_SHARED(path);
+  const TriMesh coarse = read_mesh(path);
+  MatrixV V = coarse.V();
+  MatrixF F = coarse.F();
+  subdivide_loop(V, F);
+  const TriMesh mesh(V, F);
+  const AxialSymmetryTruth truth = axial_symmetry_truth(mesh, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY(), 3);
+  const GeodesicSolver solver(mesh);
+  const auto worst_turn = [&](const MethodOptions& mo) {
+    const SymmetryResult r = detect_symmetries_with("isosym", mesh, mo);
+    EXPECT_EQ(r.group.name, "D3");
+    std::vector<std::vector<int>> maps;
+    for (const auto& s : r.symmetries) maps.push_back(s.map);
+    const ElementsScore score = score_maps_against_elements(solver, maps, truth, r.diameter);
+    double worst = 0;
+    for (size_t k = 1; k < 3; ++k) worst = std::max(worst, score.elements.at(k).error.d_c);
+    return worst;
+  };
+  const double settled = worst_turn(MethodOptions{});
+  MethodOptions unsettled;
+  unsettled.isosym.gmds_settle_iterations = 0;
+  const double plain = worst_turn(unsettled);
+  std::printf("  worst turn d_C: settled %.5f, search steps only %.5f\n", settled, plain);
+  EXPECT_LT(settled, 0.001);
+  EXPECT_GT(plain, 0.005);
+}

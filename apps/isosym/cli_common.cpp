@@ -183,6 +183,10 @@ void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
                  "GMDS steps per refined candidate (the first 6 of them a probe)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd.add_option("--gmds-settle-iterations", options.gmds_settle_iterations,
+                 "Further GMDS steps (over-relaxed, until the stress settles) for each kept symmetry (0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd.add_option("--seed", options.seed, "Seed of every randomised step")->capture_default_str();
   cmd.add_flag("--no-refine", [&options](int64_t) { options.refine = false; }, "Skip GMDS refinement");
   cmd.add_flag("--no-completion", [&options](int64_t) { options.complete = false; },

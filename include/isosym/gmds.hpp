@@ -15,6 +15,11 @@ namespace isosym {
 struct GmdsOptions {
   int max_iterations = 30;
   double tolerance = 1e-5;  ///< stop when the relative stress decrease is below this
+  /// Largest multiple of the majorisation step tried (the step grows ×1.5 after each success
+  /// up to this, halves on failure). Above 1 it over-relaxes: the step, exact for Euclidean
+  /// distances, is short on a curved surface (cone3's turns: mean distortion after 30 steps
+  /// 0.0049 at 1, 0.00043 at 4).
+  double max_step_scale = 1.0;
 };
 
 struct GmdsResult {

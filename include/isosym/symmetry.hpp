@@ -37,6 +37,17 @@ struct SymmetryOptions {
   bool refine = true;          ///< GMDS refinement of sample images (Sec. 6.3)
   int gmds_iterations = 30;
   int gmds_probe_iterations = 6;  ///< GMDS steps before a candidate may be rejected
+  /// Each kept symmetry (after completion) gets up to this many more GMDS steps, over-relaxed
+  /// (GmdsOptions::max_step_scale = gmds_settle_step_scale), stopping when a step lowers the
+  /// stress by less than gmds_settle_tolerance (relative); 0: none. The search's 30 steps
+  /// leave a near-continuous symmetry far from converged (cone3 Loop-subdivided to 6k
+  /// vertices: its turns at 0.0049 and 0.0054 of the diameter, polished d_C 0.012 and 0.007
+  /// against the exact turns; settled 0.00017 and 0.00014, d_C 0 and 0). Only kept maps pay
+  /// (michael0: 0.1 s); the search keeps its plain steps, whose candidates and acceptance
+  /// the tables were measured with.
+  int gmds_settle_iterations = 30;
+  double gmds_settle_tolerance = 1e-4;
+  double gmds_settle_step_scale = 4.0;
   bool complete = true;        ///< group completion by composition (Sec. 6.5)
   int histogram_bins = 64;     ///< descriptor bins
   int dense_neighbors = 0;     ///< samples used to place each vertex's image; 0 = all M

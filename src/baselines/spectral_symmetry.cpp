@@ -308,6 +308,20 @@ std::vector<int> nearest_rows_near(const Eigen::MatrixXd& query, const Eigen::Ma
 }
 
 // For every vertex, the subsample vertex fewest rings away (ties: the first reached).
+// Eq. 8 in its mean form over the sample pairs, for a dense map.
+double mean_sample_distortion(const GeodesicSolver& solver, const FarthestPointSamples& fps,
+                              const std::vector<int>& map) {
+  std::vector<int> imgs;
+  for (int x : fps.samples) imgs.push_back(map[x]);
+  const MatrixXfR I = solver.distance_matrix(imgs);
+  const int M = static_cast<int>(imgs.size());
+  double sum = 0;
+  for (int i = 0; i < M; ++i)
+    for (int j = 0; j < M; ++j)
+      if (i != j) sum += std::abs(double(I(i, imgs[j])) - fps.D(i, j));
+  return M > 1 ? sum / (double(M) * (M - 1)) : 0;
+}
+
 std::vector<int> nearest_subsample_vertex(const TriMesh& mesh, const std::vector<int>& S) {
   const int n = mesh.num_vertices();
   std::vector<int> owner(n, -1), queue;
@@ -679,8 +693,16 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
       if (rep.repaired_vertices > 0) {
         int retry_seams = 0;
         std::vector<int> retry = polish(k, start, reversing, options.involutive_reflections && reversing, retry_seams);
-        logf(options.log, "spectral refinement: symmetry %zu turned the other way tears %d edges", k, retry_seams);
-        if (retry_seams < seams) {
+        // Fewer tears bought with more distortion is a different map, not a mended one
+        // (FAUST tr_reg_000: its reflection polished tears 18 edges at 0.0047 of the diameter;
+        // turned the keeping way, 4 edges at 0.0116, a leg swap).
+        const double polished_distortion = mean_sample_distortion(solver, fps, final_map),
+                     retry_distortion = retry_seams < seams ? mean_sample_distortion(solver, fps, retry) : 0;
+        logf(options.log,
+             "spectral refinement: symmetry %zu turned the other way tears %d edges, mean distortion %.5f of the "
+             "diameter (%.5f before)",
+             k, retry_seams, retry_distortion / fps.D.maxCoeff(), polished_distortion / fps.D.maxCoeff());
+        if (retry_seams < seams && retry_distortion <= polished_distortion) {
           final_map.swap(retry);
           seams = retry_seams;
           second_choice_taken = seams <= seam_limit;

@@ -542,6 +542,10 @@ SymmetryOptions partial_start_options() {
   SymmetryOptions o;
   o.accept_cap = 0.05;
   o.max_rejections = 4;
+  // The partial solver's own weighted GMDS steps (Eq. 30) refine the start, and τ is set from
+  // its noise: settled starts lowered the noise and moved bench_partial's IoUs both ways
+  // (david0 0.908 -> 0.966, victoria0 0.913 -> 0.861), for 0.1 s a map.
+  o.gmds_settle_iterations = 0;
   return o;
 }
 

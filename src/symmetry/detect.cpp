@@ -158,6 +158,8 @@ bool reverses_orientation(const Context& c, const std::vector<SurfacePoint>& ima
 
 enum class Built { kRefined, kRejectedByProbe, kDuplicate };
 
+void measure_refined(Context& c, const std::vector<SurfacePoint>& images, Symmetry& s);
+
 // From initial sample images (vertices) to a refined, dense, measured symmetry. A short GMDS
 // probe comes first: a candidate whose distortion stays above `reject_above` after it, or
 // that `is_duplicate` recognises as a map already found, is dropped before the full
@@ -183,8 +185,19 @@ Built build_symmetry(Context& c, const std::vector<int>& image_vertices, double 
       return probe_distortion > reject_above ? Built::kRejectedByProbe : Built::kDuplicate;
     }
     go.max_iterations = c.options.gmds_iterations - go.max_iterations;
-    if (go.max_iterations > 0) images = refine_gmds(c.cache, c.fps.D, images, W, go).images;
+    if (go.max_iterations > 0) {
+      GmdsResult g = refine_gmds(c.cache, c.fps.D, images, W, go);
+      images = g.images;
+      const size_t n = g.stress.size();
+      if (n >= 6) logf(c.options.log, "  stress rate last 5 steps: %.5f", (g.stress[n-6] - g.stress[n-1]) / g.stress[n-1] / 5);
+    }
   }
+  measure_refined(c, images, s);
+  return Built::kRefined;
+}
+
+// Dense map, distortion, asymmetry, orientation and tears of refined sample images.
+void measure_refined(Context& c, const std::vector<SurfacePoint>& images, Symmetry& s) {
   const MatrixXfR I = image_maps(c.cache, images);
   s.sample_images = images;
   const int K = c.options.dense_neighbors > 0 ? c.options.dense_neighbors : static_cast<int>(images.size());
@@ -193,7 +206,6 @@ Built build_symmetry(Context& c, const std::vector<int>& image_vertices, double 
   s.local_asymmetry = local_asymmetry(c.fps.maps, I, s.map, &s.global_asymmetry);
   s.orientation_reversing = reverses_orientation(c, images);
   s.seam_edges = map_seam_edges(c.mesh, s.map);
-  return Built::kRefined;
 }
 
 // d_Π between a map given by sample images (vertices) and a symmetry (Sec. 3), in its mean
@@ -503,6 +515,27 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, const SymmetryOptions&
   }
   result.refined_candidates = refined_count;
   result.timings_s["completion"] = seconds_since(t);
+
+  // The kept maps only: GMDS goes on until the stress settles (a near-continuous symmetry
+  // converges slowly: cone3's turns on its 6k copy are at 0.005 of the diameter after 30
+  // steps, 0.001 after 60), with the candidates' budget spent on the search.
+  t = Clock::now();
+  if (options.refine && options.gmds_settle_iterations > 0) {
+    const Eigen::MatrixXd W = gaussian_stress_weights(fps.D, options.gmds_weight_sigma * result.diameter);
+    GmdsOptions go;
+    go.max_iterations = options.gmds_settle_iterations;
+    go.tolerance = options.gmds_settle_tolerance;
+    go.max_step_scale = options.gmds_settle_step_scale;
+    for (size_t k = 1; k < syms.size(); ++k) {
+      const GmdsResult settled = refine_gmds(cache, fps.D, syms[k].sample_images, W, go);
+      if (settled.iterations == 0) continue;
+      const double before = syms[k].distortion_mean;
+      measure_refined(c, settled.images, syms[k]);
+      logf(options.log, "settled symmetry %zu: %d more GMDS steps, mean distortion %.5f -> %.5f of the diameter", k,
+           settled.iterations, before / result.diameter, syms[k].distortion_mean / result.diameter);
+    }
+  }
+  result.timings_s["settling"] = seconds_since(t);
 
   // Classification: Cayley table by nearest detected map within δ.
   t = Clock::now();

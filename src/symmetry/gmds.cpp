@@ -205,7 +205,7 @@ GmdsResult refine_gmds(DistanceMapCache& cache, const Eigen::MatrixXd& D,
         state = std::move(next);
         result.stress.push_back(state.stress);
         result.iterations = it + 1;
-        scale = std::min(1.0, scale * 1.5);
+        scale = std::min(options.max_step_scale, scale * 1.5);
         if (rel < options.tolerance) return result;
       } else {
         scale *= 0.5;

@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: MPL-2.0
+#include "isosym/geodesic.hpp"
+#include "isosym/gmds.hpp"
+#include "isosym/sampling.hpp"
+#include "isosym/shapes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <vector>
+
+using namespace isosym;
+
+namespace {
+
+// Fixture: the pentapus's samples, and as GMDS start the images of its 72° turn with every image
+// pushed two rings away along the mesh (the same neighbour rank each time, so the start is
+// far from the exact turn but deterministic).
+class Gmds : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    PentapusOptions po;
+    po.target_vertices = 2500;
+    const GeneratedShape shape = make_pentapus(po);
+    mesh = std::make_unique<TriMesh>(shape.V, shape.F);
+    solver = std::make_unique<GeodesicSolver>(*mesh);
+    cache = std::make_unique<DistanceMapCache>(*solver);
+    fps = farthest_point_samples(*solver, 48);
+    const std::vector<int>& turn = shape.symmetries.at(1);
+    const auto& off = mesh->vv_offsets();
+    const auto& nb = mesh->vertex_neighbors();
+    for (int s : fps.samples) {
+      int v = turn[s];
+      for (int ring = 0; ring < 2; ++ring) v = nb[off[v] + (off[v + 1] - off[v]) / 2];
+      start.push_back(vertex_point(*mesh, v));
+    }
+    plain.tolerance = 0;
+  }
+  double distortion(const std::vector<SurfacePoint>& images) { return mean_image_distortion(*cache, fps.D, images); }
+  GmdsResult refine(const GmdsOptions& options) { return refine_gmds(*cache, fps.D, start, {}, options); }
+
+  std::unique_ptr<TriMesh> mesh;
+  std::unique_ptr<GeodesicSolver> solver;
+  std::unique_ptr<DistanceMapCache> cache;
+  FarthestPointSamples fps;
+  std::vector<SurfacePoint> start;
+  GmdsOptions plain;  // no early stop
+};
+
+void expect_monotone(const GmdsResult& r) {
+  for (size_t i = 1; i < r.stress.size(); ++i) EXPECT_LE(r.stress[i], r.stress[i - 1]) << "step " << i;
+}
+
+}  // namespace
+
+TEST_F(Gmds, StressNeverRisesAndFallsFromAPerturbedSymmetry) {
+  const GmdsResult r = refine(plain);
+  ASSERT_GE(r.stress.size(), 2u);
+  expect_monotone(r);
+  EXPECT_LT(r.stress.back(), 0.5 * r.stress.front());
+  EXPECT_LT(distortion(r.images), distortion(start));
+}
+
+TEST_F(Gmds, OverRelaxedStepsSettleFurtherInTheSameNumberOfSteps) {
+  // The majorisation step is exact for Euclidean distances and short on a curved surface;
+  // letting it grow to 4 times (SymmetryOptions::gmds_settle_step_scale) gets further in 10
+  // steps, and the stress is still monotone.
+  plain.max_iterations = 10;
+  GmdsOptions relaxed = plain;
+  relaxed.max_step_scale = 4.0;
+  const GmdsResult a = refine(plain);
+  const GmdsResult b = refine(relaxed);
+  expect_monotone(b);
+  EXPECT_LT(b.stress.back(), 0.5 * a.stress.back());  // measured: 0.018 against 0.053
+  EXPECT_LT(distortion(b.images), distortion(a.images));
+}
