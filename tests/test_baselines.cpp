@@ -481,7 +481,15 @@ TEST(BaselineHybridRealData, DavidHalfTurnTurnedTheOtherWayPolishesIntoItsReflec
   const SymmetryResult kept = refine_symmetries_spectrally(mesh, plain, basis, keep_all);
   ZoomOutOptions no_retry;
   no_retry.retry_turned_the_other_way = false;
+  no_retry.keep_seamless_detected = false;
   const SymmetryResult dropped = refine_symmetries_spectrally(mesh, plain, basis, no_retry);
+  // The detected half-turn tears 3 edges, within what the mending allows (4): without the
+  // retry it would be mended and kept as the half-turn it is. The retry comes first.
+  ZoomOutOptions mend_only;
+  mend_only.retry_turned_the_other_way = false;
+  const SymmetryResult mended = refine_symmetries_spectrally(mesh, plain, basis, mend_only);
+  ASSERT_EQ(mended.symmetries.size(), 2u);
+  EXPECT_FALSE(mended.symmetries[1].orientation_reversing);
   const SymmetryResult retried = refine_symmetries_spectrally(mesh, plain, basis, ZoomOutOptions{});
   ASSERT_EQ(kept.symmetries.size(), 2u);
   ASSERT_EQ(retried.symmetries.size(), 2u);
@@ -532,10 +540,11 @@ TEST(BaselineHybridRealData, CatReflectionTornByThePolishIsMendedFromTheDetected
   ASSERT_EQ(mended.symmetries.size(), 2u) << log;
   EXPECT_EQ(mended.group.name, "C2");
   EXPECT_EQ(mended.symmetries[1].kind, "reflection");
-  EXPECT_LE(mended.symmetries[1].seam_edges, 1);
+  // No more torn edges than the mending allows (a quarter of the seam limit, 16 at 5k).
+  EXPECT_LE(mended.symmetries[1].seam_edges, static_cast<int>(ZoomOutOptions{}.mend_detected_seam_fraction * 16));
   EXPECT_NE(log.find("mended"), std::string::npos) << log;
   EXPECT_GT(before, 0.02);  // 0.027 measured
-  EXPECT_LT(after, 0.016);  // 0.012 measured
+  EXPECT_LT(after, 0.016);  // 0.0118 measured
 }
 
 TEST(BaselineHybridRealData, MichaelReflectionSharperThanGmdsAlone) {

@@ -75,6 +75,7 @@ TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
   EXPECT_EQ(p["gmds_iterations"].get<int>(), 30);
   EXPECT_EQ(p["gmds_settle_iterations"].get<int>(), 30);
   EXPECT_EQ(p["gmds_settle_step_scale"].get<double>(), 4.0);
+  EXPECT_EQ(p["zoomout"]["mend_detected_seam_fraction"].get<double>(), 0.25);
   EXPECT_EQ(p["accept_fallback_cap_over_diameter"].get<double>(), 0.016);
   // Identity first, then the reflection, each with its map, asymmetry and coloured mesh.
   const nlohmann::json& syms = r["symmetries"];

@@ -304,6 +304,20 @@ TEST(MultiresolutionRealData, SubdividedDogKeepsItsReflection) {
   EXPECT_GE(e.within[2], 0.95);
 }
 
+// Two poses far from isometric on their 20k copies. cat2's detected reflection tears 2 and 4
+// edges on the two simplified copies, and its polish tears more: it is mended now that the
+// detected map may tear up to a quarter of the seam limit (it read C1 with none allowed).
+// david1's only map used to polish into a tear both ways round (C1); settled first
+// (gmds_settle_iterations), it polishes into its reflection. Both d_C are well above the 5k
+// ones (0.0118 and 0.0192), as the poses' ground truths are far from isometric.
+TEST(MultiresolutionRealData, SubdividedCatAndDavidKeepTheirReflections) {
+  ISOSYM_REQUIRE_SHARED(test::tosca("cat2"));
+  const CorrespondenceError cat = subdivided_reflection_error("cat2");
+  const CorrespondenceError david = subdivided_reflection_error("david1");
+  EXPECT_LE(cat.d_c, 0.016);    // measured 0.0140
+  EXPECT_LE(david.d_c, 0.03);   // measured 0.0254
+}
+
 // FAUST tr_reg_021 stands with its hands on its hips. On the 5k copy of its 20k mesh the
 // polish sent both hands about 10 δ from where the detection had them (d_C 0.043, 95.7% within
 // 0.25 sqrt(area)); the departure guard gives them their detected images back (0.0161, 100%;

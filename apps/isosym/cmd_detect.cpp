@@ -131,6 +131,7 @@ void add_detect_commands(CLI::App& app) {
                                          {"drop_seamed_maps", z.drop_seamed_maps},
                                          {"retry_turned_the_other_way", z.retry_turned_the_other_way},
                                          {"keep_seamless_detected", z.keep_seamless_detected},
+                                         {"mend_detected_seam_fraction", z.mend_detected_seam_fraction},
                                          {"mend_radii_over_covering_radius", z.mend_radii},
                                          {"seam_max_edges_at_5000_vertices", z.seam_max_edges},
                                          {"seam_jump", z.measure.seam_jump}};

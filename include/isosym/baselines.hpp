@@ -185,15 +185,22 @@ struct ZoomOutOptions {
   /// on); the retry is kept when it tears fewer edges.
   bool retry_turned_the_other_way = true;
   /// A map whose polish (and retry) still tears, but whose detected dense map tears at most
-  /// seam limit / 16 edges (none at 5000 vertices), is mended: the polished map (before or
-  /// after the orientation repair) takes the detected images back within the smallest of
+  /// mend_detected_seam_fraction × the seam limit (4 edges at 5000 vertices), is mended: the
+  /// polished map (before or after the orientation repair) takes the detected images back
+  /// within the smallest of
   /// mend_radii × R of its tears that leaves no more torn edges than that, the one reverting
   /// fewer vertices kept; if no radius does, the detected map is kept unpolished. The polish
   /// failed there, not the detection (TOSCA cat2: its reflection maps the raised front leg
-  /// onto the standing one, and ZoomOut tears it at 35-137 edges; mended within 1 R, d_C
-  /// 0.0122, against 0.0273 detected). Such a map is a guess like a retried one (see
+  /// onto the standing one, and ZoomOut tears it at 35-137 edges; mended within 0.25 R, d_C
+  /// 0.0118, against 0.0273 detected). Such a map is a guess like a retried one (see
   /// polish_require_group).
   bool keep_seamless_detected = true;
+  /// The detected map's tears allowed for mending, as a fraction of the seam limit. True
+  /// symmetries' detected maps tear 0-3 edges at 5000 vertices (glitches); at 1/16 (none)
+  /// cat2 on its 20k copy read C1, its detected reflection tearing 2 or 4 edges on the two
+  /// simplified copies; at 1/4 it reads C2 at d_C 0.0140 (5k: 0.0122 -> 0.0118), no other
+  /// row of the 5k and 20k tables changing.
+  double mend_detected_seam_fraction = 0.25;
   std::vector<double> mend_radii = {0.25, 0.5, 1.0, 2.0};
   MapMeasureOptions measure;
   /// count is raised to k_final. ZoomOut needs no guard against a missed copy of a repeated

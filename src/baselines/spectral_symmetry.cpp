@@ -710,13 +710,13 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
       }
     }
     if (options.drop_seamed_maps && seams > seam_limit && options.keep_seamless_detected) {
-      const int allowance = seam_limit / 16;
+      const int allowance = static_cast<int>(options.mend_detected_seam_fraction * seam_limit);
       const int detected_seams = map_seam_edges(mesh, d.map, options.measure.seam_jump);
       if (detected_seams <= allowance) {
         // The polish failed where it tears, not the detection: around its tears the polished
         // map (before or after the orientation repair, whichever needs less) takes the detected
         // images back, in the smallest ball that leaves it as whole as the detected map (cat2:
-        // 429 vertices within 1 R of the tears, d_C 0.0273 detected -> 0.0122).
+        // 94 vertices within 0.25 R of the tears, d_C 0.0273 detected -> 0.0118).
         std::vector<int> mended = d.map;
         int mended_seams = detected_seams, reverted = n;
         double radius_used = -1;
