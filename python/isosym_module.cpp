@@ -112,7 +112,8 @@ PYBIND11_MODULE(isosym, m) {
   m.def("method_names", &method_names, "Names accepted by detect(method=...).");
   m.def("detect", [](const MatrixV& V, const MatrixF& F, const std::string& method, int samples,
                      int candidates, double accept_cap, double accept_relative, unsigned seed,
-                     int simplify_above, int simplified_vertices, double accept_fallback_cap) {
+                     int simplify_above, int simplified_vertices, double accept_fallback_cap,
+                     int gmds_settle_iterations) {
     const TriMesh mesh = mesh_of(V, F);
     MethodOptions mo;
     mo.simplify_above = simplify_above;
@@ -123,6 +124,8 @@ PYBIND11_MODULE(isosym, m) {
     mo.isosym.accept_relative = accept_relative;
     mo.isosym.accept_fallback_cap = accept_fallback_cap;
     mo.isosym.seed = seed;
+    if (gmds_settle_iterations < 0) throw InvalidInput("detect: gmds_settle_iterations must be >= 0");
+    mo.isosym.gmds_settle_iterations = gmds_settle_iterations;
     SymmetryResult r;
     {
       py::gil_scoped_release release;
@@ -135,6 +138,7 @@ PYBIND11_MODULE(isosym, m) {
         py::arg("simplify_above") = MethodOptions{}.simplify_above,
         py::arg("simplified_vertices") = MethodOptions{}.simplified_vertices,
         py::arg("accept_fallback_cap") = SymmetryOptions{}.accept_fallback_cap,
+        py::arg("gmds_settle_iterations") = SymmetryOptions{}.gmds_settle_iterations,
         "Finds the intrinsic symmetries and their group, as `isosym detect`: a dict with "
         "'symmetries' (identity first; kind, order, distortions / diameter, dense 'map', "
         "'local_asymmetry'), 'group' (name, order, generators, cayley), 'diameter', 'timings_s', "

@@ -47,6 +47,20 @@ check(kinds.count("reflection") == 5 and kinds.count("rotation") == 4, "5 reflec
 r2 = isosym.detect(V, F)
 check(all(np.array_equal(a["map"], b["map"]) for a, b in zip(r["symmetries"], r2["symmetries"])), "deterministic")
 
+# The kept maps settle (more GMDS steps) unless gmds_settle_iterations=0: the paper's pipeline
+# alone (no polish) reports the settled maps' sample distortion, lower than the search left it.
+g_settled = isosym.detect(V, F, method="isosym-gmds")
+g_plain = isosym.detect(V, F, method="isosym-gmds", gmds_settle_iterations=0)
+mean_settled = np.mean([s["distortion_mean"] for s in g_settled["symmetries"][1:]])
+mean_plain = np.mean([s["distortion_mean"] for s in g_plain["symmetries"][1:]])
+check(g_plain["group"]["name"] == "D5" and mean_settled < mean_plain,
+      "settled maps less distorted: %.5f against %.5f" % (mean_settled, mean_plain))
+try:
+    isosym.detect(V, F, gmds_settle_iterations=-1)
+    check(False, "negative gmds_settle_iterations rejected")
+except ValueError as e:
+    check("gmds_settle_iterations" in str(e), "negative gmds_settle_iterations rejected: %s" % e)
+
 # Above simplify_above vertices the detection runs on a simplified copy and the maps are
 # carried back: the pentapus (4082 vertices) forced down to 1500 keeps all of D5.
 check(r["detected_on_vertices"] == 0, "the pentapus is detected on itself by default")
