@@ -745,6 +745,7 @@ TEST(BaselineHybridRealData, RetryTurnedTheOtherWayIsRefusedWhenMoreDistorted) {
   logged.log = [&](const std::string& line) { log += line + "\n"; };
   const SymmetryResult polished = refine_symmetries_spectrally(mesh, detected, logged);
   EXPECT_NE(log.find("turned the other way tears 4 edges"), std::string::npos) << log;
+  EXPECT_NE(log.find(", refused"), std::string::npos) << log;
   EXPECT_NE(log.find("mended"), std::string::npos) << log;
   EXPECT_EQ(polished.group.name, "C2");
   ASSERT_EQ(polished.symmetries.size(), 2u);

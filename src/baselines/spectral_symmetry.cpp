@@ -307,7 +307,6 @@ std::vector<int> nearest_rows_near(const Eigen::MatrixXd& query, const Eigen::Ma
   return out;
 }
 
-// For every vertex, the subsample vertex fewest rings away (ties: the first reached).
 // Eq. 8 in its mean form over the sample pairs, for a dense map.
 double mean_sample_distortion(const GeodesicSolver& solver, const FarthestPointSamples& fps,
                               const std::vector<int>& map) {
@@ -322,6 +321,7 @@ double mean_sample_distortion(const GeodesicSolver& solver, const FarthestPointS
   return M > 1 ? sum / (double(M) * (M - 1)) : 0;
 }
 
+// For every vertex, the subsample vertex fewest rings away (ties: the first reached).
 std::vector<int> nearest_subsample_vertex(const TriMesh& mesh, const std::vector<int>& S) {
   const int n = mesh.num_vertices();
   std::vector<int> owner(n, -1), queue;
@@ -696,13 +696,19 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
         // Fewer tears bought with more distortion is a different map, not a mended one
         // (FAUST tr_reg_000: its reflection polished tears 18 edges at 0.0047 of the diameter;
         // turned the keeping way, 4 edges at 0.0116, a leg swap).
-        const double polished_distortion = mean_sample_distortion(solver, fps, final_map),
-                     retry_distortion = retry_seams < seams ? mean_sample_distortion(solver, fps, retry) : 0;
-        logf(options.log,
-             "spectral refinement: symmetry %zu turned the other way tears %d edges, mean distortion %.5f of the "
-             "diameter (%.5f before)",
-             k, retry_seams, retry_distortion / fps.D.maxCoeff(), polished_distortion / fps.D.maxCoeff());
-        if (retry_seams < seams && retry_distortion <= polished_distortion) {
+        logf(options.log, "spectral refinement: symmetry %zu turned the other way tears %d edges", k, retry_seams);
+        bool no_more_distorted = false;
+        if (retry_seams < seams) {
+          const double polished_distortion = mean_sample_distortion(solver, fps, final_map),
+                       retry_distortion = mean_sample_distortion(solver, fps, retry);
+          no_more_distorted = retry_distortion <= polished_distortion;
+          logf(options.log,
+               "spectral refinement: symmetry %zu turned the other way: mean distortion %.5f of the diameter "
+               "(%.5f before)%s",
+               k, retry_distortion / fps.D.maxCoeff(), polished_distortion / fps.D.maxCoeff(),
+               no_more_distorted ? "" : ", refused");
+        }
+        if (retry_seams < seams && no_more_distorted) {
           final_map.swap(retry);
           seams = retry_seams;
           second_choice_taken = seams <= seam_limit;

@@ -185,12 +185,7 @@ Built build_symmetry(Context& c, const std::vector<int>& image_vertices, double 
       return probe_distortion > reject_above ? Built::kRejectedByProbe : Built::kDuplicate;
     }
     go.max_iterations = c.options.gmds_iterations - go.max_iterations;
-    if (go.max_iterations > 0) {
-      GmdsResult g = refine_gmds(c.cache, c.fps.D, images, W, go);
-      images = g.images;
-      const size_t n = g.stress.size();
-      if (n >= 6) logf(c.options.log, "  stress rate last 5 steps: %.5f", (g.stress[n-6] - g.stress[n-1]) / g.stress[n-1] / 5);
-    }
+    if (go.max_iterations > 0) images = refine_gmds(c.cache, c.fps.D, images, W, go).images;
   }
   measure_refined(c, images, s);
   return Built::kRefined;
@@ -516,9 +511,9 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, const SymmetryOptions&
   result.refined_candidates = refined_count;
   result.timings_s["completion"] = seconds_since(t);
 
-  // The kept maps only: GMDS goes on until the stress settles (a near-continuous symmetry
-  // converges slowly: cone3's turns on its 6k copy are at 0.005 of the diameter after 30
-  // steps, 0.001 after 60), with the candidates' budget spent on the search.
+  // The kept maps only: GMDS goes on, over-relaxed, until the stress settles (a near-continuous
+  // symmetry converges slowly: cone3's turns on its 6k copy are at 0.005 of the diameter after
+  // the search's 30 steps, 0.0002 settled).
   t = Clock::now();
   if (options.refine && options.gmds_settle_iterations > 0) {
     const Eigen::MatrixXd W = gaussian_stress_weights(fps.D, options.gmds_weight_sigma * result.diameter);
