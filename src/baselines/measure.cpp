@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MPL-2.0
 // Dense maps of any method -> SymmetryResult, measured as detect_symmetries measures its own,
 // and the nearest-row search shared by the spectral baselines.
+#include "../detail/sample_pair_distortion.hpp"
 #include "isosym/baselines.hpp"
 #include "isosym/gmds.hpp"
 #include "isosym/sampling.hpp"
@@ -175,15 +176,9 @@ SymmetryResult measure_symmetries(const GeodesicSolver& solver, const FarthestPo
     for (int y : imgs) s.sample_images.push_back(vertex_point(mesh, y));
     MatrixXfR I = solver.distance_matrix(imgs);
     // Eq. 8 over sample pairs: |d(x_i, x_j) - d(g(x_i), g(x_j))|, max and mean.
-    double sum = 0;
-    for (int i = 0; i < M; ++i)
-      for (int j = 0; j < M; ++j) {
-        if (i == j) continue;
-        const double e = std::abs(double(I(i, imgs[j])) - fps.D(i, j));
-        s.distortion_max = std::max(s.distortion_max, e);
-        sum += e;
-      }
-    s.distortion_mean = M > 1 ? sum / (double(M) * (M - 1)) : 0;
+    const detail::PairDistortion e = detail::sample_pair_distortion(I, imgs, fps.D);
+    s.distortion_max = e.max;
+    s.distortion_mean = e.mean;
     s.local_asymmetry = local_asymmetry(fps.maps, I, map, &s.global_asymmetry);
     s.orientation_reversing = reverses_orientation(mesh, normals, fps, map);
     s.seam_edges = map_seam_edges(mesh, map, options.seam_jump);

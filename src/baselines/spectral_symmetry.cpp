@@ -4,6 +4,7 @@
 #include "../detail/closest_point.hpp"
 #include "../detail/detection_record.hpp"
 #include "../detail/drop_distorted_maps.hpp"
+#include "../detail/sample_pair_distortion.hpp"
 #include "../detail/stage_log.hpp"
 #include "isosym/baselines.hpp"
 #include "isosym/gmds.hpp"
@@ -312,13 +313,7 @@ double mean_sample_distortion(const GeodesicSolver& solver, const FarthestPointS
                               const std::vector<int>& map) {
   std::vector<int> imgs;
   for (int x : fps.samples) imgs.push_back(map[x]);
-  const MatrixXfR I = solver.distance_matrix(imgs);
-  const int M = static_cast<int>(imgs.size());
-  double sum = 0;
-  for (int i = 0; i < M; ++i)
-    for (int j = 0; j < M; ++j)
-      if (i != j) sum += std::abs(double(I(i, imgs[j])) - fps.D(i, j));
-  return M > 1 ? sum / (double(M) * (M - 1)) : 0;
+  return detail::sample_pair_distortion(solver.distance_matrix(imgs), imgs, fps.D).mean;
 }
 
 // For every vertex, the subsample vertex fewest rings away (ties: the first reached).
