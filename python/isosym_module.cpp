@@ -113,11 +113,13 @@ PYBIND11_MODULE(isosym, m) {
   m.def("detect", [](const MatrixV& V, const MatrixF& F, const std::string& method, int samples,
                      int candidates, double accept_cap, double accept_relative, unsigned seed,
                      int simplify_above, int simplified_vertices, double accept_fallback_cap,
-                     int gmds_settle_iterations) {
+                     int gmds_settle_iterations, int larger_copy_vertices) {
     const TriMesh mesh = mesh_of(V, F);
     MethodOptions mo;
     mo.simplify_above = simplify_above;
     mo.simplified_vertices = simplified_vertices;
+    if (larger_copy_vertices < 0) throw InvalidInput("detect: larger_copy_vertices must be >= 0");
+    mo.larger_copy_vertices = larger_copy_vertices;
     mo.isosym.samples = samples;
     mo.isosym.candidates = candidates;
     mo.isosym.accept_cap = accept_cap;
@@ -139,11 +141,13 @@ PYBIND11_MODULE(isosym, m) {
         py::arg("simplified_vertices") = MethodOptions{}.simplified_vertices,
         py::arg("accept_fallback_cap") = SymmetryOptions{}.accept_fallback_cap,
         py::arg("gmds_settle_iterations") = SymmetryOptions{}.gmds_settle_iterations,
+        py::arg("larger_copy_vertices") = MethodOptions{}.larger_copy_vertices,
         "Finds the intrinsic symmetries and their group, as `isosym detect`: a dict with "
         "'symmetries' (identity first; kind, order, distortions / diameter, dense 'map', "
         "'local_asymmetry'), 'group' (name, order, generators, cayley), 'diameter', 'timings_s', "
         "'detected_on_vertices' (a mesh above simplify_above vertices is detected on a simplified "
-        "copy of simplified_vertices and the maps carried back; 0: detected on the mesh itself), "
+        "copy of simplified_vertices and the maps carried back, on one of larger_copy_vertices when the "
+        "copies show nothing but the identity; 0: detected on the mesh itself), "
         "'warnings' (one line each, e.g. a map dropped because it carried back from the copy as junk).");
 
   m.def("cut_geodesic_ball", [](const MatrixV& V, const MatrixF& F, int vertex, double radius) {

@@ -67,6 +67,8 @@ TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
   EXPECT_EQ(p["zoomout"]["retry_turned_the_other_way"].get<bool>(), true);
   EXPECT_EQ(p["zoomout"]["keep_seamless_detected"].get<bool>(), true);
   EXPECT_EQ(p["even_copy_retry"].get<bool>(), true);
+  EXPECT_EQ(p["larger_copy_vertices"].get<int>(), 8000);
+  EXPECT_EQ(p["simplified_vertices"].get<int>(), 5000);
   EXPECT_EQ(p["epsilon_retry_factor"].get<double>(), 3.0);
   EXPECT_EQ(p["zoomout"]["mend_radii_over_covering_radius"].size(), 4u);
   EXPECT_EQ(p["max_refined"].get<int>(), 32);
@@ -125,6 +127,10 @@ TEST(DetectCli, RequireSymmetryAndBadInput) {
       run_cli("detect " + off + " --out " + dir.file("d5") + " -q --gmds-settle-iterations -1", dir);
   EXPECT_NE(negative.code, 0);
   EXPECT_NE(negative.err.find("--gmds-settle-iterations"), std::string::npos) << negative.err;
+  const CliRun negative_copy =
+      run_cli("detect " + off + " --out " + dir.file("d6") + " -q --larger-copy-vertices -1", dir);
+  EXPECT_NE(negative_copy.code, 0);
+  EXPECT_NE(negative_copy.err.find("--larger-copy-vertices"), std::string::npos) << negative_copy.err;
   // Nothing passes the cap; the least distorted map, accepted under the fallback cap, forms no
   // group with the identity and goes.
   const CliRun logged = run_cli("detect " + off + " --out " + dir.file("d4") + " -q -v", dir);

@@ -418,6 +418,35 @@ TEST(MultiresolutionRealData, ConeWithNothingFoundOnTheFirstCopyIsDetectedOnAnEv
   for (const auto& e : score.elements) EXPECT_LT(e.error.d_c, 0.006);
 }
 
+// TOSCA's gorilla_02 Loop-subdivided (20k vertices): on both 5k copies its best candidates sit
+// at 0.01602-0.01604 of the diameter, just above the fallback cap (0.016), and nothing but the
+// identity is kept; on the 5k original they are at 0.0155. On an 8000-vertex copy its reflection
+// is accepted (measured d_C 0.0265; 0.0268 on the 5k original, whose ground truth is far from
+// isometric).
+TEST(MultiresolutionRealData, GorillaWithNothingFoundOnBothCopiesIsDetectedOnALargerCopy) {
+  ISOSYM_REQUIRE_SHARED(test::tosca_gorilla("8_gorilla_02"));
+  const test::SubdividedShape s = test::loop_subdivided_gorilla("8_gorilla_02");
+  MethodOptions two_copies;
+  two_copies.larger_copy_vertices = 0;
+  const SymmetryResult before = detect_symmetries_with("isosym", s.mesh, two_copies);
+  const SymmetryResult r = detect_symmetries_with("isosym", s.mesh);
+  std::printf("gorilla_02 at %d vertices: two copies %s (on %d), with the larger copy %s (on %d)\n",
+              s.mesh.num_vertices(), before.group.name.c_str(), before.detected_on_vertices, r.group.name.c_str(),
+              r.detected_on_vertices);
+  EXPECT_EQ(before.group.name, "C1");
+  EXPECT_EQ(r.group.name, "C2");
+  EXPECT_GT(r.detected_on_vertices, 7000);
+  EXPECT_LT(r.detected_on_vertices, 9000);
+  bool says_so = false;
+  for (const std::string& w : r.warnings) says_so = says_so || w.find("larger copy") != std::string::npos;
+  EXPECT_TRUE(says_so);
+  ASSERT_EQ(r.symmetries.size(), 2u);
+  ASSERT_TRUE(r.symmetries[1].orientation_reversing);
+  const CorrespondenceError e = evaluate_map(GeodesicSolver(s.mesh), r.symmetries[1].map, s.truth, r.diameter);
+  std::printf("gorilla_02 reflection: d_C %.5f\n", e.d_c);
+  EXPECT_LE(e.d_c, 0.03);
+}
+
 // Two plates touching at one corner (a non-manifold vertex): simplified and detected without
 // error, the copy still one piece.
 TEST(Multiresolution, NonManifoldVertexIsSimplifiedAndDetected) {

@@ -31,6 +31,11 @@ SubdividedShape loop_subdivided_faust(const std::string& name) {
   return loop_subdivided(faust(name), shared_data("faust_r_bcicp/Dataset/FAUST/vtx_5k/corres/"), name);
 }
 
+SubdividedShape loop_subdivided_gorilla(const std::string& name) {
+  return loop_subdivided(tosca_gorilla(name), shared_data("tosca_r_bcicp/Dataset/TOSCA_nonIsometric/vtx_5k/corres/"),
+                         name);
+}
+
 MatrixV grid_vertices(int nx, int ny, double w, double h) {
   MatrixV V((nx + 1) * (ny + 1), 3);
   for (int j = 0; j <= ny; ++j)

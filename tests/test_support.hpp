@@ -22,6 +22,10 @@ inline std::string tosca(const std::string& name) {
 inline std::string faust(const std::string& name) {
   return shared_data("faust_r_bcicp/Dataset/FAUST/vtx_5k/" + name + ".off");
 }
+/// TOSCA's non-isometric gorillas ("8_gorilla_01", "8_gorilla_02").
+inline std::string tosca_gorilla(const std::string& name) {
+  return shared_data("tosca_r_bcicp/Dataset/TOSCA_nonIsometric/vtx_5k/" + name + ".off");
+}
 
 #define ISOSYM_REQUIRE_SHARED(path)                                                          \
   do {                                                                                       \
@@ -38,6 +42,8 @@ struct SubdividedShape {
 SubdividedShape loop_subdivided_tosca(const std::string& name);
 /// The same for a FAUST shape; call after ISOSYM_REQUIRE_SHARED(faust(name)).
 SubdividedShape loop_subdivided_faust(const std::string& name);
+/// The same for a gorilla; call after ISOSYM_REQUIRE_SHARED(tosca_gorilla(name)).
+SubdividedShape loop_subdivided_gorilla(const std::string& name);
 
 /// Flat grid on [0,w]x[0,h] with n x k cells, diagonals alternating (no preferred direction).
 MatrixV grid_vertices(int nx, int ny, double w, double h);

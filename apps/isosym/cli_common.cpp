@@ -133,12 +133,17 @@ void add_simplify_options(CLI::App& cmd, int& simplify_above, int& simplified_ve
       ->capture_default_str();
 }
 
-void add_even_copy_option(CLI::App& cmd, bool& even_copy_retry) {
+void add_copy_retry_options(CLI::App& cmd, bool& even_copy_retry, int& larger_copy_vertices) {
   cmd.add_flag_callback(
       "--no-even-copy", [&even_copy_retry] { even_copy_retry = false; },
       "Keep the first simplified copy's result even when maps carried back from it are dropped (by "
       "default the mesh is simplified again, shortest edges first, and that result kept if more "
       "symmetries survive)");
+  cmd.add_option("--larger-copy-vertices", larger_copy_vertices,
+                 "When the simplified copies show nothing but the identity, detect once more on a copy of this many "
+                 "vertices (0 = never)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
 }
 
 void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {

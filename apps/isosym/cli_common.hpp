@@ -70,8 +70,8 @@ void add_zoomout_options(CLI::App& cmd, isosym::ZoomOutOptions& options);
 void add_symmetry_options(CLI::App& cmd, isosym::SymmetryOptions& options);
 /// --simplify-above, --simplified-vertices (as MethodOptions' fields of those names).
 void add_simplify_options(CLI::App& cmd, int& simplify_above, int& simplified_vertices);
-/// --no-even-copy (MethodOptions::even_copy_retry).
-void add_even_copy_option(CLI::App& cmd, bool& even_copy_retry);
+/// --no-even-copy, --larger-copy-vertices (MethodOptions::even_copy_retry, larger_copy_vertices).
+void add_copy_retry_options(CLI::App& cmd, bool& even_copy_retry, int& larger_copy_vertices);
 /// Registers `detect` (full symmetry detection with report files).
 void add_detect_commands(CLI::App& app);
 /// Registers `eval-dataset` (detect + evaluate over ../shared/data).

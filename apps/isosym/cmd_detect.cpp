@@ -47,7 +47,7 @@ void add_detect_commands(CLI::App& app) {
       ->capture_default_str();
   add_zoomout_options(*cmd, mo->zoomout);
   add_simplify_options(*cmd, mo->simplify_above, mo->simplified_vertices);
-  add_even_copy_option(*cmd, mo->even_copy_retry);
+  add_copy_retry_options(*cmd, mo->even_copy_retry, mo->larger_copy_vertices);
   cmd->add_option("--canonical-samples", mo->canonical.samples,
                   "canonical: samples embedded by SMACOF")
       ->capture_default_str();
@@ -116,7 +116,9 @@ void add_detect_commands(CLI::App& app) {
         {"dense_neighbors", opts->dense_neighbors},
         {"seed", opts->seed},
         {"simplify_above", mo->simplify_above},
+        {"simplified_vertices", mo->simplified_vertices},
         {"even_copy_retry", mo->even_copy_retry},
+        {"larger_copy_vertices", mo->larger_copy_vertices},
         {"detected_on_vertices", r.detected_on_vertices > 0 ? r.detected_on_vertices : mesh.num_vertices()}};
     if (*method == "isosym" || *method == "zoomout") {
       const ZoomOutOptions& z = mo->zoomout;

@@ -355,6 +355,9 @@ struct MethodOptions {
   /// simplified once more, shortest edges first (CollapseCost::kEdgeLength), and that copy's
   /// result is kept if more symmetries survive (SHREC'07 tables Loop-subdivided: C1 -> C2×C2).
   bool even_copy_retry = true;
+  /// When both copies keep nothing but the identity, the mesh is simplified once more to this
+  /// many vertices (if it has more), and that result kept if it finds more. 0: never.
+  int larger_copy_vertices = 8000;
 };
 
 /// "isosym" (detect_symmetries, then refine_symmetries_spectrally: the default pipeline),

@@ -171,6 +171,33 @@ SymmetryResult detect_symmetries_with(const std::string& method, const TriMesh& 
       }
       r.timings_s["total"] = seconds_since(t_all);
     }
+    if (r.symmetries.size() <= 1 && options.larger_copy_vertices > options.simplified_vertices &&
+        mesh.num_vertices() > options.larger_copy_vertices) {
+      // A reflection can sit just above the acceptance cap on both copies and just under it on
+      // a finer one: TOSCA gorilla_02 Loop-subdivided (20k vertices), its best candidates at
+      // 0.01602-0.01604 of the diameter on the 5k copies (cap 0.016; 0.0155 on the 5k original),
+      // C2 at d_C 0.0265 on an 8000-vertex copy. Only a shape that showed nothing pays for it.
+      detail::logf(options.isosym.log,
+                   "transfer: nothing but the identity kept from the %d-vertex copies; simplifying to %d vertices",
+                   options.simplified_vertices, options.larger_copy_vertices);
+      const auto t_larger = Clock::now();
+      const std::optional<TriMesh> larger = simplified_copy(mesh, options.larger_copy_vertices,
+                                                            options.larger_copy_vertices, &why);
+      if (larger) {
+        t_simplify = seconds_since(t_larger);
+        int dropped_larger = 0;
+        SymmetryResult third = detect_on_copy(*larger, dropped_larger);
+        detail::logf(options.isosym.log, "transfer: the %d-vertex copy keeps %zu symmetries (%d dropped)",
+                     larger->num_vertices(), third.symmetries.size(), dropped_larger);
+        if (third.symmetries.size() > r.symmetries.size()) {
+          third.warnings.push_back("detected on a larger copy (" + std::to_string(larger->num_vertices()) +
+                                   " vertices): the " + std::to_string(options.simplified_vertices) +
+                                   "-vertex copies showed nothing but the identity");
+          r = std::move(third);
+        }
+      }
+      r.timings_s["total"] = seconds_since(t_all);
+    }
     return r;
   }
   if (method == "isosym-gmds") return detect_symmetries(mesh, options.isosym, progress);

@@ -68,6 +68,11 @@ rs = isosym.detect(V, F, simplify_above=1000, simplified_vertices=1500)
 check(1400 <= rs["detected_on_vertices"] <= 1600, "simplified to %d vertices" % rs["detected_on_vertices"])
 check(rs["group"]["name"] == "D5" and len(rs["symmetries"]) == 10,
       "simplified pentapus: %s with %d maps" % (rs["group"]["name"], len(rs["symmetries"])))
+try:
+    isosym.detect(V, F, larger_copy_vertices=-1)
+    check(False, "negative larger_copy_vertices rejected")
+except ValueError as e:
+    check("larger_copy_vertices" in str(e), "negative larger_copy_vertices rejected: %s" % e)
 diag = np.linalg.norm(V.max(0) - V.min(0))
 worst = max(min(np.mean(np.linalg.norm(V[s["map"]] - V[np.asarray(e)], axis=1)) for e in exact)
             for s in rs["symmetries"])
