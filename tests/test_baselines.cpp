@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <numeric>
 #include <set>
@@ -725,6 +726,31 @@ TEST(BaselineHybridRealData, IncompleteSetLosesItsMapOfUndeterminedOrder) {
   int undetermined = 0;
   for (const auto& x : kept.symmetries) undetermined += x.order == 0;
   EXPECT_EQ(undetermined, 1);
+}
+
+// SHREC'07 octopus 124 searched wider than the defaults (ε retry at 3.5 R, relative acceptance
+// 1.7): one map's polish tears nothing before the orientation repair and 43 edges after it, and
+// its detected map tears none, so it goes to the mending, which measured distances from the
+// pre-repair map's tears, of which there are none: the geodesic solver threw ("no source
+// given") and the whole detection failed. That map is now kept as polished before the repair.
+TEST(BaselineHybridRealData, MapTornOnlyByTheOrientationRepairIsKeptAsPolished) {
+  const std::string path =
+      test::shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/Meshes/124.off");
+  ISOSYM_REQUIRE_SHARED(path);
+  const TriMesh mesh = read_mesh(path);
+  SymmetryOptions wider;
+  wider.epsilon_retry_factor = 3.5;
+  wider.accept_relative = 1.7;
+  const SymmetryResult detected = detect_symmetries(mesh, wider);
+  std::string log;
+  ZoomOutOptions logged;
+  logged.log = [&](const std::string& line) { log += line + "\n"; };
+  SymmetryResult polished;
+  ASSERT_NO_THROW(polished = refine_symmetries_spectrally(mesh, detected, logged));
+  EXPECT_NE(log.find("none before the orientation repair: kept so"), std::string::npos) << log;
+  const int seam_limit = static_cast<int>(std::lround(ZoomOutOptions{}.seam_max_edges * mesh.num_vertices() / 5000.0));
+  ASSERT_GT(polished.symmetries.size(), 1u);
+  for (size_t k = 1; k < polished.symmetries.size(); ++k) EXPECT_LE(polished.symmetries[k].seam_edges, seam_limit) << k;
 }
 
 // FAUST tr_reg_000 with its reflection settled by 60 plain GMDS steps (not the default 30

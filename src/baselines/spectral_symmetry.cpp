@@ -722,8 +722,17 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
         int mended_seams = detected_seams, reverted = n;
         double radius_used = -1;
         for (const std::vector<int>* polished : {&unrepaired, &final_map}) {
-          const Eigen::VectorXd from_tears =
-              solver.distances_from(map_seam_vertices(mesh, *polished, options.measure.seam_jump));
+          const std::vector<int> tears = map_seam_vertices(mesh, *polished, options.measure.seam_jump);
+          if (tears.empty()) {
+            // The orientation repair tore what the polish had left whole (SHREC'07 octopus 124 at
+            // --epsilon-retry-factor 3.5 --accept-relative 1.7): the polished map needs no mending.
+            mended = *polished;
+            mended_seams = 0;
+            reverted = 0;
+            radius_used = 0;
+            break;
+          }
+          const Eigen::VectorXd from_tears = solver.distances_from(tears);
           for (const double factor : options.mend_radii) {
             std::vector<int> m = *polished;
             int moved = 0;
@@ -743,7 +752,10 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
             break;
           }
         }
-        if (radius_used >= 0)
+        if (radius_used == 0 && reverted == 0)
+          logf(options.log, "spectral refinement: symmetry %zu tears %d edges polished, none before the orientation repair: kept so",
+               k, seams);
+        else if (radius_used >= 0)
           logf(options.log,
                "spectral refinement: symmetry %zu tears %d edges polished, %d detected: mended, %d vertices within %.2f R of the tears take their detected image (%d torn)",
                k, seams, detected_seams, reverted, radius_used, mended_seams);
