@@ -596,6 +596,19 @@ int recovered_symmetries(const TriMesh& mesh, const SymmetryResult& r,
   }
   return static_cast<int>(recovered.size());
 }
+
+// The default polish of a detection, with its log.
+struct LoggedPolish {
+  SymmetryResult polished;
+  std::string log;
+};
+LoggedPolish polish_logged(const TriMesh& mesh, const SymmetryResult& detected) {
+  LoggedPolish p;
+  ZoomOutOptions logged;
+  logged.log = [&p](const std::string& line) { p.log += line + "\n"; };
+  p.polished = refine_symmetries_spectrally(mesh, detected, logged);
+  return p;
+}
 }  // namespace
 
 // Issue 6: all ten elements of D5 on the bent pentapus (the same intrinsic shape as the flat
@@ -648,10 +661,7 @@ TEST(BaselineHybridRealData, PolishDropsAMapThatIsNoHomeomorphism) {
   unsettled.gmds_settle_iterations = 0;
   const SymmetryResult detected = detect_symmetries(mesh, unsettled);
   ASSERT_EQ(detected.symmetries.size(), 3u);
-  std::string log;
-  ZoomOutOptions logged;
-  logged.log = [&](const std::string& line) { log += line + "\n"; };
-  const SymmetryResult polished = refine_symmetries_spectrally(mesh, detected, logged);
+  const auto [polished, log] = polish_logged(mesh, detected);
   EXPECT_EQ(polished.group.name, "C2");
   ASSERT_EQ(polished.symmetries.size(), 2u);
   EXPECT_TRUE(polished.symmetries[1].orientation_reversing);
@@ -709,10 +719,7 @@ TEST(BaselineHybridRealData, IncompleteSetLosesItsMapOfUndeterminedOrder) {
   SymmetryOptions longer;
   longer.gmds_iterations = 60;
   const SymmetryResult detected = detect_symmetries(mesh, longer);
-  std::string log;
-  ZoomOutOptions logged;
-  logged.log = [&](const std::string& line) { log += line + "\n"; };
-  const SymmetryResult polished = refine_symmetries_spectrally(mesh, detected, logged);
+  const auto [polished, log] = polish_logged(mesh, detected);
   EXPECT_NE(detected.group.name, "incomplete");
   EXPECT_EQ(polished.group.name, "C2");
   ASSERT_EQ(polished.symmetries.size(), 2u);
@@ -742,12 +749,10 @@ TEST(BaselineHybridRealData, MapTornOnlyByTheOrientationRepairIsKeptAsPolished) 
   wider.epsilon_retry_factor = 3.5;
   wider.accept_relative = 1.7;
   const SymmetryResult detected = detect_symmetries(mesh, wider);
-  std::string log;
-  ZoomOutOptions logged;
-  logged.log = [&](const std::string& line) { log += line + "\n"; };
-  SymmetryResult polished;
-  ASSERT_NO_THROW(polished = refine_symmetries_spectrally(mesh, detected, logged));
-  EXPECT_NE(log.find("none before the orientation repair: kept so"), std::string::npos) << log;
+  LoggedPolish p;
+  ASSERT_NO_THROW(p = polish_logged(mesh, detected));
+  const SymmetryResult& polished = p.polished;
+  EXPECT_NE(p.log.find("none before the orientation repair: kept so"), std::string::npos) << p.log;
   const int seam_limit = static_cast<int>(std::lround(ZoomOutOptions{}.seam_max_edges * mesh.num_vertices() / 5000.0));
   ASSERT_GT(polished.symmetries.size(), 1u);
   for (size_t k = 1; k < polished.symmetries.size(); ++k) EXPECT_LE(polished.symmetries[k].seam_edges, seam_limit) << k;
@@ -766,10 +771,7 @@ TEST(BaselineHybridRealData, RetryTurnedTheOtherWayIsRefusedWhenMoreDistorted) {
   plain_settling.gmds_settle_iterations = 60;
   plain_settling.gmds_settle_step_scale = 1.0;
   const SymmetryResult detected = detect_symmetries(mesh, plain_settling);
-  std::string log;
-  ZoomOutOptions logged;
-  logged.log = [&](const std::string& line) { log += line + "\n"; };
-  const SymmetryResult polished = refine_symmetries_spectrally(mesh, detected, logged);
+  const auto [polished, log] = polish_logged(mesh, detected);
   EXPECT_NE(log.find("turned the other way tears 4 edges"), std::string::npos) << log;
   EXPECT_NE(log.find(", refused"), std::string::npos) << log;
   EXPECT_NE(log.find("mended"), std::string::npos) << log;
