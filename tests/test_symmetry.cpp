@@ -14,6 +14,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 using namespace isosym;
 using namespace isosym::test;
@@ -305,7 +306,11 @@ TEST(SymmetryRealData, OctopusWithUnequalLegsIsSearchedAgainWithAWiderEpsilon) {
   SymmetryOptions o;
   std::string log;
   o.log = [&log](const std::string& line) { log += line + "\n"; };
-  const SymmetryResult r = detect_symmetries(mesh, o);
+  int samplings = 0;
+  const SymmetryResult r = detect_symmetries(mesh, o, [&samplings](std::string_view stage, double) {
+    samplings += stage == "sampling";
+    return true;
+  });
   std::printf("octopus 124: %s at 2.5 R, %s (%zu maps) with the retry, epsilon %.3f R\n", narrow.group.name.c_str(),
               r.group.name.c_str(), r.symmetries.size(), r.epsilon / r.covering_radius);
   EXPECT_EQ(narrow.group.name, "C1");
@@ -314,6 +319,15 @@ TEST(SymmetryRealData, OctopusWithUnequalLegsIsSearchedAgainWithAWiderEpsilon) {
   EXPECT_NEAR(r.epsilon, 3.0 * r.covering_radius, 1e-9 * r.diameter);
   EXPECT_FALSE(r.symmetries[1].orientation_reversing);  // the half turn
   EXPECT_GT(r.timings_s.at("epsilon_retry"), 0);
+  // The retry reuses the samples, descriptors and cached distance maps: one sampling, and the
+  // same maps as a search at 3 R from the start.
+  EXPECT_EQ(samplings, 1);
+  SymmetryOptions at_three;
+  at_three.epsilon_factor = 3.0;
+  at_three.epsilon_retry_factor = 0;
+  const SymmetryResult direct = detect_symmetries(mesh, at_three);
+  ASSERT_EQ(direct.symmetries.size(), r.symmetries.size());
+  for (size_t k = 0; k < r.symmetries.size(); ++k) EXPECT_EQ(direct.symmetries[k].map, r.symmetries[k].map) << k;
   // An explicit ε is used as given.
   SymmetryOptions fixed;
   fixed.epsilon_relative = narrow.epsilon / narrow.diameter;

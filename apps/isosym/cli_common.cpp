@@ -188,6 +188,10 @@ void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
                  "GMDS steps per refined candidate (the first 6 of them a probe)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd.add_option("--probe-factor", options.probe_factor,
+                 "A candidate still above this many times --accept-cap after the probe's GMDS steps is dropped unrefined")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd.add_option("--gmds-settle-iterations", options.gmds_settle_iterations,
                  "Further GMDS steps (over-relaxed, until the stress settles) for each kept symmetry (0: none)")
       ->check(CLI::NonNegativeNumber)

@@ -108,6 +108,8 @@ void add_detect_commands(CLI::App& app) {
         {"max_rejections", opts->max_rejections},
         {"refine", opts->refine},
         {"gmds_iterations", opts->gmds_iterations},
+        {"gmds_probe_iterations", opts->gmds_probe_iterations},
+        {"probe_factor", opts->probe_factor},
         {"gmds_settle_iterations", opts->gmds_settle_iterations},
         {"gmds_settle_tolerance", opts->gmds_settle_tolerance},
         {"gmds_settle_step_scale", opts->gmds_settle_step_scale},

@@ -237,14 +237,38 @@ int nearest_symmetry(Context& c, const std::vector<int>& imgs, const std::vector
 
 namespace {
 
-SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, const SymmetryOptions& options,
+// What the search at any ε shares: the geodesic solver, the samples, their descriptors and the
+// vertex distance maps computed so far (a retry at a wider ε reuses them all).
+struct PreparedShape {
+  explicit PreparedShape(const TriMesh& mesh) : solver(mesh), cache(solver) {}
+  GeodesicSolver solver;
+  DistanceMapCache cache;
+  FarthestPointSamples fps;
+  Eigen::MatrixXd E;  // histogram distances between the samples
+  double diameter = 0;
+  double t_sampling = 0, t_descriptors = 0;
+};
+
+void prepare_shape(const TriMesh& mesh, const SymmetryOptions& options, const ProgressFn& progress,
+                   PreparedShape& p);
+
+SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepared, const SymmetryOptions& options,
                                      const ProgressFn& progress);
 
 }  // namespace
 
 SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& options,
                                  const ProgressFn& progress) {
-  SymmetryResult result = detect_at_one_epsilon(mesh, options, progress);
+  if (mesh.num_components() != 1)
+    throw InvalidInput("detect: the mesh has " + std::to_string(mesh.num_components()) +
+                       " components; geodesics need one (use the largest component)");
+  const auto t_all = Clock::now();
+  PreparedShape prepared(mesh);
+  prepare_shape(mesh, options, progress, prepared);
+  SymmetryResult result = detect_at_one_epsilon(mesh, prepared, options, progress);
+  result.timings_s["sampling"] = prepared.t_sampling;
+  result.timings_s["descriptors"] = prepared.t_descriptors;
+  result.timings_s["total"] = seconds_since(t_all);
   const bool epsilon_from_factor = options.epsilon < 0 && options.epsilon_relative < 0;
   if (result.symmetries.size() > 1 || !epsilon_from_factor || options.max_symmetries < 2 ||
       !(options.epsilon_retry_factor > options.epsilon_factor))
@@ -253,7 +277,9 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
        options.epsilon_retry_factor);
   SymmetryOptions wider = options;
   wider.epsilon_factor = options.epsilon_retry_factor;
-  SymmetryResult second = detect_at_one_epsilon(mesh, wider, progress);
+  SymmetryResult second = detect_at_one_epsilon(mesh, prepared, wider, progress);
+  second.timings_s["sampling"] = prepared.t_sampling;
+  second.timings_s["descriptors"] = prepared.t_descriptors;
   const double first_total = result.timings_s["total"];
   if (second.symmetries.size() == 1) {
     result.timings_s["epsilon_retry"] = second.timings_s["total"];
@@ -267,34 +293,38 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
 
 namespace {
 
-SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, const SymmetryOptions& options,
-                                     const ProgressFn& progress) {
-  SymmetryResult result;
-  const auto t_all = Clock::now();
-  if (mesh.num_components() != 1)
-    throw InvalidInput("detect: the mesh has " + std::to_string(mesh.num_components()) +
-                       " components; geodesics need one (use the largest component)");
-  GeodesicSolver solver(mesh);
-  DistanceMapCache cache(solver);
-
+void prepare_shape(const TriMesh& mesh, const SymmetryOptions& options, const ProgressFn& progress,
+                   PreparedShape& p) {
   auto t = Clock::now();
   const int M = std::min(options.samples, mesh.num_vertices());
   report_progress(progress, "sampling", 0);
-  const FarthestPointSamples fps = farthest_point_samples(solver, M, {}, progress);
-  result.samples = fps.samples;
-  result.sample_distances = fps.D;
-  result.sample_maps = fps.maps;
-  result.covering_radius = fps.covering_radius;
-  result.diameter = std::max(fps.D.maxCoeff(), double(fps.maps.maxCoeff()));
-  result.timings_s["sampling"] = seconds_since(t);
-  for (int i = 0; i < M; ++i) cache.insert(fps.samples[i], fps.maps.row(i).data());
+  p.fps = farthest_point_samples(p.solver, M, {}, progress);
+  p.diameter = std::max(p.fps.D.maxCoeff(), double(p.fps.maps.maxCoeff()));
+  for (int i = 0; i < M; ++i) p.cache.insert(p.fps.samples[i], p.fps.maps.row(i).data());
+  p.t_sampling = seconds_since(t);
 
   t = Clock::now();
   HistogramOptions ho;
   ho.bins = options.histogram_bins;
-  const Eigen::MatrixXd H = distance_histograms(fps.maps, mesh.vertex_areas(), result.diameter, ho);
-  const Eigen::MatrixXd E = histogram_distances(H);
-  result.timings_s["descriptors"] = seconds_since(t);
+  const Eigen::MatrixXd H = distance_histograms(p.fps.maps, mesh.vertex_areas(), p.diameter, ho);
+  p.E = histogram_distances(H);
+  p.t_descriptors = seconds_since(t);
+}
+
+SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepared, const SymmetryOptions& options,
+                                     const ProgressFn& progress) {
+  SymmetryResult result;
+  const auto t_all = Clock::now();
+  const GeodesicSolver& solver = prepared.solver;
+  DistanceMapCache& cache = prepared.cache;
+  const FarthestPointSamples& fps = prepared.fps;
+  const Eigen::MatrixXd& E = prepared.E;
+  result.samples = fps.samples;
+  result.sample_distances = fps.D;
+  result.sample_maps = fps.maps;
+  result.covering_radius = fps.covering_radius;
+  result.diameter = prepared.diameter;
+  auto t = Clock::now();
 
   const double R = fps.covering_radius;
   result.epsilon = options.epsilon >= 0            ? options.epsilon
