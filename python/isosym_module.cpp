@@ -268,6 +268,31 @@ PYBIND11_MODULE(isosym, m) {
         "as isosym's own reflection would be: the d_C the pipeline's last stage makes of the "
         "right answer.");
 
+  m.def("reflection_fixed_curve", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& map, int samples) {
+    const TriMesh mesh = mesh_of(V, F);
+    if (samples < 1) throw InvalidInput("reflection_fixed_curve: samples must be >= 1");
+    FixedCurve curve;
+    {
+      py::gil_scoped_release release;
+      const GeodesicSolver solver(mesh);
+      const FarthestPointSamples fps = farthest_point_samples(solver, std::min(samples, mesh.num_vertices()));
+      curve = reflection_fixed_curve(mesh, fps.samples, fps.maps, map);
+    }
+    Eigen::MatrixXi segments(static_cast<Eigen::Index>(curve.segments.size()), 2);
+    for (size_t k = 0; k < curve.segments.size(); ++k)
+      segments.row(static_cast<Eigen::Index>(k)) << curve.segments[k][0], curve.segments[k][1];
+    py::dict out;
+    out["points"] = curve.points;
+    out["segments"] = segments;
+    out["components"] = curve.components;
+    out["length"] = curve.length;
+    out["side"] = curve.side;
+    return out;
+  }, py::arg("V"), py::arg("F"), py::arg("map"), py::arg("samples") = 128,
+        "The fixed curve of a reflection given as a dense map (a body's midline): 'points' (on edges), "
+        "'segments' (index pairs), 'components', 'length', and 'side' per vertex (odd under the map; its "
+        "zero level is the curve), from `samples` farthest-point samples' distance maps.");
+
   m.def("evaluate_landmarks", [](const MatrixV& V, const MatrixF& F, const std::vector<std::vector<int>>& maps,
                                  const std::string& vts, const std::string& sym_info, int shape_class,
                                  double diameter) {

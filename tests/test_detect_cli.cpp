@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "io_test_helpers.hpp"
 #include "isosym/io.hpp"
@@ -96,6 +97,23 @@ TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
   const std::string asym = iotest::read_raw(dir.file("d/" + syms[1]["asymmetry"].get<std::string>()));
   EXPECT_EQ(std::count(asym.begin(), asym.end(), '\n'), n);
   EXPECT_EQ(read_mesh(dir.file("d/symmetry_1.ply")).num_vertices(), n);
+  // The reflection's fixed curve: a closed midline on the plane x = 0, written as an OBJ polyline.
+  EXPECT_FALSE(syms[0].contains("fixed_curve"));
+  const nlohmann::json& curve = syms[1]["fixed_curve"];
+  EXPECT_EQ(curve["components"].get<int>(), 1);
+  EXPECT_GT(curve["length_over_diameter"].get<double>(), 0.5);
+  const std::string obj = iotest::read_raw(dir.file("d/" + curve["file"].get<std::string>()));
+  std::istringstream lines(obj);
+  std::string tag;
+  int points = 0;
+  double worst_x = 0;
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream fields(line);
+    double x = 0;
+    if (fields >> tag >> x && tag == "v") ++points, worst_x = std::max(worst_x, std::abs(x));
+  }
+  EXPECT_EQ(points, curve["points"].get<int>());
+  EXPECT_LT(worst_x, 1e-6);
   EXPECT_EQ(r["group"]["name"], "C2");
   EXPECT_EQ(r["group"]["cayley"], nlohmann::json::parse("[[0, 1], [1, 0]]"));
   EXPECT_GT(r["timings_s"]["total"].get<double>(), 0);

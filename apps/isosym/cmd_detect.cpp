@@ -2,6 +2,7 @@
 // `isosym detect`: full symmetry detection, written as report.json, maps, asymmetry, PLY.
 #include "cli_common.hpp"
 #include "isosym/baselines.hpp"
+#include "isosym/sampling.hpp"
 #include "isosym/symmetry.hpp"
 
 #include <cmath>
@@ -140,6 +141,13 @@ void add_detect_commands(CLI::App& app) {
                                          {"seam_max_edges_at_5000_vertices", z.seam_max_edges},
                                          {"seam_jump", z.measure.seam_jump}};
     }
+    // The reflections' fixed curves read the samples' distance maps (every method but the
+    // baselines' own samplings keeps them).
+    std::vector<int> curve_samples = r.samples;
+    MatrixXfR curve_maps = r.sample_maps;
+    if (curve_samples.empty()) curve_samples = farthest_point_samples(solver, std::min(128, mesh.num_vertices())).samples;
+    if (curve_maps.rows() != static_cast<Eigen::Index>(curve_samples.size()) || curve_maps.cols() != mesh.num_vertices())
+      curve_maps = solver.distance_matrix(curve_samples);
     nlohmann::json list = nlohmann::json::array();
     for (size_t k = 0; k < r.symmetries.size(); ++k) {
       const Symmetry& s = r.symmetries[k];
@@ -167,6 +175,16 @@ void add_detect_commands(CLI::App& app) {
                       {"map", map_file},
                       {"asymmetry", asym_file},
                       {"ply", ply_file}});
+      if (s.kind == "reflection") {
+        const FixedCurve curve = reflection_fixed_curve(mesh, curve_samples, curve_maps, s.map);
+        const std::string curve_file = "fixed_curve_" + std::to_string(k) + ".obj";
+        write_polyline_obj((fs::path(*out) / curve_file).string(), curve.points, curve.segments);
+        list.back()["fixed_curve"] = {{"file", curve_file},
+                                      {"length_over_diameter", curve.length / r.diameter},
+                                      {"length_raw", curve.length},
+                                      {"components", curve.components},
+                                      {"points", curve.points.rows()}};
+      }
     }
     report["symmetries"] = list;
     report["group"] = group_json(r.group);

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,11 @@ void write_mesh(const std::string& path, const MatrixV& V, const MatrixF& F,
 
 /// Writes `text` to `path` atomically (temporary file in the same folder, then rename).
 void write_text_file(const std::string& path, const std::string& text);
+
+/// Writes a polyline as OBJ (`v` lines, then `l a b` per segment, 1-based), atomically: e.g.
+/// a reflection's fixed curve (FixedCurve). \throws IOError when the file cannot be written.
+void write_polyline_obj(const std::string& path, const MatrixV& points,
+                        const std::vector<std::array<int, 2>>& segments);
 
 /// Writes a float32 matrix as a NumPy .npy file (C order), atomically.
 void write_npy(const std::string& path, const MatrixXfR& matrix);

@@ -8,6 +8,7 @@
 #include "isosym/group.hpp"
 #include "isosym/mesh.hpp"
 
+#include <array>
 #include <functional>
 #include <map>
 #include <memory>
@@ -291,5 +292,36 @@ int map_seam_edges(const TriMesh& mesh, const std::vector<int>& map, double jump
 /// \throws InvalidInput as map_seam_edges.
 std::vector<int> map_seam_vertices(const TriMesh& mesh, const std::vector<int>& map,
                                    double jump_edge_lengths = 8.0);
+
+struct FixedCurveOptions {
+  /// The side is read from the samples at least this fraction of the largest sample-to-image
+  /// distance from their image (near the curve a sample's image is too close to tell).
+  double side_fraction = 0.5;
+  /// One-ring averages of the side function before its zero level is taken.
+  int smoothing_iterations = 3;
+  /// Pieces shorter than this fraction of the longest are dropped: islands where the map is
+  /// noisy (a reflection of a sphere-like surface fixes one closed curve; of a genus-g one, at
+  /// most g + 1).
+  double min_piece_fraction = 0.1;
+};
+
+/// The fixed set of a reflection g: its intrinsic symmetry curve (a body's midline).
+struct FixedCurve {
+  MatrixV points;                             ///< on mesh edges
+  std::vector<std::array<int, 2>> segments;   ///< pairs of indices into points, one per face crossed
+  int components = 0;                         ///< connected pieces kept (a closed midline: 1)
+  double length = 0;                          ///< absolute units
+  /// Per vertex: mean over the side samples x of d(x, g(v)) - d(x, v). g negates it (for an
+  /// isometric involution), so its sign says which side a vertex is on; the curve is its zero level.
+  Eigen::VectorXd side;
+  std::vector<int> side_samples;              ///< indices into the samples that set the side
+};
+
+/// The zero level of FixedCurve::side, by marching triangles. samples, sample_maps: the
+/// farthest-point samples and their distance maps (SymmetryResult::samples, sample_maps);
+/// map: the reflection's dense map. For a map that is not a reflection the curve means little.
+/// \throws InvalidInput when the sizes disagree or an index is out of range.
+FixedCurve reflection_fixed_curve(const TriMesh& mesh, const std::vector<int>& samples, const MatrixXfR& sample_maps,
+                                  const std::vector<int>& map, const FixedCurveOptions& options = {});
 
 }  // namespace isosym

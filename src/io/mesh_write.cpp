@@ -126,4 +126,14 @@ void write_text_file(const std::string& path, const std::string& text) {
   io_detail::write_atomically(path, [&](std::ostream& out) { out << text; });
 }
 
+void write_polyline_obj(const std::string& path, const MatrixV& points,
+                        const std::vector<std::array<int, 2>>& segments) {
+  io_detail::write_atomically(path, [&](std::ostream& out) {
+    for (Eigen::Index p = 0; p < points.rows(); ++p)
+      out << "v " << format_double(points(p, 0)) << ' ' << format_double(points(p, 1)) << ' '
+          << format_double(points(p, 2)) << '\n';
+    for (const auto& s : segments) out << "l " << s[0] + 1 << ' ' << s[1] + 1 << '\n';
+  });
+}
+
 }  // namespace isosym

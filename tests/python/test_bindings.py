@@ -121,6 +121,18 @@ except ValueError as err:
 # Partial symmetry: the humanoid without its left leg drops the right leg's partnerless part.
 V, F, maps = isosym.make_shape("humanoid")
 mirror = maps[1]
+
+# The mirror's fixed curve: one closed midline on the plane x = 0, the side odd under the map.
+c = isosym.reflection_fixed_curve(V, F, mirror)
+check(c["components"] == 1 and len(c["segments"]) > 50,
+      "fixed curve: %d piece(s), %d segments" % (c["components"], len(c["segments"])))
+check(np.abs(c["points"][:, 0]).max() < 1e-9, "fixed curve on the mirror plane: |x| <= %.2g" % np.abs(c["points"][:, 0]).max())
+check(np.allclose(c["side"], -c["side"][mirror]), "fixed curve: the side function is odd under the mirror")
+try:
+    isosym.reflection_fixed_curve(V, F, mirror[:10])
+    check(False, "a map of the wrong size rejected")
+except ValueError as err:
+    check("entries" in str(err), "fixed curve: a map of the wrong size raises ValueError: %s" % err)
 foot = int(np.argmin(np.where(V[:, 0] < 0, V[:, 2], np.inf)))
 Vc, Fc, new_to_old = isosym.cut_geodesic_ball(V, F, foot, 0.35)
 old_to_new = -np.ones(len(V), dtype=int)

@@ -1,0 +1,121 @@
+// SPDX-License-Identifier: MPL-2.0
+// The fixed set of a reflection (its intrinsic symmetry curve: a body's midline), as the zero
+// level of a function the reflection negates.
+#include "isosym/symmetry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace isosym {
+
+namespace {
+
+int find_root(std::vector<int>& parent, int a) {
+  while (parent[a] != a) a = parent[a] = parent[parent[a]];
+  return a;
+}
+
+}  // namespace
+
+FixedCurve reflection_fixed_curve(const TriMesh& mesh, const std::vector<int>& samples, const MatrixXfR& sample_maps,
+                                  const std::vector<int>& map, const FixedCurveOptions& options) {
+  const int n = mesh.num_vertices();
+  const int M = static_cast<int>(samples.size());
+  if (static_cast<int>(map.size()) != n)
+    throw InvalidInput("reflection_fixed_curve: the map has " + std::to_string(map.size()) + " entries, the mesh " +
+                       std::to_string(n) + " vertices");
+  for (int g : map)
+    if (g < 0 || g >= n) throw InvalidInput("reflection_fixed_curve: image " + std::to_string(g) + " out of range");
+  if (M == 0 || sample_maps.rows() != M || sample_maps.cols() != n)
+    throw InvalidInput("reflection_fixed_curve: " + std::to_string(M) + " samples, " +
+                       std::to_string(sample_maps.rows()) + " by " + std::to_string(sample_maps.cols()) +
+                       " sample maps");
+  FixedCurve curve;
+  // For an isometric involution g, d(x, g(v)) - d(x, v) changes sign under v -> g(v) and
+  // vanishes where g(v) = v. Summed over the samples on one side (those far from their image,
+  // on the side of the sample farthest from its own), it is positive on that side.
+  const auto across = [&](int i, int v) { return double(sample_maps(i, map[v])) - double(sample_maps(i, v)); };
+  int farthest = 0;
+  for (int i = 1; i < M; ++i)
+    if (sample_maps(i, map[samples[i]]) > sample_maps(farthest, map[samples[farthest]])) farthest = i;
+  const double reach = sample_maps(farthest, map[samples[farthest]]);
+  for (int i = 0; i < M; ++i) {
+    const double own = sample_maps(i, map[samples[i]]);
+    if (own >= options.side_fraction * reach && across(farthest, samples[i]) > 0) curve.side_samples.push_back(i);
+  }
+  curve.side = Eigen::VectorXd::Zero(n);
+  for (int v = 0; v < n; ++v) {
+    double sum = 0;
+    for (int i : curve.side_samples) sum += across(i, v);
+    curve.side[v] = sum / std::max<size_t>(1, curve.side_samples.size());
+  }
+  // The map is noisy where it nearly fixes a vertex (near the curve g(v) jumps between
+  // neighbours), which leaves small islands of the wrong sign: the exact side is odd under g,
+  // so its noise is halved by taking the odd part, and then smoothed over one-rings.
+  {
+    Eigen::VectorXd odd(n);
+    for (int v = 0; v < n; ++v) odd[v] = 0.5 * (curve.side[v] - curve.side[map[v]]);
+    curve.side = odd;
+    const auto& off = mesh.vv_offsets();
+    const auto& nbr = mesh.vertex_neighbors();
+    for (int it = 0; it < options.smoothing_iterations; ++it) {
+      Eigen::VectorXd next(n);
+      for (int v = 0; v < n; ++v) {
+        double sum = curve.side[v];
+        for (int e = off[v]; e < off[v + 1]; ++e) sum += curve.side[nbr[e]];
+        next[v] = sum / (1 + off[v + 1] - off[v]);
+      }
+      curve.side.swap(next);
+    }
+  }
+  // Marching triangles on the linear interpolation of `side`: one point per edge whose ends
+  // differ in sign (a zero counts as positive, so each face crossed has two such edges).
+  const auto positive = [&](int v) { return curve.side[v] >= 0; };
+  std::vector<int> point_of_edge(mesh.num_edges(), -1);
+  std::vector<Eigen::RowVector3d> points;
+  for (int e = 0; e < mesh.num_edges(); ++e) {
+    const auto [a, b] = mesh.edges()[e];
+    if (positive(a) == positive(b)) continue;
+    const double t = curve.side[a] / (curve.side[a] - curve.side[b]);
+    point_of_edge[e] = static_cast<int>(points.size());
+    points.push_back((1 - t) * mesh.V().row(a) + t * mesh.V().row(b));
+  }
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    int ends[2], count = 0;
+    for (int k = 0; k < 3; ++k) {
+      const int p = point_of_edge[mesh.face_edge(f, k)];
+      if (p >= 0 && count < 2) ends[count++] = p;
+    }
+    if (count == 2) curve.segments.push_back({ends[0], ends[1]});
+  }
+  // Pieces, and the islands among them dropped.
+  const int P = static_cast<int>(points.size());
+  std::vector<int> parent(P);
+  std::iota(parent.begin(), parent.end(), 0);
+  for (const auto& s : curve.segments) parent[find_root(parent, s[0])] = find_root(parent, s[1]);
+  std::vector<double> piece_length(P, 0.0);
+  for (const auto& s : curve.segments) piece_length[find_root(parent, s[0])] += (points[s[0]] - points[s[1]]).norm();
+  const double longest = P > 0 ? *std::max_element(piece_length.begin(), piece_length.end()) : 0.0;
+  std::vector<int> new_index(P, -1);
+  std::vector<Eigen::RowVector3d> kept;
+  for (int p = 0; p < P; ++p) {
+    const int root = find_root(parent, p);
+    if (piece_length[root] < options.min_piece_fraction * longest) continue;
+    new_index[p] = static_cast<int>(kept.size());
+    kept.push_back(points[p]);
+    if (root == p) ++curve.components;
+  }
+  std::vector<std::array<int, 2>> segments;
+  for (const auto& s : curve.segments) {
+    if (new_index[s[0]] < 0) continue;
+    segments.push_back({new_index[s[0]], new_index[s[1]]});
+    curve.length += (points[s[0]] - points[s[1]]).norm();
+  }
+  curve.segments.swap(segments);
+  curve.points.resize(static_cast<Eigen::Index>(kept.size()), 3);
+  for (size_t p = 0; p < kept.size(); ++p) curve.points.row(static_cast<Eigen::Index>(p)) = kept[p];
+  return curve;
+}
+
+}  // namespace isosym

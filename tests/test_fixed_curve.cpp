@@ -1,0 +1,158 @@
+// SPDX-License-Identifier: MPL-2.0
+// A reflection's fixed curve (its intrinsic symmetry curve): on exact mirrors it lies on the
+// mirror plane; on TOSCA it parts the ground truth's left and right.
+#include "isosym/baselines.hpp"
+#include "isosym/eval.hpp"
+#include "isosym/io.hpp"
+#include "isosym/shapes.hpp"
+#include "isosym/symmetry.hpp"
+#include "io_test_helpers.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+using namespace isosym;
+
+namespace {
+
+// The plane an exact mirror permutation reflects across: the vertices' midpoints with their
+// images lie on it, the normal along the widest vertex-to-image offset.
+struct Plane {
+  Eigen::RowVector3d point, normal;
+  double distance(const Eigen::RowVector3d& q) const { return std::abs((q - point).dot(normal)); }
+};
+Plane mirror_plane(const MatrixV& V, const std::vector<int>& permutation) {
+  Plane p;
+  p.point.setZero();
+  int widest = 0;
+  for (int v = 0; v < V.rows(); ++v) {
+    p.point += 0.5 * (V.row(v) + V.row(permutation[v]));
+    if ((V.row(v) - V.row(permutation[v])).norm() > (V.row(widest) - V.row(permutation[widest])).norm()) widest = v;
+  }
+  p.point /= double(V.rows());
+  p.normal = (V.row(widest) - V.row(permutation[widest])).normalized();
+  return p;
+}
+
+// Largest distance of the curve's points from the plane, in mean edge lengths.
+double worst_offset_in_edges(const TriMesh& mesh, const FixedCurve& curve, const Plane& plane) {
+  double worst = 0;
+  for (Eigen::Index p = 0; p < curve.points.rows(); ++p) worst = std::max(worst, plane.distance(curve.points.row(p)));
+  return worst / mesh.edge_lengths().mean();
+}
+
+}  // namespace
+
+TEST(FixedCurve, HumanoidMidlineLiesOnItsMirrorPlane) {
+  const GeneratedShape shape = make_humanoid();
+  const TriMesh mesh(shape.V, shape.F);
+  const SymmetryResult r = detect_symmetries_with("isosym", mesh);
+  ASSERT_EQ(r.group.name, "C2");
+  ASSERT_EQ(r.symmetries[1].kind, "reflection");
+  const FixedCurve curve = reflection_fixed_curve(mesh, r.samples, r.sample_maps, r.symmetries[1].map);
+  const Plane plane = mirror_plane(mesh.V(), shape.symmetries.at(1));
+  const double offset = worst_offset_in_edges(mesh, curve, plane);
+  std::printf("humanoid: %d piece(s), %zu segments, length %.3f of the diameter, worst offset %.3f edges\n",
+              curve.components, curve.segments.size(), curve.length / r.diameter, offset);
+  EXPECT_EQ(curve.components, 1);
+  EXPECT_LT(offset, 0.5);
+  // A closed loop round the body: every point ends two segments.
+  std::vector<int> ends(curve.points.rows(), 0);
+  for (const auto& s : curve.segments) ++ends[s[0]], ++ends[s[1]];
+  for (int e : ends) EXPECT_EQ(e, 2);
+  // The side function is odd under the map and parts the mirror's two halves.
+  int wrong = 0, counted = 0;
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    EXPECT_NEAR(curve.side[v], -curve.side[r.symmetries[1].map[v]], 1e-9);
+    if (plane.distance(mesh.V().row(v)) < 2 * mesh.edge_lengths().mean()) continue;
+    ++counted;
+    wrong += (curve.side[v] > 0) != ((mesh.V().row(v) - plane.point).dot(plane.normal) > 0) ? 1 : 0;
+  }
+  EXPECT_TRUE(wrong == 0 || wrong == counted) << wrong << " of " << counted;
+}
+
+TEST(FixedCurve, PentapusReflectionsCrossTheirPlanes) {
+  const GeneratedShape shape = make_pentapus();
+  const TriMesh mesh(shape.V, shape.F);
+  const SymmetryResult r = detect_symmetries_with("isosym", mesh);
+  ASSERT_EQ(r.group.name, "D5");
+  int reflections = 0;
+  for (const Symmetry& s : r.symmetries) {
+    if (s.kind != "reflection") continue;
+    ++reflections;
+    const FixedCurve curve = reflection_fixed_curve(mesh, r.samples, r.sample_maps, s.map);
+    // The exact reflection nearest the detected one.
+    double best = 1e300;
+    size_t nearest = 0;
+    for (size_t k = 1; k < shape.symmetries.size(); ++k) {
+      double sum = 0;
+      for (int v = 0; v < mesh.num_vertices(); ++v) sum += (mesh.V().row(s.map[v]) - mesh.V().row(shape.symmetries[k][v])).norm();
+      if (sum < best) best = sum, nearest = k;
+    }
+    const double offset = worst_offset_in_edges(mesh, curve, mirror_plane(mesh.V(), shape.symmetries[nearest]));
+    std::printf("pentapus reflection %zu: %d piece(s), worst offset %.3f edges\n", nearest, curve.components, offset);
+    EXPECT_EQ(curve.components, 1);
+    EXPECT_LT(offset, 1.5);
+  }
+  EXPECT_EQ(reflections, 5);
+}
+
+// On michael0 the ground-truth pairs that are well apart lie on either side of the curve,
+// and the curve is one closed midline.
+TEST(FixedCurveRealData, MichaelMidlinePartsTheGroundTruthPairs) {
+  const std::string path = test::tosca("michael0");
+  ISOSYM_REQUIRE_SHARED(path);
+  const TriMesh mesh = read_mesh(path);
+  const std::string corres = test::shared_data("tosca_r_bcicp/Dataset/TOSCA_Isometric/vtx_5k/corres/");
+  const GroundTruthPairs gt =
+      read_ground_truth_pairs(corres + "michael0.vts", corres + "michael0.sym.vts", mesh.num_vertices());
+  const SymmetryResult r = detect_symmetries_with("isosym", mesh);
+  ASSERT_GT(r.symmetries.size(), 1u);
+  ASSERT_EQ(r.symmetries[1].kind, "reflection");
+  const FixedCurve curve = reflection_fixed_curve(mesh, r.samples, r.sample_maps, r.symmetries[1].map);
+  const GeodesicSolver solver(mesh);
+  int apart = 0, parted = 0;
+  for (size_t k = 0; k < gt.src.size(); ++k) {
+    const double d = solver.distances_from({gt.src[k]})[gt.dst[k]];
+    if (d < 2 * r.covering_radius) continue;
+    ++apart;
+    parted += (curve.side[gt.src[k]] > 0) != (curve.side[gt.dst[k]] > 0);
+  }
+  std::printf("michael0: %d piece(s), length %.3f of the diameter; %d of %d ground-truth pairs 2 R apart parted\n",
+              curve.components, curve.length / r.diameter, parted, apart);
+  EXPECT_EQ(curve.components, 1);
+  ASSERT_GT(apart, 100);
+  EXPECT_GE(parted, 0.99 * apart);
+}
+
+TEST(FixedCurve, BadInputIsRejectedAndTheObjRoundTrips) {
+  const GeneratedShape shape = make_humanoid();
+  const TriMesh mesh(shape.V, shape.F);
+  const std::vector<int> samples = {0, 1, 2};
+  const GeodesicSolver solver(mesh);
+  const MatrixXfR maps = solver.distance_matrix(samples);
+  EXPECT_THROW(reflection_fixed_curve(mesh, samples, maps, std::vector<int>(3, 0)), InvalidInput);
+  std::vector<int> out_of_range = shape.symmetries.at(1);
+  out_of_range[0] = mesh.num_vertices();
+  EXPECT_THROW(reflection_fixed_curve(mesh, samples, maps, out_of_range), InvalidInput);
+  EXPECT_THROW(reflection_fixed_curve(mesh, samples, MatrixXfR(2, mesh.num_vertices()), shape.symmetries.at(1)),
+               InvalidInput);
+  const FixedCurve curve = reflection_fixed_curve(mesh, samples, maps, shape.symmetries.at(1));
+  iotest::TempDir dir;
+  const std::string file = dir.file("curve.obj");
+  write_polyline_obj(file, curve.points, curve.segments);
+  std::ifstream in(file);
+  std::string line;
+  int v = 0, l = 0;
+  while (std::getline(in, line)) {
+    v += line.rfind("v ", 0) == 0;
+    l += line.rfind("l ", 0) == 0;
+  }
+  EXPECT_EQ(v, curve.points.rows());
+  EXPECT_EQ(l, static_cast<int>(curve.segments.size()));
+  EXPECT_GT(l, 0);
+}
