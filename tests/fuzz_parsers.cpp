@@ -257,3 +257,44 @@ TEST(FuzzParsers, ObjWithNormals) { fuzz_format("normals.obj", true, 5); }
 TEST(FuzzParsers, ColouredOff) { fuzz_format("coff.off", true, 6); }
 TEST(FuzzParsers, OutlineText) { fuzz_format("square.txt", true, 7); }
 TEST(FuzzParsers, OutlineSvg) { fuzz_format("square.svg", true, 8); }
+
+// The fixed-curve polyline reader (isosym report reads DIR/fixed_curve_K.obj).
+TEST(FuzzParsers, PolylineObj) {
+  TempDir dir;
+  MatrixV points(5, 3);
+  points << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0.5, 0.5, 1;
+  const std::vector<std::array<int, 2>> segments = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {0, 4}};
+  const std::string base_path = dir.file("base.obj");
+  write_polyline_obj(base_path, points, segments);
+  const Polyline back = read_polyline_obj(base_path);
+  ASSERT_EQ(back.points.rows(), 5);
+  EXPECT_TRUE(back.points.isApprox(points));
+  EXPECT_EQ(back.segments, segments);
+  const std::string base = read_raw(base_path);
+  std::mt19937 rng(9);
+  int accepted = 0, rejected = 0;
+  for (int i = 0; i < mutants_per_format(); ++i) {
+    const std::string path = write_raw(dir.file(iotest::numbered("p", i, ".obj")), mutate(base, rng, ".obj"));
+    try {
+      const Polyline p = read_polyline_obj(path);
+      EXPECT_TRUE(p.points.allFinite());
+      for (const auto& s : p.segments)
+        for (int e : s) {
+          EXPECT_GE(e, 0);
+          EXPECT_LT(e, p.points.rows());
+        }
+      ++accepted;
+    } catch (const isosym::Error& e) {
+      ++rejected;
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(path), std::string::npos) << "message does not name the file: " << msg;
+      EXPECT_EQ(msg.find('\n'), std::string::npos) << "message is not one line: " << msg;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "polyline mutant " << i << ": non-isosym exception " << e.what() << "; kept as "
+                    << keep_failure(path, "polyline.obj", i);
+    }
+    std::filesystem::remove(path);
+  }
+  EXPECT_GT(rejected, 0);
+  EXPECT_GT(accepted, 0);
+}

@@ -68,6 +68,15 @@ void write_text_file(const std::string& path, const std::string& text);
 void write_polyline_obj(const std::string& path, const MatrixV& points,
                         const std::vector<std::array<int, 2>>& segments);
 
+struct Polyline {
+  MatrixV points;
+  std::vector<std::array<int, 2>> segments;  ///< 0-based pairs into points
+};
+/// Reads the `v` and `l` lines of an OBJ polyline (an `l` with k points gives k - 1 segments;
+/// other lines are skipped). \throws InvalidInput naming the file and line on a malformed
+/// number or an index out of range; IOError when it cannot be read.
+Polyline read_polyline_obj(const std::string& path);
+
 /// Writes a float32 matrix as a NumPy .npy file (C order), atomically.
 void write_npy(const std::string& path, const MatrixXfR& matrix);
 /// Reads a float32 / float64 2-D .npy (C order) into a float matrix.

@@ -3,10 +3,13 @@
 #include "io/file_util.hpp"
 #include "isosym/io.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cctype>
 #include <charconv>
+#include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -207,6 +210,65 @@ void write_value_file(const std::string& path, const Eigen::VectorXd& values) {
     text += '\n';
   }
   write_text_file(path, text);
+}
+
+Polyline read_polyline_obj(const std::string& path) {
+  io_detail::checked_file_size(path);
+  std::ifstream in(path);
+  if (!in) throw IOError(path + ": cannot open file");
+  std::vector<Eigen::RowVector3d> points;
+  std::vector<long long> line_indices;  // 1-based, checked once every point is read
+  std::vector<long> line_of;
+  std::string line;
+  for (long line_no = 1; std::getline(in, line); ++line_no) {
+    std::istringstream fields(line);
+    std::string tag;
+    if (!(fields >> tag) || tag[0] == '#') continue;
+    const auto bad = [&](const std::string& what) {
+      return InvalidInput(path + ": " + what + " (line " + std::to_string(line_no) + ")");
+    };
+    if (tag == "v") {
+      Eigen::RowVector3d p;
+      std::string token;
+      for (int k = 0; k < 3; ++k) {
+        if (!(fields >> token)) throw bad("a point needs three coordinates");
+        char* end = nullptr;
+        p[k] = std::strtod(token.c_str(), &end);
+        if (end == token.c_str() || *end != '\0' || !std::isfinite(p[k]))
+          throw bad("not a number: '" + io_detail::printable(token) + "'");
+      }
+      points.push_back(p);
+    } else if (tag == "l") {
+      std::vector<long long> chain;
+      std::string token;
+      while (fields >> token) {
+        const std::string index = token.substr(0, token.find('/'));  // "l 1/1 2/2" carries texture indices
+        long long v = 0;
+        const auto r = std::from_chars(index.data(), index.data() + index.size(), v);
+        if (r.ec != std::errc() || r.ptr != index.data() + index.size() || index.empty() || v < 1)
+          throw bad("not a point index: '" + io_detail::printable(token) + "'");
+        chain.push_back(v);
+      }
+      if (chain.size() < 2) throw bad("a line needs two points");
+      for (size_t k = 0; k + 1 < chain.size(); ++k) {
+        line_indices.push_back(chain[k]);
+        line_indices.push_back(chain[k + 1]);
+        line_of.push_back(line_no);
+      }
+    }
+  }
+  if (in.bad()) throw IOError(path + ": read error");
+  Polyline out;
+  out.points.resize(static_cast<Eigen::Index>(points.size()), 3);
+  for (size_t p = 0; p < points.size(); ++p) out.points.row(static_cast<Eigen::Index>(p)) = points[p];
+  for (size_t k = 0; k < line_of.size(); ++k) {
+    const long long a = line_indices[2 * k], b = line_indices[2 * k + 1];
+    if (a > static_cast<long long>(points.size()) || b > static_cast<long long>(points.size()))
+      throw InvalidInput(path + ": point index " + std::to_string(std::max(a, b)) + " out of range (" +
+                         std::to_string(points.size()) + " points; line " + std::to_string(line_of[k]) + ")");
+    out.segments.push_back({static_cast<int>(a - 1), static_cast<int>(b - 1)});
+  }
+  return out;
 }
 
 }  // namespace isosym

@@ -291,6 +291,19 @@ ReportResult write_report(const std::string& dir_string, const ReportOptions& op
           for (float x : a) asym_max = std::max(asym_max, double(x));
           data["asymmetry"] = float_array(a);
         }
+        // A reflection's fixed curve, as segment end points for the viewer.
+        if (s.contains("fixed_curve") && s["fixed_curve"].contains("file")) {
+          const fs::path curve_file = dir / s["fixed_curve"]["file"].get<std::string>();
+          if (fs::is_regular_file(curve_file, ec)) {
+            const Polyline curve = read_polyline_obj(curve_file.string());
+            std::vector<float> ends;
+            ends.reserve(6 * curve.segments.size());
+            for (const auto& seg : curve.segments)
+              for (int e : seg)
+                for (int c = 0; c < 3; ++c) ends.push_back(static_cast<float>(curve.points(e, c)));
+            data["curve"] = float_array(ends);
+          }
+        }
         const std::string file = "symmetry_" + std::to_string(k) + ".js";
         write_data_script(dir / kDataDir / file, "symmetry_" + std::to_string(k), data);
         add_file(data_rel(file));

@@ -173,6 +173,13 @@ try {
     const options = await page.$$eval('#symmetry-select option', (os) => os.map((o) => o.value));
     check(options.length >= rep.minSymmetries, `${options.length} symmetries in the selector (expected >= ${rep.minSymmetries})`);
     await page.screenshot({ path: join(out, 'screenshots', `${rep.name}.png`) });
+    // A reflection shows its fixed curve; other maps none.
+    const shown = await page.evaluate(() => ({
+      kind: (window.ISOSYM_DATA.meta.symmetries[window.isosymViewer.state().symmetry] || {}).kind,
+      segments: Number(document.body.dataset.curveSegments),
+    }));
+    if (shown.kind === 'reflection') check(shown.segments > 20, `the reflection's fixed curve is drawn (${shown.segments} segments)`);
+    else check(shown.segments === 0, `a ${shown.kind} draws no fixed curve`);
 
     // Another symmetry: other colours.
     const other = options.find((v) => v !== String(state.symmetry));

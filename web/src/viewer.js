@@ -150,7 +150,10 @@ function initView() {
     g.computeVertexNormals();
     const colors = new Float32Array(n * 3);
     g.setAttribute('color', new THREE.BufferAttribute(colors, 3));
-    const mat = new THREE.MeshLambertMaterial({ vertexColors: true, side: THREE.DoubleSide });
+    // Pushed back a little in depth, so that curves drawn on the surface stay in front of it.
+    const mat = new THREE.MeshLambertMaterial({
+      vertexColors: true, side: THREE.DoubleSide, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1,
+    });
     return new THREE.Mesh(g, mat);
   }
   const main = makeMesh();
@@ -184,7 +187,7 @@ function initView() {
 
   const controls = new OrbitControls(camera, renderer.domElement);
   controls.enableDamping = false;
-  view = { renderer, scene, camera, controls, main, ref, base, n, frame, gap, frames: 0 };
+  view = { renderer, scene, camera, controls, main, ref, base, n, frame, gap, frames: 0, curve: null };
   controls.addEventListener('change', render);
   window.addEventListener('resize', () => { resize(); fit(); render(); });
   resize();
@@ -255,18 +258,33 @@ async function update() {
     return;
   }
   const base = view.base;
+  if (view.curve) {
+    view.main.remove(view.curve);
+    view.curve.geometry.dispose();
+    view.curve = null;
+  }
+  let curveSegments = 0;
   try {
     if (usesSym) {
       const k = state.symmetry;
       const s = symmetries[k];
       const data = await load(`symmetry_${k}`, s.data);
+      if (data.curve) {
+        // The reflection's fixed curve (its intrinsic symmetry curve), on the surface.
+        const g = new THREE.BufferGeometry();
+        g.setAttribute('position', new THREE.BufferAttribute(decode(data.curve), 3));
+        view.curve = new THREE.LineSegments(g, new THREE.LineBasicMaterial({ color: 0x111111 }));
+        view.main.add(view.curve);
+        curveSegments = g.getAttribute('position').count / 2;
+      }
       if (state.mode === 'correspondence') {
         const map = decode(data.map);
         setColors((v, rgb) => {
           const w = map[v];
           rgb[0] = base[3 * w]; rgb[1] = base[3 * w + 1]; rgb[2] = base[3 * w + 2];
         });
-        caption.textContent = `${symmetryName(k)}: x has the colour of g(x)` + (state.compare ? ' (left: the shape\'s own colours)' : '');
+        caption.textContent = `${symmetryName(k)}: x has the colour of g(x)` + (state.compare ? ' (left: the shape\'s own colours)' : '') +
+          (curveSegments ? '; black: the fixed curve' : '');
         colorbar.replaceChildren(h('div', { class: 'note',
           text: `Mean distortion ${fmt(s.distortion_mean)}, max ${fmt(s.distortion_max)} (fractions of the diameter). ` +
             'Points of matching colour correspond under the selected symmetry.' }));
@@ -328,6 +346,7 @@ async function update() {
   document.body.dataset.state = 'ready';
   document.body.dataset.symmetry = String(state.symmetry);
   document.body.dataset.mode = state.mode;
+  document.body.dataset.curveSegments = String(curveSegments);
 }
 
 // ---------------------------------------------------------------- side panels
