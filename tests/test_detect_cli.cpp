@@ -114,6 +114,19 @@ TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
   }
   EXPECT_EQ(points, curve["points"].get<int>());
   EXPECT_LT(worst_x, 1e-6);
+  // Which side of it each vertex lies on: the sign follows x (one way or the other).
+  const std::string side_text = iotest::read_raw(dir.file("d/" + curve["side"].get<std::string>()));
+  std::istringstream side_values(side_text);
+  int agree = 0, counted = 0;
+  double value = 0;
+  for (int v = 0; side_values >> value; ++v) {
+    ASSERT_LT(v, n);
+    if (std::abs(shape.V(v, 0)) < 0.05) continue;
+    ++counted;
+    agree += (value > 0) == (shape.V(v, 0) > 0);
+  }
+  EXPECT_GT(counted, n / 2);
+  EXPECT_TRUE(agree == 0 || agree == counted) << agree << " of " << counted;
   EXPECT_EQ(r["group"]["name"], "C2");
   EXPECT_EQ(r["group"]["cayley"], nlohmann::json::parse("[[0, 1], [1, 0]]"));
   EXPECT_GT(r["timings_s"]["total"].get<double>(), 0);

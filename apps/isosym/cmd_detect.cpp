@@ -179,7 +179,10 @@ void add_detect_commands(CLI::App& app) {
         const FixedCurve curve = reflection_fixed_curve(mesh, curve_samples, curve_maps, s.map);
         const std::string curve_file = "fixed_curve_" + std::to_string(k) + ".obj";
         write_polyline_obj((fs::path(*out) / curve_file).string(), curve.points, curve.segments);
+        const std::string side_file = "side_" + std::to_string(k) + ".txt";
+        write_value_file((fs::path(*out) / side_file).string(), curve.side);
         list.back()["fixed_curve"] = {{"file", curve_file},
+                                      {"side", side_file},
                                       {"length_over_diameter", curve.length / r.diameter},
                                       {"length_raw", curve.length},
                                       {"components", curve.components},
