@@ -26,6 +26,14 @@ TriMesh mesh_of(const MatrixV& V, const MatrixF& F) { return TriMesh(V, F); }
 
 py::array_t<int> int_array(const std::vector<int>& v) { return py::array_t<int>(v.size(), v.data()); }
 
+// Runs fn on `count` farthest-point samples of the mesh (and their distance maps), without the GIL.
+template <typename Fn>
+auto with_samples(const TriMesh& mesh, int count, Fn fn) {
+  py::gil_scoped_release release;
+  const GeodesicSolver solver(mesh);
+  return fn(farthest_point_samples(solver, std::min(count, mesh.num_vertices())));
+}
+
 py::dict result_dict(const SymmetryResult& r) {
   py::list syms;
   for (const Symmetry& s : r.symmetries) {
@@ -271,13 +279,9 @@ PYBIND11_MODULE(isosym, m) {
   m.def("reflection_fixed_curve", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& map, int samples) {
     const TriMesh mesh = mesh_of(V, F);
     if (samples < 1) throw InvalidInput("reflection_fixed_curve: samples must be >= 1");
-    FixedCurve curve;
-    {
-      py::gil_scoped_release release;
-      const GeodesicSolver solver(mesh);
-      const FarthestPointSamples fps = farthest_point_samples(solver, std::min(samples, mesh.num_vertices()));
-      curve = reflection_fixed_curve(mesh, fps.samples, fps.maps, map);
-    }
+    const FixedCurve curve = with_samples(mesh, samples, [&](const FarthestPointSamples& fps) {
+      return reflection_fixed_curve(mesh, fps.samples, fps.maps, map);
+    });
     Eigen::MatrixXi segments(static_cast<Eigen::Index>(curve.segments.size()), 2);
     for (size_t k = 0; k < curve.segments.size(); ++k)
       segments.row(static_cast<Eigen::Index>(k)) << curve.segments[k][0], curve.segments[k][1];
@@ -292,6 +296,25 @@ PYBIND11_MODULE(isosym, m) {
         "The fixed curve of a reflection given as a dense map (a body's midline): 'points' (on edges), "
         "'segments' (index pairs), 'components', 'length', and 'side' per vertex (odd under the map; its "
         "zero level is the curve), from `samples` farthest-point samples' distance maps.");
+
+  m.def("rotation_fixed_points", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& map, int samples) {
+    const TriMesh mesh = mesh_of(V, F);
+    if (samples < 1) throw InvalidInput("rotation_fixed_points: samples must be >= 1");
+    const std::vector<FixedPoint> points = with_samples(mesh, samples, [&](const FarthestPointSamples& fps) {
+      return rotation_fixed_points(mesh, fps.samples, fps.maps, map, fps.covering_radius);
+    });
+    py::list out;
+    for (const FixedPoint& p : points) {
+      py::dict d;
+      d["vertex"] = p.vertex;
+      d["moved"] = p.moved;
+      d["region_vertices"] = p.region_vertices;
+      out.append(d);
+    }
+    return out;
+  }, py::arg("V"), py::arg("F"), py::arg("map"), py::arg("samples") = 128,
+        "The fixed points of a rotation given as a dense map (its poles), largest region first: a list of "
+        "dicts with 'vertex', 'moved' (the samples' lower bound on d(v, g(v)) there) and 'region_vertices'.");
 
   m.def("evaluate_landmarks", [](const MatrixV& V, const MatrixF& F, const std::vector<std::vector<int>>& maps,
                                  const std::string& vts, const std::string& sym_info, int shape_class,

@@ -156,3 +156,62 @@ TEST(FixedCurve, BadInputIsRejectedAndTheObjRoundTrips) {
   EXPECT_EQ(l, static_cast<int>(curve.segments.size()));
   EXPECT_GT(l, 0);
 }
+
+namespace {
+
+// Every rotation the default pipeline finds fixes two points on the coordinate axis `axis`
+// (within `tolerance` mean edges of it), one at each end; returns the rotations checked.
+int check_turns_fix_axis_ends(const TriMesh& mesh, const std::string& group, int axis, double tolerance) {
+  const SymmetryResult r = detect_symmetries_with("isosym", mesh);
+  EXPECT_EQ(r.group.name, group);
+  const double edge = mesh.edge_lengths().mean();
+  int rotations = 0;
+  for (const Symmetry& s : r.symmetries) {
+    if (s.kind != "rotation") continue;
+    ++rotations;
+    const std::vector<FixedPoint> points =
+        rotation_fixed_points(mesh, r.samples, r.sample_maps, s.map, r.covering_radius);
+    for (size_t p = 0; p < points.size(); ++p) {
+      const Eigen::RowVector3d x = mesh.V().row(points[p].vertex);
+      std::printf("turn of order %d: fixed point %zu at (%.3f, %.3f, %.3f), %d region vertices, moved %.4f of the diameter\n",
+                  s.order, p, x[0], x[1], x[2], points[p].region_vertices, points[p].moved / r.diameter);
+      Eigen::RowVector3d off_axis = x;
+      off_axis[axis] = 0;
+      EXPECT_LT(off_axis.norm(), tolerance * edge) << p;
+      EXPECT_LT(points[p].moved, 0.01 * r.diameter);
+    }
+    EXPECT_EQ(points.size(), 2u);
+    if (points.size() == 2) {  // one at each end
+      EXPECT_LT(mesh.V()(points[0].vertex, axis) * mesh.V()(points[1].vertex, axis), 0);
+    }
+  }
+  return rotations;
+}
+
+}  // namespace
+
+// The pentapus's four turns fix the centres of the body's top and bottom, on the z axis.
+TEST(FixedPoints, PentapusTurnsFixTheBodysPoles) {
+  const GeneratedShape shape = make_pentapus();
+  EXPECT_EQ(check_turns_fix_axis_ends(TriMesh(shape.V, shape.F), "D5", 2, 2.0), 4);
+}
+
+// cone3's two turns (exact vertex permutations about the y axis) fix its apex and the centre
+// of its base, both on the axis.
+TEST(FixedPointsRealData, ConeTurnsFixTheEndsOfItsAxis) {
+  const std::string path = test::shared_data("iglict_cone3/data/demo/objs/cone3.obj");
+  ISOSYM_REQUIRE_SHARED(path);
+  EXPECT_EQ(check_turns_fix_axis_ends(read_mesh(path), "D3", 1, 1.0), 2);
+}
+
+TEST(FixedPoints, BadInputIsRejected) {
+  const GeneratedShape shape = make_pentapus();
+  const TriMesh mesh(shape.V, shape.F);
+  const std::vector<int> samples = {0, 1};
+  const MatrixXfR maps = GeodesicSolver(mesh).distance_matrix(samples);
+  EXPECT_THROW(rotation_fixed_points(mesh, samples, maps, std::vector<int>(2, 0), 1.0), InvalidInput);
+  std::vector<int> bad = shape.symmetries.at(1);
+  bad[3] = -1;
+  EXPECT_THROW(rotation_fixed_points(mesh, samples, maps, bad, 1.0), InvalidInput);
+  EXPECT_THROW(rotation_fixed_points(mesh, {}, MatrixXfR(), shape.symmetries.at(1), 1.0), InvalidInput);
+}

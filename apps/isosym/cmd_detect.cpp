@@ -175,6 +175,15 @@ void add_detect_commands(CLI::App& app) {
                       {"map", map_file},
                       {"asymmetry", asym_file},
                       {"ply", ply_file}});
+      if (s.kind == "rotation") {
+        nlohmann::json points = nlohmann::json::array();
+        for (const FixedPoint& p : rotation_fixed_points(mesh, curve_samples, curve_maps, s.map, r.covering_radius))
+          points.push_back({{"vertex", p.vertex},
+                            {"position", {mesh.V()(p.vertex, 0), mesh.V()(p.vertex, 1), mesh.V()(p.vertex, 2)}},
+                            {"moved_over_diameter", p.moved / r.diameter},
+                            {"region_vertices", p.region_vertices}});
+        list.back()["fixed_points"] = points;
+      }
       if (s.kind == "reflection") {
         const FixedCurve curve = reflection_fixed_curve(mesh, curve_samples, curve_maps, s.map);
         const std::string curve_file = "fixed_curve_" + std::to_string(k) + ".obj";

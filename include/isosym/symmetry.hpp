@@ -324,4 +324,25 @@ struct FixedCurve {
 FixedCurve reflection_fixed_curve(const TriMesh& mesh, const std::vector<int>& samples, const MatrixXfR& sample_maps,
                                   const std::vector<int>& map, const FixedCurveOptions& options = {});
 
+struct FixedPointOptions {
+  /// Vertices moved by less than this many covering radii (by the samples' lower bound on
+  /// d(v, g(v))) form the regions round the fixed points.
+  double radius_factor = 2.0;
+};
+
+/// An isolated fixed point of a rotation (a pole).
+struct FixedPoint {
+  int vertex = -1;          ///< the region's vertex nearest its own image
+  double moved = 0;         ///< max over samples x of |d(x, v) - d(x, g(v))| there (<= d(v, g(v))), absolute
+  int region_vertices = 0;  ///< vertices of the region it was chosen from
+};
+
+/// The fixed points of a rotation g given as a dense map: one per connected region where the
+/// samples' lower bound on d(v, g(v)) is below FixedPointOptions::radius_factor × R, largest
+/// region first (a turn of a sphere-like surface fixes two points).
+/// \throws InvalidInput when the sizes disagree or an index is out of range.
+std::vector<FixedPoint> rotation_fixed_points(const TriMesh& mesh, const std::vector<int>& samples,
+                                              const MatrixXfR& sample_maps, const std::vector<int>& map,
+                                              double covering_radius, const FixedPointOptions& options = {});
+
 }  // namespace isosym

@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MPL-2.0
-// The fixed set of a reflection (its intrinsic symmetry curve: a body's midline), as the zero
-// level of a function the reflection negates.
+// Fixed sets: a reflection's curve (its intrinsic symmetry curve: a body's midline), as the
+// zero level of a function the reflection negates; a rotation's isolated fixed points (poles).
 #include "isosym/symmetry.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace isosym {
@@ -16,21 +17,28 @@ int find_root(std::vector<int>& parent, int a) {
   return a;
 }
 
+void check_fixed_set_input(const char* what, const TriMesh& mesh, const std::vector<int>& samples,
+                           const MatrixXfR& sample_maps, const std::vector<int>& map) {
+  const int n = mesh.num_vertices();
+  const int M = static_cast<int>(samples.size());
+  if (static_cast<int>(map.size()) != n)
+    throw InvalidInput(std::string(what) + ": the map has " + std::to_string(map.size()) + " entries, the mesh " +
+                       std::to_string(n) + " vertices");
+  for (int g : map)
+    if (g < 0 || g >= n) throw InvalidInput(std::string(what) + ": image " + std::to_string(g) + " out of range");
+  if (M == 0 || sample_maps.rows() != M || sample_maps.cols() != n)
+    throw InvalidInput(std::string(what) + ": " + std::to_string(M) + " samples, " +
+                       std::to_string(sample_maps.rows()) + " by " + std::to_string(sample_maps.cols()) +
+                       " sample maps");
+}
+
 }  // namespace
 
 FixedCurve reflection_fixed_curve(const TriMesh& mesh, const std::vector<int>& samples, const MatrixXfR& sample_maps,
                                   const std::vector<int>& map, const FixedCurveOptions& options) {
+  check_fixed_set_input("reflection_fixed_curve", mesh, samples, sample_maps, map);
   const int n = mesh.num_vertices();
   const int M = static_cast<int>(samples.size());
-  if (static_cast<int>(map.size()) != n)
-    throw InvalidInput("reflection_fixed_curve: the map has " + std::to_string(map.size()) + " entries, the mesh " +
-                       std::to_string(n) + " vertices");
-  for (int g : map)
-    if (g < 0 || g >= n) throw InvalidInput("reflection_fixed_curve: image " + std::to_string(g) + " out of range");
-  if (M == 0 || sample_maps.rows() != M || sample_maps.cols() != n)
-    throw InvalidInput("reflection_fixed_curve: " + std::to_string(M) + " samples, " +
-                       std::to_string(sample_maps.rows()) + " by " + std::to_string(sample_maps.cols()) +
-                       " sample maps");
   FixedCurve curve;
   // For an isometric involution g, d(x, g(v)) - d(x, v) changes sign under v -> g(v) and
   // vanishes where g(v) = v. Summed over the samples on one side (those far from their image,
@@ -116,6 +124,53 @@ FixedCurve reflection_fixed_curve(const TriMesh& mesh, const std::vector<int>& s
   curve.points.resize(static_cast<Eigen::Index>(kept.size()), 3);
   for (size_t p = 0; p < kept.size(); ++p) curve.points.row(static_cast<Eigen::Index>(p)) = kept[p];
   return curve;
+}
+
+std::vector<FixedPoint> rotation_fixed_points(const TriMesh& mesh, const std::vector<int>& samples,
+                                              const MatrixXfR& sample_maps, const std::vector<int>& map,
+                                              double covering_radius, const FixedPointOptions& options) {
+  check_fixed_set_input("rotation_fixed_points", mesh, samples, sample_maps, map);
+  const int n = mesh.num_vertices();
+  const int M = static_cast<int>(samples.size());
+  // max_i |d(x_i, v) - d(x_i, g(v))| <= d(v, g(v)) (triangle inequality), and within 2 R of it:
+  // small only near a fixed point.
+  Eigen::VectorXd moved(n);
+  for (int v = 0; v < n; ++v) {
+    double worst = 0;
+    for (int i = 0; i < M; ++i) worst = std::max(worst, std::abs(double(sample_maps(i, v)) - double(sample_maps(i, map[v]))));
+    moved[v] = worst;
+  }
+  const double limit = options.radius_factor * covering_radius;
+  // Connected regions below the limit; each holds one fixed point, where the vertex and its
+  // image are closest.
+  std::vector<char> seen(n, 0);
+  std::vector<FixedPoint> points;
+  const auto& off = mesh.vv_offsets();
+  const auto& nbr = mesh.vertex_neighbors();
+  for (int start = 0; start < n; ++start) {
+    if (seen[start] || moved[start] > limit) continue;
+    std::vector<int> region{start};
+    seen[start] = 1;
+    for (size_t q = 0; q < region.size(); ++q)
+      for (int e = off[region[q]]; e < off[region[q] + 1]; ++e) {
+        const int w = nbr[e];
+        if (!seen[w] && moved[w] <= limit) {
+          seen[w] = 1;
+          region.push_back(w);
+        }
+      }
+    int best = region[0];
+    double best_gap = std::numeric_limits<double>::infinity();
+    for (int v : region) {
+      const double gap = (mesh.V().row(v) - mesh.V().row(map[v])).norm();
+      if (gap < best_gap || (gap == best_gap && moved[v] < moved[best])) best = v, best_gap = gap;
+    }
+    points.push_back({best, moved[best], static_cast<int>(region.size())});
+  }
+  std::sort(points.begin(), points.end(), [](const FixedPoint& a, const FixedPoint& b) {
+    return a.region_vertices != b.region_vertices ? a.region_vertices > b.region_vertices : a.vertex < b.vertex;
+  });
+  return points;
 }
 
 }  // namespace isosym

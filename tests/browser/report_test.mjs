@@ -180,6 +180,19 @@ try {
     }));
     if (shown.kind === 'reflection') check(shown.segments > 20, `the reflection's fixed curve is drawn (${shown.segments} segments)`);
     else check(shown.segments === 0, `a ${shown.kind} draws no fixed curve`);
+    // The pentapus's first turn shows its two poles.
+    if (rep.name === 'pentapus') {
+      const turn = await page.evaluate(() => window.ISOSYM_DATA.meta.symmetries.findIndex((s) => s.kind === 'rotation'));
+      if (check(turn > 0, `the pentapus has a rotation (${turn})`)) {
+        await page.evaluate((k) => window.isosymViewer.selectSymmetry(k), turn);
+        await page.waitForFunction((k) => document.body.dataset.state === 'ready' && document.body.dataset.symmetry === String(k), turn);
+        const poles = await page.evaluate(() => Number(document.body.dataset.fixedPoints));
+        check(poles === 2, `the turn's fixed points are drawn (${poles})`);
+        await page.screenshot({ path: join(out, 'screenshots', `${rep.name}-turn-poles.png`) });
+        await page.evaluate((k) => window.isosymViewer.selectSymmetry(k), state.symmetry);
+        await page.waitForFunction((k) => document.body.dataset.state === 'ready' && document.body.dataset.symmetry === String(k), state.symmetry);
+      }
+    }
 
     // Another symmetry: other colours.
     const other = options.find((v) => v !== String(state.symmetry));

@@ -118,6 +118,12 @@ try:
 except ValueError as err:
     check("nope" in str(err), "an unknown method raises ValueError")
 
+# A turn of the pentapus fixes the body's two poles, on the z axis.
+Vp, Fp, exact_p = isosym.make_shape("pentapus")
+poles = isosym.rotation_fixed_points(Vp, Fp, exact_p[1])
+check(len(poles) == 2 and all(np.hypot(*Vp[p["vertex"], :2]) < 0.05 for p in poles),
+      "pentapus turn: %d fixed points at %s" % (len(poles), [Vp[p["vertex"]].round(3).tolist() for p in poles]))
+
 # Partial symmetry: the humanoid without its left leg drops the right leg's partnerless part.
 V, F, maps = isosym.make_shape("humanoid")
 mirror = maps[1]

@@ -187,7 +187,11 @@ function initView() {
 
   const controls = new OrbitControls(camera, renderer.domElement);
   controls.enableDamping = false;
-  view = { renderer, scene, camera, controls, main, ref, base, n, frame, gap, frames: 0, curve: null };
+  view = {
+    renderer, scene, camera, controls, main, ref, base, n, frame, gap, frames: 0, curve: null, poles: [],
+    poleGeometry: new THREE.SphereGeometry(0.012 * size.length(), 16, 12),
+    poleMaterial: new THREE.MeshBasicMaterial({ color: 0x111111 }),
+  };
   controls.addEventListener('change', render);
   window.addEventListener('resize', () => { resize(); fit(); render(); });
   resize();
@@ -263,6 +267,8 @@ async function update() {
     view.curve.geometry.dispose();
     view.curve = null;
   }
+  for (const m of view.poles) view.main.remove(m);
+  view.poles = [];
   let curveSegments = 0;
   try {
     if (usesSym) {
@@ -277,6 +283,13 @@ async function update() {
         view.main.add(view.curve);
         curveSegments = g.getAttribute('position').count / 2;
       }
+      // A rotation's fixed points (poles), as small black balls.
+      for (const p of s.fixed_points || []) {
+        const ball = new THREE.Mesh(view.poleGeometry, view.poleMaterial);
+        ball.position.set(p.position[0], p.position[1], p.position[2]);
+        view.main.add(ball);
+        view.poles.push(ball);
+      }
       if (state.mode === 'correspondence') {
         const map = decode(data.map);
         setColors((v, rgb) => {
@@ -284,7 +297,7 @@ async function update() {
           rgb[0] = base[3 * w]; rgb[1] = base[3 * w + 1]; rgb[2] = base[3 * w + 2];
         });
         caption.textContent = `${symmetryName(k)}: x has the colour of g(x)` + (state.compare ? ' (left: the shape\'s own colours)' : '') +
-          (curveSegments ? '; black: the fixed curve' : '');
+          (curveSegments ? '; black: the fixed curve' : '') + ((s.fixed_points || []).length ? '; black: the fixed points' : '');
         colorbar.replaceChildren(h('div', { class: 'note',
           text: `Mean distortion ${fmt(s.distortion_mean)}, max ${fmt(s.distortion_max)} (fractions of the diameter). ` +
             'Points of matching colour correspond under the selected symmetry.' }));
@@ -347,6 +360,7 @@ async function update() {
   document.body.dataset.symmetry = String(state.symmetry);
   document.body.dataset.mode = state.mode;
   document.body.dataset.curveSegments = String(curveSegments);
+  document.body.dataset.fixedPoints = String(view.poles.length);
 }
 
 // ---------------------------------------------------------------- side panels
