@@ -78,6 +78,7 @@ TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
   EXPECT_EQ(p["gmds_iterations"].get<int>(), 30);
   EXPECT_EQ(p["gmds_probe_iterations"].get<int>(), 6);
   EXPECT_EQ(p["probe_factor"].get<double>(), 1.5);
+  EXPECT_EQ(p["reseed_factor"].get<double>(), 3.0);
   EXPECT_EQ(p["gmds_settle_iterations"].get<int>(), 30);
   EXPECT_EQ(p["gmds_settle_step_scale"].get<double>(), 4.0);
   EXPECT_EQ(p["zoomout"]["mend_detected_seam_fraction"].get<double>(), 0.25);

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -67,6 +68,36 @@ TEST(Symmetry, PentapusHasAllTenElementsOfD5) {
   EXPECT_EQ(count_kind(r, "rotation"), 4);
   EXPECT_EQ(r.symmetries[0].kind, "identity");
   EXPECT_EQ(r.group.generators.size(), 2u);
+  EXPECT_EQ(matched_symmetries(mesh, r, shape.symmetries, 0.01), 10);
+}
+
+// One of the pentapus's reflections is refined by the search into a GMDS local minimum (0.0021
+// of the diameter, the other nine elements 0.0002). Re-seeded from the composition of two of
+// them, it settles with the rest.
+TEST(Symmetry, PentapusElementInALocalMinimumIsReseededFromItsFactors) {
+  const GeneratedShape shape = make_pentapus();
+  const TriMesh mesh(shape.V, shape.F);
+  const auto worst_over_median = [](const SymmetryResult& r) {
+    std::vector<double> d;
+    for (size_t k = 1; k < r.symmetries.size(); ++k) d.push_back(r.symmetries[k].distortion_mean);
+    std::sort(d.begin(), d.end());
+    return d.back() / d[d.size() / 2];
+  };
+  SymmetryOptions plain;
+  plain.reseed_factor = 0;
+  const SymmetryResult before = detect_symmetries(mesh, plain);
+  SymmetryOptions o;
+  std::string log;
+  o.log = [&log](const std::string& line) { log += line + "\n"; };
+  const SymmetryResult r = detect_symmetries(mesh, o);
+  std::printf("pentapus: worst element %.1f x the median without re-seeding, %.1f x with\n", worst_over_median(before),
+              worst_over_median(r));
+  ASSERT_EQ(before.symmetries.size(), 10u);
+  ASSERT_EQ(r.symmetries.size(), 10u);
+  EXPECT_GT(worst_over_median(before), 5);
+  EXPECT_LT(worst_over_median(r), 2);
+  EXPECT_NE(log.find("re-seeded"), std::string::npos) << log;
+  EXPECT_EQ(r.group.name, "D5");
   EXPECT_EQ(matched_symmetries(mesh, r, shape.symmetries, 0.01), 10);
 }
 

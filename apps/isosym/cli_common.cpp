@@ -188,6 +188,11 @@ void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
                  "GMDS steps per refined candidate (the first 6 of them a probe)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd.add_option("--reseed-factor", options.reseed_factor,
+                 "A kept map more distorted than this many times the median kept map is re-seeded from the "
+                 "composition of two at or under the median, and kept if less distorted (0 = never)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd.add_option("--probe-factor", options.probe_factor,
                  "A candidate still above this many times --accept-cap after the probe's GMDS steps is dropped unrefined")
       ->check(CLI::PositiveNumber)

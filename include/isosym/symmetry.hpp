@@ -50,6 +50,11 @@ struct SymmetryOptions {
   double gmds_settle_tolerance = 1e-4;
   double gmds_settle_step_scale = 4.0;
   bool complete = true;        ///< group completion by composition (Sec. 6.5)
+  /// After settling, a kept map more distorted than reseed_factor × the median of the kept
+  /// maps is re-seeded from the composition of two maps at most that median, settled again,
+  /// and kept if less distorted: a GMDS local minimum (three of the pentapus's turns and
+  /// reflections settled at 0.0007-0.0012 of the diameter, the other six at 0.0002); 0: never.
+  double reseed_factor = 3.0;
   int histogram_bins = 64;     ///< descriptor bins
   int dense_neighbors = 0;     ///< samples used to place each vertex's image; 0 = all M
   double gmds_weight_sigma = 0.5;  ///< GMDS stress weights exp(-(d_ij/σ)²), σ as a fraction

@@ -545,22 +545,56 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
   // symmetry converges slowly: cone3's turns on its 6k copy are at 0.005 of the diameter after
   // the search's 30 steps, 0.0002 settled).
   t = Clock::now();
-  if (options.refine && options.gmds_settle_iterations > 0) {
-    const Eigen::MatrixXd W = gaussian_stress_weights(fps.D, options.gmds_weight_sigma * result.diameter);
+  const bool settle = options.refine && options.gmds_settle_iterations > 0;
+  const Eigen::MatrixXd W =
+      settle ? gaussian_stress_weights(fps.D, options.gmds_weight_sigma * result.diameter) : Eigen::MatrixXd();
+  const auto settle_map = [&](size_t k, Symmetry& s) {
     GmdsOptions go;
     go.max_iterations = options.gmds_settle_iterations;
     go.tolerance = options.gmds_settle_tolerance;
     go.max_step_scale = options.gmds_settle_step_scale;
-    for (size_t k = 1; k < syms.size(); ++k) {
-      const GmdsResult settled = refine_gmds(cache, fps.D, syms[k].sample_images, W, go);
-      if (settled.iterations == 0) continue;
-      const double before = syms[k].distortion_mean;
-      measure_refined(c, settled.images, syms[k]);
-      logf(options.log, "settled symmetry %zu: %d more GMDS steps, mean distortion %.5f -> %.5f of the diameter", k,
-           settled.iterations, before / result.diameter, syms[k].distortion_mean / result.diameter);
+    const GmdsResult settled = refine_gmds(cache, fps.D, s.sample_images, W, go);
+    if (settled.iterations == 0) return;
+    const double before = s.distortion_mean;
+    measure_refined(c, settled.images, s);
+    logf(options.log, "settled symmetry %zu: %d more GMDS steps, mean distortion %.5f -> %.5f of the diameter", k,
+         settled.iterations, before / result.diameter, s.distortion_mean / result.diameter);
+  };
+  if (settle)
+    for (size_t k = 1; k < syms.size(); ++k) settle_map(k, syms[k]);
+  result.timings_s["settling"] = seconds_since(t);
+  t = Clock::now();
+  // A kept map left in a local minimum (by the search, then the settling) is re-seeded from
+  // its factors: in a group, g = a ∘ b for well-refined a and b gives g's sample images to
+  // within their error.
+  if (options.complete && options.reseed_factor > 0 && syms.size() > 3) {
+    std::vector<double> d;
+    for (size_t k = 1; k < syms.size(); ++k) d.push_back(syms[k].distortion_mean);
+    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+    const double median = d[d.size() / 2];
+    const size_t N = syms.size();
+    for (size_t k = 1; k < N; ++k) {
+      if (!(syms[k].distortion_mean > options.reseed_factor * median)) continue;
+      for (size_t a = 1, done = 0; a < N && !done; ++a)
+        for (size_t b = 1; b < N && !done; ++b) {
+          if (a == k || b == k || syms[a].distortion_mean > median || syms[b].distortion_mean > median) continue;
+          const std::vector<int> imgs = compose_on_samples(c, syms[a], syms[b]);
+          double dist;
+          if (nearest_symmetry(c, imgs, syms, dist) != static_cast<int>(k) || dist > result.delta) continue;
+          done = 1;
+          std::vector<SurfacePoint> points;
+          for (int v : imgs) points.push_back(vertex_point(mesh, v));
+          Symmetry s = syms[k];
+          measure_refined(c, points, s);
+          if (settle) settle_map(k, s);
+          logf(options.log, "symmetry %zu (%.5f of the diameter, median %.5f) re-seeded as %zu o %zu: %.5f%s", k,
+               syms[k].distortion_mean / result.diameter, median / result.diameter, a, b,
+               s.distortion_mean / result.diameter, s.distortion_mean < syms[k].distortion_mean ? ", kept" : "");
+          if (s.distortion_mean < syms[k].distortion_mean) syms[k] = std::move(s);
+        }
     }
   }
-  result.timings_s["settling"] = seconds_since(t);
+  result.timings_s["reseeding"] = seconds_since(t);
 
   // Classification: Cayley table by nearest detected map within δ.
   t = Clock::now();
