@@ -214,4 +214,5 @@ TEST(FixedPoints, BadInputIsRejected) {
   bad[3] = -1;
   EXPECT_THROW(rotation_fixed_points(mesh, samples, maps, bad, 1.0), InvalidInput);
   EXPECT_THROW(rotation_fixed_points(mesh, {}, MatrixXfR(), shape.symmetries.at(1), 1.0), InvalidInput);
+  EXPECT_THROW(rotation_fixed_points(mesh, {0, mesh.num_vertices()}, maps, shape.symmetries.at(1), 1.0), InvalidInput);
 }

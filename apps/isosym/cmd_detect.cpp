@@ -149,6 +149,8 @@ void add_detect_commands(CLI::App& app) {
     if (curve_samples.empty()) curve_samples = farthest_point_samples(solver, std::min(128, mesh.num_vertices())).samples;
     if (curve_maps.rows() != static_cast<Eigen::Index>(curve_samples.size()) || curve_maps.cols() != mesh.num_vertices())
       curve_maps = solver.distance_matrix(curve_samples);
+    // The samples' covering radius (a baseline's result may not carry it).
+    const double curve_radius = r.covering_radius > 0 ? r.covering_radius : curve_maps.colwise().minCoeff().maxCoeff();
     nlohmann::json list = nlohmann::json::array();
     for (size_t k = 0; k < r.symmetries.size(); ++k) {
       const Symmetry& s = r.symmetries[k];
@@ -178,7 +180,7 @@ void add_detect_commands(CLI::App& app) {
                       {"ply", ply_file}});
       if (s.kind == "rotation") {
         nlohmann::json points = nlohmann::json::array();
-        for (const FixedPoint& p : rotation_fixed_points(mesh, curve_samples, curve_maps, s.map, r.covering_radius))
+        for (const FixedPoint& p : rotation_fixed_points(mesh, curve_samples, curve_maps, s.map, curve_radius))
           points.push_back({{"vertex", p.vertex},
                             {"position", {mesh.V()(p.vertex, 0), mesh.V()(p.vertex, 1), mesh.V()(p.vertex, 2)}},
                             {"moved_over_diameter", p.moved / r.diameter},

@@ -195,6 +195,9 @@ SymmetryResult detect_symmetries_with(const std::string& method, const TriMesh& 
                                    "-vertex copies showed nothing but the identity");
           r = std::move(third);
         }
+      } else {
+        detail::logf(options.isosym.log, "transfer: no %d-vertex copy (%s)", options.larger_copy_vertices,
+                     why.c_str());
       }
       r.timings_s["total"] = seconds_since(t_all);
     }

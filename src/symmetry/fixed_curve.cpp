@@ -30,6 +30,8 @@ void check_fixed_set_input(const char* what, const TriMesh& mesh, const std::vec
     throw InvalidInput(std::string(what) + ": " + std::to_string(M) + " samples, " +
                        std::to_string(sample_maps.rows()) + " by " + std::to_string(sample_maps.cols()) +
                        " sample maps");
+  for (int x : samples)
+    if (x < 0 || x >= n) throw InvalidInput(std::string(what) + ": sample " + std::to_string(x) + " out of range");
 }
 
 }  // namespace

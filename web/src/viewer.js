@@ -265,6 +265,7 @@ async function update() {
   if (view.curve) {
     view.main.remove(view.curve);
     view.curve.geometry.dispose();
+    view.curve.material.dispose();
     view.curve = null;
   }
   for (const m of view.poles) view.main.remove(m);
