@@ -28,7 +28,8 @@ py::array_t<int> int_array(const std::vector<int>& v) { return py::array_t<int>(
 
 // Runs fn on `count` farthest-point samples of the mesh (and their distance maps), without the GIL.
 template <typename Fn>
-auto with_samples(const TriMesh& mesh, int count, Fn fn) {
+auto with_samples(const char* what, const TriMesh& mesh, int count, Fn fn) {
+  if (count < 1) throw InvalidInput(std::string(what) + ": samples must be >= 1");
   py::gil_scoped_release release;
   const GeodesicSolver solver(mesh);
   return fn(farthest_point_samples(solver, std::min(count, mesh.num_vertices())));
@@ -278,8 +279,7 @@ PYBIND11_MODULE(isosym, m) {
 
   m.def("reflection_fixed_curve", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& map, int samples) {
     const TriMesh mesh = mesh_of(V, F);
-    if (samples < 1) throw InvalidInput("reflection_fixed_curve: samples must be >= 1");
-    const FixedCurve curve = with_samples(mesh, samples, [&](const FarthestPointSamples& fps) {
+    const FixedCurve curve = with_samples("reflection_fixed_curve", mesh, samples, [&](const FarthestPointSamples& fps) {
       return reflection_fixed_curve(mesh, fps.samples, fps.maps, map);
     });
     Eigen::MatrixXi segments(static_cast<Eigen::Index>(curve.segments.size()), 2);
@@ -299,8 +299,7 @@ PYBIND11_MODULE(isosym, m) {
 
   m.def("rotation_fixed_points", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& map, int samples) {
     const TriMesh mesh = mesh_of(V, F);
-    if (samples < 1) throw InvalidInput("rotation_fixed_points: samples must be >= 1");
-    const std::vector<FixedPoint> points = with_samples(mesh, samples, [&](const FarthestPointSamples& fps) {
+    const std::vector<FixedPoint> points = with_samples("rotation_fixed_points", mesh, samples, [&](const FarthestPointSamples& fps) {
       return rotation_fixed_points(mesh, fps.samples, fps.maps, map, fps.covering_radius);
     });
     py::list out;

@@ -712,8 +712,7 @@ TEST(BaselineHybridRealData, PolishDropsAMapThatIsNoHomeomorphism) {
 // the diameter beside the 0.013 reflection, and the maps form no group. It is dropped as the
 // most distorted map of undetermined order, and the reflection stays (C2).
 TEST(BaselineHybridRealData, IncompleteSetLosesItsMapOfUndeterminedOrder) {
-  const std::string path =
-      test::shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/Meshes/125.off");
+  const std::string path = test::shrec07(125);
   ISOSYM_REQUIRE_SHARED(path);
   const TriMesh mesh = read_mesh(path);
   SymmetryOptions longer;
@@ -741,8 +740,7 @@ TEST(BaselineHybridRealData, IncompleteSetLosesItsMapOfUndeterminedOrder) {
 // pre-repair map's tears, of which there are none: the geodesic solver threw ("no source
 // given") and the whole detection failed. That map is now kept as polished before the repair.
 TEST(BaselineHybridRealData, MapTornOnlyByTheOrientationRepairIsKeptAsPolished) {
-  const std::string path =
-      test::shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/Meshes/124.off");
+  const std::string path = test::shrec07(124);
   ISOSYM_REQUIRE_SHARED(path);
   const TriMesh mesh = read_mesh(path);
   SymmetryOptions wider;

@@ -71,7 +71,7 @@ GeneratedShape fine_humanoid() {
 // Shortest edges first keeps the faces even; least change of shape leaves a flat part few,
 // long ones (SHREC'07 table 143 at 2500 of its 9270 vertices).
 TEST(MultiresolutionRealData, EvenCollapseKeepsATableTopsFacesEven) {
-  const std::string off = test::shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/Meshes/143.off");
+  const std::string off = test::shrec07(143);
   ISOSYM_REQUIRE_SHARED(off);
   const TriMesh table = read_mesh(off);
   const TriMesh by_shape = simplify_mesh(table, 2500);
@@ -360,7 +360,7 @@ CopyRuns detect_subdivided_copies(const std::string& path, int times) {
 // mesh is then simplified again with even edges, and there the group is C2xC2, as at full
 // resolution.
 TEST(MultiresolutionRealData, TableTopCarriedBackAsJunkIsDetectedOnAnEvenCopy) {
-  const std::string off = test::shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/Meshes/143.off");
+  const std::string off = test::shrec07(143);
   ISOSYM_REQUIRE_SHARED(off);
   const CopyRuns runs = detect_subdivided_copies(off, 1);
   const TriMesh& fine = runs.fine;

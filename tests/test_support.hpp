@@ -22,6 +22,11 @@ inline std::string tosca(const std::string& name) {
 inline std::string faust(const std::string& name) {
   return shared_data("faust_r_bcicp/Dataset/FAUST/vtx_5k/" + name + ".off");
 }
+/// A SHREC'07 watertight mesh by its id (1, 9, 121, 124, 125, 128, 142, 143).
+inline std::string shrec07(int id) {
+  return shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/Meshes/" +
+                     std::to_string(id) + ".off");
+}
 /// TOSCA's non-isometric gorillas ("8_gorilla_01", "8_gorilla_02").
 inline std::string tosca_gorilla(const std::string& name) {
   return shared_data("tosca_r_bcicp/Dataset/TOSCA_nonIsometric/vtx_5k/" + name + ".off");

@@ -327,8 +327,7 @@ TEST(SymmetryRealData, CatFallbackIsTheMapThatTearsNothing) {
 // symmetries' pair distortions exceed 2.5 R: nothing is found there. Searched again at 3 R,
 // its half turn is.
 TEST(SymmetryRealData, OctopusWithUnequalLegsIsSearchedAgainWithAWiderEpsilon) {
-  const std::string path =
-      shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/Meshes/124.off");
+  const std::string path = shrec07(124);
   ISOSYM_REQUIRE_SHARED(path);
   const TriMesh mesh = read_mesh(path);
   SymmetryOptions once;
@@ -416,7 +415,7 @@ std::string dihedral_element(const std::vector<int>& p) {
 // branch and bound's any-sample completion: two of its anchors' images are not among their
 // 16 descriptor candidates; s1 then comes by composition.)
 TEST(SymmetryRealData, OctopusDihedralElementsPermuteTheLegs) {
-  ISOSYM_REQUIRE_SHARED(shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/Meshes/121.off"));
+  ISOSYM_REQUIRE_SHARED(shrec07(121));
   const OctopusMaps m = octopus_maps(SymmetryOptions{});
   std::set<std::string> elements;
   for (size_t k = 0; k < m.legs.size(); ++k) {

@@ -722,17 +722,19 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
         int mended_seams = detected_seams, reverted = n;
         double radius_used = -1;
         for (const std::vector<int>* polished : {&unrepaired, &final_map}) {
-          const std::vector<int> tears = map_seam_vertices(mesh, *polished, options.measure.seam_jump);
-          if (tears.empty()) {
-            // The orientation repair tore what the polish had left whole (SHREC'07 octopus 124 at
-            // --epsilon-retry-factor 3.5 --accept-relative 1.7): the polished map needs no mending.
+          // A version already within the allowance needs no ball at all: the orientation repair
+          // can tear what the polish left whole (SHREC'07 octopus 124 at --epsilon-retry-factor
+          // 3.5 --accept-relative 1.7: none before it, 43 after; its tears were no sources).
+          const int torn_as_is = map_seam_edges(mesh, *polished, options.measure.seam_jump);
+          if (torn_as_is <= allowance) {
             mended = *polished;
-            mended_seams = 0;
+            mended_seams = torn_as_is;
             reverted = 0;
             radius_used = 0;
             break;
           }
-          const Eigen::VectorXd from_tears = solver.distances_from(tears);
+          const Eigen::VectorXd from_tears =
+              solver.distances_from(map_seam_vertices(mesh, *polished, options.measure.seam_jump));
           for (const double factor : options.mend_radii) {
             std::vector<int> m = *polished;
             int moved = 0;
@@ -753,8 +755,8 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
           }
         }
         if (radius_used == 0 && reverted == 0)
-          logf(options.log, "spectral refinement: symmetry %zu tears %d edges polished, none before the orientation repair: kept so",
-               k, seams);
+          logf(options.log, "spectral refinement: symmetry %zu tears %d edges polished, %s before the orientation repair: kept so",
+               k, seams, mended_seams == 0 ? "none" : std::to_string(mended_seams).c_str());
         else if (radius_used >= 0)
           logf(options.log,
                "spectral refinement: symmetry %zu tears %d edges polished, %d detected: mended, %d vertices within %.2f R of the tears take their detected image (%d torn)",
