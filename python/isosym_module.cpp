@@ -48,6 +48,7 @@ py::dict result_dict(const SymmetryResult& r) {
     d["local_asymmetry"] = Eigen::VectorXd(s.local_asymmetry);
     d["global_asymmetry"] = s.global_asymmetry;
     d["seam_edges"] = s.seam_edges;
+    d["fixed_patch"] = s.fixed_patch;
     syms.append(d);
   }
   py::dict group;
@@ -314,6 +315,16 @@ PYBIND11_MODULE(isosym, m) {
   }, py::arg("V"), py::arg("F"), py::arg("map"), py::arg("samples") = 128,
         "The fixed points of a rotation given as a dense map (its poles), largest region first: a list of "
         "dicts with 'vertex', 'moved' (the samples' lower bound on d(v, g(v)) there) and 'region_vertices'.");
+
+  m.def("map_fixed_patch_fraction", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& map, int samples) {
+    const TriMesh mesh = mesh_of(V, F);
+    return with_samples("map_fixed_patch_fraction", mesh, samples, [&](const FarthestPointSamples& fps) {
+      return map_fixed_patch_fraction(mesh, fps.maps, map, 0.5 * fps.covering_radius);
+    });
+  }, py::arg("V"), py::arg("F"), py::arg("map"), py::arg("samples") = 128,
+        "The area fraction a dense map keeps in place as the identity does (corners moved less than R/2 by "
+        "the samples' lower bound, turning sense kept): about 0 for a reflection or rotation, 1 for the "
+        "identity, the kept part's share for the identity with limbs swapped.");
 
   m.def("evaluate_landmarks", [](const MatrixV& V, const MatrixF& F, const std::vector<std::vector<int>>& maps,
                                  const std::string& vts, const std::string& sym_info, int shape_class,

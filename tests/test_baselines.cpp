@@ -659,6 +659,10 @@ TEST(BaselineHybridRealData, PolishDropsAMapThatIsNoHomeomorphism) {
   }
   SymmetryOptions unsettled;
   unsettled.gmds_settle_iterations = 0;
+  // The half-reflection keeps 0.31 of the area in place, so the detection's fixed-patch rule
+  // drops it first; with the rule off the polish's own rules are what is tested.
+  EXPECT_EQ(detect_symmetries(mesh, unsettled).symmetries.size(), 2u);
+  unsettled.max_fixed_patch = 2;
   const SymmetryResult detected = detect_symmetries(mesh, unsettled);
   ASSERT_EQ(detected.symmetries.size(), 3u);
   const auto [polished, log] = polish_logged(mesh, detected);
@@ -717,6 +721,10 @@ TEST(BaselineHybridRealData, IncompleteSetLosesItsMapOfUndeterminedOrder) {
   const TriMesh mesh = read_mesh(path);
   SymmetryOptions longer;
   longer.gmds_iterations = 60;
+  // The spurious map keeps 0.31 of the area in place, so the detection's fixed-patch rule drops
+  // it first; with the rule off the polish's own rules are what is tested.
+  EXPECT_EQ(detect_symmetries(mesh, longer).symmetries.size(), 2u);
+  longer.max_fixed_patch = 2;
   const SymmetryResult detected = detect_symmetries(mesh, longer);
   const auto [polished, log] = polish_logged(mesh, detected);
   EXPECT_NE(detected.group.name, "incomplete");

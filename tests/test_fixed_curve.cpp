@@ -4,6 +4,7 @@
 #include "isosym/baselines.hpp"
 #include "isosym/eval.hpp"
 #include "isosym/io.hpp"
+#include "isosym/sampling.hpp"
 #include "isosym/shapes.hpp"
 #include "isosym/symmetry.hpp"
 #include "io_test_helpers.hpp"
@@ -13,6 +14,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <numeric>
 #include <sstream>
 
 using namespace isosym;
@@ -215,4 +217,39 @@ TEST(FixedPoints, BadInputIsRejected) {
   EXPECT_THROW(rotation_fixed_points(mesh, samples, maps, bad, 1.0), InvalidInput);
   EXPECT_THROW(rotation_fixed_points(mesh, {}, MatrixXfR(), shape.symmetries.at(1), 1.0), InvalidInput);
   EXPECT_THROW(rotation_fixed_points(mesh, {0, mesh.num_vertices()}, maps, shape.symmetries.at(1), 1.0), InvalidInput);
+}
+
+// The area a map keeps in place: all for the identity, none for the mirror (it reverses the
+// turning sense even on its curve), and the upper body for the mirror applied to the legs alone.
+TEST(FixedPatch, MirrorKeepsNothingInPlaceALegSwapItsUpperBody) {
+  const GeneratedShape shape = make_humanoid();
+  const TriMesh mesh(shape.V, shape.F);
+  const FarthestPointSamples fps = farthest_point_samples(GeodesicSolver(mesh), 128);
+  const double tolerance = 0.5 * fps.covering_radius;
+  const std::vector<int>& mirror = shape.symmetries.at(1);
+  std::vector<int> identity(mesh.num_vertices()), legs_swapped = mirror;
+  std::iota(identity.begin(), identity.end(), 0);
+  const double hip = 0.8;
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    if (mesh.V()(v, 2) >= hip) legs_swapped[v] = v;
+  double upper = 0;
+  for (int f = 0; f < mesh.num_faces(); ++f)
+    if (mesh.V()(mesh.F()(f, 0), 2) >= hip && mesh.V()(mesh.F()(f, 1), 2) >= hip && mesh.V()(mesh.F()(f, 2), 2) >= hip)
+      upper += mesh.face_areas()[f];
+  upper /= mesh.total_area();
+  const double kept_identity = map_fixed_patch_fraction(mesh, fps.maps, identity, tolerance);
+  const double kept_mirror = map_fixed_patch_fraction(mesh, fps.maps, mirror, tolerance);
+  const double kept_swap = map_fixed_patch_fraction(mesh, fps.maps, legs_swapped, tolerance);
+  std::printf("kept in place: identity %.3f, mirror %.3f, legs swapped %.3f (upper body %.3f of the area)\n",
+              kept_identity, kept_mirror, kept_swap, upper);
+  EXPECT_NEAR(kept_identity, 1.0, 1e-9);
+  EXPECT_LT(kept_mirror, 0.02);
+  // The band round the hips where the swapped legs move less than R/2 is kept too, but it
+  // is narrow.
+  EXPECT_GT(kept_swap, upper - 0.01);
+  EXPECT_LT(kept_swap, upper + 0.05);
+  EXPECT_THROW(map_fixed_patch_fraction(mesh, fps.maps, std::vector<int>(3, 0), tolerance), InvalidInput);
+  legs_swapped[7] = mesh.num_vertices();
+  EXPECT_THROW(map_fixed_patch_fraction(mesh, fps.maps, legs_swapped, tolerance), InvalidInput);
+  EXPECT_THROW(map_fixed_patch_fraction(mesh, MatrixXfR(), mirror, tolerance), InvalidInput);
 }

@@ -326,6 +326,41 @@ TEST(SymmetryRealData, CatFallbackIsTheMapThatTearsNothing) {
 // SHREC'07 octopus 124's legs come in two lengths with 0.1 of spread within each, so its
 // symmetries' pair distortions exceed 2.5 R: nothing is found there. Searched again at 3 R,
 // its half turn is.
+// SHREC'07 human 9 is far from isometric at the arms (its arm landmarks' distortion under the
+// left-right swap is 0.027 of the diameter). Its least distorted refined maps (0.011) swap the
+// legs and keep the rest of the body in place: piecewise, no isometry, and until the
+// fixed-patch rule it read C2 by such a "rotation". Now every map kept is orientation reversing,
+// keeps no patch in place, and sends each leg landmark to its partner.
+TEST(SymmetryRealData, HumanWithOnlyItsLegsSwappedIsNoSymmetry) {
+  ISOSYM_REQUIRE_SHARED(shrec07(9));
+  const std::string dir = shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/");
+  const TriMesh mesh = read_mesh(shrec07(9));
+  const GeodesicSolver solver(mesh);
+  const LandmarkOrbits orbits = read_landmark_orbits(dir + "Corrs/9.vts", dir + "Corrs/1.sym.info", mesh.num_vertices());
+  MethodOptions options;
+  options.isosym.max_fixed_patch = 2;  // never: the rule off
+  const SymmetryResult without = detect_symmetries_with("isosym", mesh, options);
+  double worst_patch = 0;
+  for (size_t k = 1; k < without.symmetries.size(); ++k) worst_patch = std::max(worst_patch, without.symmetries[k].fixed_patch);
+  std::printf("rule off: %s, largest area kept in place %.3f\n", without.group.name.c_str(), worst_patch);
+  EXPECT_GT(worst_patch, 0.3);
+
+  const SymmetryResult r = detect_symmetries_with("isosym", mesh);
+  ASSERT_GE(r.symmetries.size(), 2u);
+  for (size_t k = 1; k < r.symmetries.size(); ++k) {
+    const Symmetry& s = r.symmetries[k];
+    std::printf("symmetry %zu: %s, %.3f of the area kept in place\n", k, s.kind.c_str(), s.fixed_patch);
+    EXPECT_EQ(s.kind, "reflection");
+    EXPECT_LE(s.fixed_patch, 0.1);
+    // Landmarks 0-9 lie on the legs, in left-right pairs (2l, 2l + 1).
+    for (int l = 0; l < 10; ++l) {
+      const int partner = orbits.landmarks[l ^ 1];
+      const double error = solver.distances_from({partner})[s.map[orbits.landmarks[l]]] / r.diameter;
+      EXPECT_LT(error, 0.05) << "leg landmark " << l;
+    }
+  }
+}
+
 TEST(SymmetryRealData, OctopusWithUnequalLegsIsSearchedAgainWithAWiderEpsilon) {
   const std::string path = shrec07(124);
   ISOSYM_REQUIRE_SHARED(path);

@@ -176,6 +176,11 @@ void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
                   "When no refined map is under --accept-cap, accept one alone (fewest torn edges, then least "
                   "distorted) if it is at most this and forms a group with the identity (<= the cap: never)")
       ->capture_default_str();
+  cmd.add_option("--max-fixed-patch", options.max_fixed_patch,
+                 "Reject a refined map that keeps more than this fraction of the area in place (the identity "
+                 "with limbs swapped: piecewise, no isometry; > 1: never)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd.add_option("--copy-agreement", options.copy_agreement,
                   "A coarse map whose sample images lie within R of a kept or refined map's at this "
                   "fraction of the samples is a copy and is skipped unprobed (<= 0: never)")

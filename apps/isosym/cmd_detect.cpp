@@ -102,6 +102,7 @@ void add_detect_commands(CLI::App& app) {
         {"accept_fallback_cap_over_diameter", opts->accept_fallback_cap},
         {"accept_distortion_used", r.accept_distortion},
         {"accept_distortion_used_over_diameter", r.accept_distortion / r.diameter},
+        {"max_fixed_patch", opts->max_fixed_patch},
         {"copy_agreement", opts->copy_agreement},
         {"max_symmetries", opts->max_symmetries},
         {"max_refined", opts->max_refined},
@@ -175,6 +176,7 @@ void add_detect_commands(CLI::App& app) {
                       {"global_asymmetry", s.global_asymmetry / r.diameter},
                       {"global_asymmetry_raw", s.global_asymmetry},
                       {"seam_edges", s.seam_edges},
+                      {"fixed_patch", s.fixed_patch},
                       {"map", map_file},
                       {"asymmetry", asym_file},
                       {"ply", ply_file}});

@@ -139,7 +139,8 @@ class PartialSymmetrySolver {
 /// Detection settings for the full candidate a partial symmetry starts from: a cut shape's
 /// full map is worse than a whole shape's, so candidates up to 5% of the diameter are accepted,
 /// and only the best is needed, so the search stops after 4 rejections in a row; the kept maps
-/// are not settled (gmds_settle_iterations 0), the partial solver refines its start itself.
+/// are not settled (gmds_settle_iterations 0), the partial solver refines its start itself;
+/// a map may keep any area in place (max_fixed_patch off: the partnerless part may map onto itself).
 SymmetryOptions partial_start_options();
 /// The non-identity symmetry with the least mean distortion (the default start), or -1.
 int least_distorted_symmetry(const SymmetryResult& result);

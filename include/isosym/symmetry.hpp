@@ -74,6 +74,12 @@ struct SymmetryOptions {
   /// of both front legs onto themselves scores 0.0123 with 6); what is no symmetry is left to
   /// the group rule below and the polish's tear and group rules.
   double accept_fallback_cap = 0.016;
+  /// A refined map that keeps more than this fraction of the area in place (Symmetry::fixed_patch)
+  /// is rejected as piecewise, whatever its distortion (> 1: never). Measured at 5k vertices:
+  /// the TOSCA/FAUST reflections and the SHREC'07 octopi's and tables' symmetries at most 0.024
+  /// (cat2); the generated humanoid without a foot 0.10-0.11 (its reflection keeps the
+  /// partnerless leg in place); the identity with SHREC'07 human 9's legs swapped 0.32-0.37.
+  double max_fixed_patch = 0.25;
   /// A candidate whose mean distortion is above probe_factor × accept_cap after
   /// gmds_probe_iterations is dropped without full refinement.
   double probe_factor = 1.5;
@@ -114,6 +120,8 @@ struct Symmetry {
   Eigen::VectorXd local_asymmetry;          ///< per vertex, absolute units (see local_asymmetry())
   double global_asymmetry = 0;              ///< Sec. 2.5: max over vertices and samples
   int seam_edges = 0;                       ///< map_seam_edges(mesh, map); measure_symmetries: at MapMeasureOptions::seam_jump
+  /// map_fixed_patch_fraction(mesh, sample_maps, map, R / 2): the area the map keeps in place
+  double fixed_patch = 0;
 };
 
 struct SymmetryResult {
@@ -328,6 +336,16 @@ struct FixedCurve {
 /// \throws InvalidInput when the sizes disagree or an index is out of range.
 FixedCurve reflection_fixed_curve(const TriMesh& mesh, const std::vector<int>& samples, const MatrixXfR& sample_maps,
                                   const std::vector<int>& map, const FixedCurveOptions& options = {});
+
+/// The area fraction of the surface a map keeps in place, as the identity does: faces whose
+/// corners all move less than `tolerance` (by the samples' lower bound on d(v, g(v)), max over
+/// x of |d(x, v) - d(x, g(v))|) and whose turning sense the map keeps. An isometry other than
+/// the identity fixes a set of no area (a reflection a curve, about which it reverses the
+/// turning sense; a rotation points), so a map that keeps a patch is piecewise: the identity
+/// with some limbs swapped. sample_maps: the samples' distance maps (SymmetryResult::sample_maps).
+/// \throws InvalidInput when the sizes disagree or an index is out of range.
+double map_fixed_patch_fraction(const TriMesh& mesh, const MatrixXfR& sample_maps, const std::vector<int>& map,
+                                double tolerance);
 
 struct FixedPointOptions {
   /// Vertices moved by less than this many covering radii (by the samples' lower bound on

@@ -546,6 +546,8 @@ SymmetryOptions partial_start_options() {
   // its noise: settled starts lowered the noise and moved bench_partial's IoUs both ways
   // (david0 0.908 -> 0.966, victoria0 0.913 -> 0.861), for 0.1 s a map.
   o.gmds_settle_iterations = 0;
+  // A partial symmetry's full map may keep the partnerless part in place, however large.
+  o.max_fixed_patch = 2;
   return o;
 }
 

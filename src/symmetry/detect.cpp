@@ -201,6 +201,7 @@ void measure_refined(Context& c, const std::vector<SurfacePoint>& images, Symmet
   s.local_asymmetry = local_asymmetry(c.fps.maps, I, s.map, &s.global_asymmetry);
   s.orientation_reversing = reverses_orientation(c, images);
   s.seam_edges = map_seam_edges(c.mesh, s.map);
+  s.fixed_patch = map_fixed_patch_fraction(c.mesh, c.fps.maps, s.map, 0.5 * c.R);
 }
 
 // d_Π between a map given by sample images (vertices) and a symmetry (Sec. 3), in its mean
@@ -433,10 +434,17 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
     ++refined_count;
     const Built built = build_symmetry(c, imgs, options.probe_factor * cap, is_duplicate, s);
     const bool probe_ok = built == Built::kRefined;
+    char measured[96] = "";
+    if (probe_ok)
+      std::snprintf(measured, sizeof measured, ", %d torn edges, %.3f of the area kept in place", s.seam_edges,
+                    s.fixed_patch);
     logf(options.log, "candidate %d: %s, mean distortion %.5f of the diameter%s", refined_count,
          probe_ok ? "refined" : built == Built::kDuplicate ? "a copy after the probe" : "rejected by the probe",
-         s.distortion_mean / result.diameter,
-         probe_ok ? (", " + std::to_string(s.seam_edges) + " torn edges").c_str() : "");
+         s.distortion_mean / result.diameter, measured);
+    // A map that keeps a patch of the surface in place is piecewise, no isometry (SHREC'07
+    // human 9: its legs swapped, the rest kept, 0.011 of the diameter, under the cap).
+    const bool piecewise = probe_ok && s.fixed_patch > options.max_fixed_patch;
+    if (piecewise) logf(options.log, "  keeps %.3f of the area in place: a piecewise map, rejected", s.fixed_patch);
     const std::vector<int> refined = vertices_of(s.sample_images);
     const bool far_from_found = !near_any(refined, syms, result.delta) && !near_any(refined, pool, 0.25 * result.delta);
     // A map that tears the surface (a part folded onto itself) is the worse fallback whatever
@@ -447,10 +455,10 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
       if (s.seam_edges != fallback->seam_edges) return s.seam_edges < fallback->seam_edges;
       return s.distortion_mean < fallback->distortion_mean;
     };
-    if (probe_ok && s.distortion_mean > cap && s.distortion_mean <= fallback_cap && far_from_found &&
+    if (probe_ok && !piecewise && s.distortion_mean > cap && s.distortion_mean <= fallback_cap && far_from_found &&
         better_fallback())
       fallback = s;
-    if (!probe_ok || s.distortion_mean > cap || !far_from_found) {
+    if (!probe_ok || piecewise || s.distortion_mean > cap || !far_from_found) {
       rejected.push_back(std::move(s));
       return false;
     }

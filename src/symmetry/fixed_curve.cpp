@@ -3,10 +3,13 @@
 // zero level of a function the reflection negates; a rotation's isolated fixed points (poles).
 #include "isosym/symmetry.hpp"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <string>
 
 namespace isosym {
 
@@ -32,6 +35,20 @@ void check_fixed_set_input(const char* what, const TriMesh& mesh, const std::vec
                        " sample maps");
   for (int x : samples)
     if (x < 0 || x >= n) throw InvalidInput(std::string(what) + ": sample " + std::to_string(x) + " out of range");
+}
+
+// Per vertex, max_i |d(x_i, v) - d(x_i, g(v))|: at most d(v, g(v)) (triangle inequality), and
+// within 2 R of it.
+Eigen::VectorXd moved_lower_bound(const MatrixXfR& sample_maps, const std::vector<int>& map) {
+  const int n = static_cast<int>(map.size());
+  Eigen::VectorXd moved(n);
+  for (int v = 0; v < n; ++v) {
+    double worst = 0;
+    for (Eigen::Index i = 0; i < sample_maps.rows(); ++i)
+      worst = std::max(worst, std::abs(double(sample_maps(i, v)) - double(sample_maps(i, map[v]))));
+    moved[v] = worst;
+  }
+  return moved;
 }
 
 }  // namespace
@@ -133,15 +150,8 @@ std::vector<FixedPoint> rotation_fixed_points(const TriMesh& mesh, const std::ve
                                               double covering_radius, const FixedPointOptions& options) {
   check_fixed_set_input("rotation_fixed_points", mesh, samples, sample_maps, map);
   const int n = mesh.num_vertices();
-  const int M = static_cast<int>(samples.size());
-  // max_i |d(x_i, v) - d(x_i, g(v))| <= d(v, g(v)) (triangle inequality), and within 2 R of it:
-  // small only near a fixed point.
-  Eigen::VectorXd moved(n);
-  for (int v = 0; v < n; ++v) {
-    double worst = 0;
-    for (int i = 0; i < M; ++i) worst = std::max(worst, std::abs(double(sample_maps(i, v)) - double(sample_maps(i, map[v]))));
-    moved[v] = worst;
-  }
+  // Small only near a fixed point.
+  const Eigen::VectorXd moved = moved_lower_bound(sample_maps, map);
   const double limit = options.radius_factor * covering_radius;
   // Connected regions below the limit; each holds one fixed point, where the vertex and its
   // image are closest.
@@ -173,6 +183,38 @@ std::vector<FixedPoint> rotation_fixed_points(const TriMesh& mesh, const std::ve
     return a.region_vertices != b.region_vertices ? a.region_vertices > b.region_vertices : a.vertex < b.vertex;
   });
   return points;
+}
+
+double map_fixed_patch_fraction(const TriMesh& mesh, const MatrixXfR& sample_maps, const std::vector<int>& map,
+                                double tolerance) {
+  const int n = mesh.num_vertices();
+  if (static_cast<int>(map.size()) != n)
+    throw InvalidInput("map_fixed_patch_fraction: the map has " + std::to_string(map.size()) + " entries, the mesh " +
+                       std::to_string(n) + " vertices");
+  for (int g : map)
+    if (g < 0 || g >= n) throw InvalidInput("map_fixed_patch_fraction: image " + std::to_string(g) + " out of range");
+  if (sample_maps.rows() == 0 || sample_maps.cols() != n)
+    throw InvalidInput("map_fixed_patch_fraction: " + std::to_string(sample_maps.rows()) + " by " +
+                       std::to_string(sample_maps.cols()) + " sample maps for " + std::to_string(n) + " vertices");
+  if (mesh.num_faces() == 0 || !(mesh.total_area() > 0)) return 0;
+  const Eigen::VectorXd moved = moved_lower_bound(sample_maps, map);
+  const Eigen::MatrixXd normals = area_weighted_vertex_normals(mesh);
+  const auto& V = mesh.V();
+  const auto& F = mesh.F();
+  double kept = 0;
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
+    if (moved[a] >= tolerance || moved[b] >= tolerance || moved[c] >= tolerance) continue;
+    // The turning sense of the face and of its image, each against the surface normal where it
+    // lies (intrinsic: a reflection reverses it even where it moves nothing, on its curve).
+    const auto turning = [&](int p, int q, int r) {
+      const Eigen::Vector3d xp = V.row(p), xq = V.row(q), xr = V.row(r), np = normals.row(p);
+      return np.dot((xq - xp).cross(xr - xp));
+    };
+    const double own = turning(a, b, c), image = turning(map[a], map[b], map[c]);
+    if (own * image > 0) kept += mesh.face_areas()[f];
+  }
+  return kept / mesh.total_area();
 }
 
 }  // namespace isosym

@@ -134,6 +134,11 @@ check(c["components"] == 1 and len(c["segments"]) > 50,
       "fixed curve: %d piece(s), %d segments" % (c["components"], len(c["segments"])))
 check(np.abs(c["points"][:, 0]).max() < 1e-9, "fixed curve on the mirror plane: |x| <= %.2g" % np.abs(c["points"][:, 0]).max())
 check(np.allclose(c["side"], -c["side"][mirror]), "fixed curve: the side function is odd under the mirror")
+# The area kept in place: none by the mirror, all by the identity, the upper body by a leg swap.
+legs_swapped = np.where(V[mirror, 2] < 0.8, mirror, np.arange(len(V)))
+kept = [isosym.map_fixed_patch_fraction(V, F, m) for m in (mirror, np.arange(len(V)), legs_swapped)]
+check(kept[0] < 0.02 and kept[1] > 0.99 and 0.3 < kept[2] < 0.95,
+      "kept in place: mirror %.3f, identity %.3f, legs swapped %.3f" % tuple(kept))
 try:
     isosym.reflection_fixed_curve(V, F, mirror[:10])
     check(False, "a map of the wrong size rejected")
