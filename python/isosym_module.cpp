@@ -292,11 +292,13 @@ PYBIND11_MODULE(isosym, m) {
     out["components"] = curve.components;
     out["length"] = curve.length;
     out["side"] = curve.side;
+    out["area_positive"] = curve.area_positive;
+    out["area_negative"] = curve.area_negative;
     return out;
   }, py::arg("V"), py::arg("F"), py::arg("map"), py::arg("samples") = 128,
         "The fixed curve of a reflection given as a dense map (a body's midline): 'points' (on edges), "
-        "'segments' (index pairs), 'components', 'length', and 'side' per vertex (odd under the map; its "
-        "zero level is the curve), from `samples` farthest-point samples' distance maps.");
+        "'segments' (index pairs), 'components', 'length', 'side' per vertex (odd under the map; its "
+        "zero level is the curve) and the areas where side >= 0 and < 0 ('area_positive', 'area_negative'), from `samples` farthest-point samples' distance maps.");
 
   m.def("rotation_fixed_points", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& map, int samples) {
     const TriMesh mesh = mesh_of(V, F);

@@ -83,6 +83,7 @@ TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
   EXPECT_EQ(p["gmds_settle_step_scale"].get<double>(), 4.0);
   EXPECT_EQ(p["zoomout"]["mend_detected_seam_fraction"].get<double>(), 0.25);
   EXPECT_EQ(p["accept_fallback_cap_over_diameter"].get<double>(), 0.016);
+  EXPECT_EQ(p["max_fixed_patch"].get<double>(), 0.25);
   // Identity first, then the reflection, each with its map, asymmetry and coloured mesh.
   const nlohmann::json& syms = r["symmetries"];
   ASSERT_EQ(syms.size(), 2u);
@@ -90,6 +91,7 @@ TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
   EXPECT_EQ(syms[1]["kind"], "reflection");
   EXPECT_EQ(syms[1]["order"].get<int>(), 2);
   EXPECT_LT(syms[1]["distortion_mean"].get<double>(), 0.006);
+  EXPECT_LT(syms[1]["fixed_patch"].get<double>(), 0.02);  // a mirror keeps nothing in place
   const std::vector<int> map = read_index_file(dir.file("d/" + syms[1]["map"].get<std::string>()));
   ASSERT_EQ(static_cast<int>(map.size()), n);
   double error = 0;
@@ -114,6 +116,10 @@ TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
     if (fields >> tag >> x && tag == "v") ++points, worst_x = std::max(worst_x, std::abs(x));
   }
   EXPECT_EQ(points, curve["points"].get<int>());
+  // Its two halves have the same area, and they are all of it.
+  const double halves = curve["area_positive_raw"].get<double>() + curve["area_negative_raw"].get<double>();
+  EXPECT_NEAR(halves, r["mesh"]["area"].get<double>(), 1e-6 * halves);
+  EXPECT_LT(curve["area_imbalance"].get<double>(), 1e-3);
   EXPECT_LT(worst_x, 1e-6);
   // Which side of it each vertex lies on: the sign follows x (one way or the other).
   const std::string side_text = iotest::read_raw(dir.file("d/" + curve["side"].get<std::string>()));

@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <numeric>
@@ -75,6 +76,37 @@ TEST(FixedCurve, HumanoidMidlineLiesOnItsMirrorPlane) {
     wrong += (curve.side[v] > 0) != ((mesh.V().row(v) - plane.point).dot(plane.normal) > 0) ? 1 : 0;
   }
   EXPECT_TRUE(wrong == 0 || wrong == counted) << wrong << " of " << counted;
+  // The two halves' areas: all of the surface between them, equal for the mirror.
+  EXPECT_NEAR(curve.area_positive + curve.area_negative, mesh.total_area(), 1e-9 * mesh.total_area());
+  EXPECT_LT(std::abs(curve.area_positive - curve.area_negative), 1e-3 * mesh.total_area());
+}
+
+// With its left arm 1.3 times as long, the humanoid's left half (x < 0) has the larger area,
+// by what the arm adds: the halves' areas measure its asymmetry.
+TEST(FixedCurve, StretchedArmsHalfHasTheLargerArea) {
+  HumanoidOptions options;
+  options.stretch_left_arm = 1.3;
+  const GeneratedShape shape = make_humanoid(options);
+  const TriMesh mesh(shape.V, shape.F);
+  const FarthestPointSamples fps = farthest_point_samples(GeodesicSolver(mesh), 128);
+  const std::vector<int>& mirror = shape.symmetries.at(1);
+  const FixedCurve curve = reflection_fixed_curve(mesh, fps.samples, fps.maps, mirror);
+  double left = 0, right = 0;  // by the faces' centroids
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    const double x = mesh.V()(mesh.F()(f, 0), 0) + mesh.V()(mesh.F()(f, 1), 0) + mesh.V()(mesh.F()(f, 2), 0);
+    (x < 0 ? left : right) += mesh.face_areas()[f];
+  }
+  int hand = 0;  // the left hand's tip
+  for (int v = 1; v < mesh.num_vertices(); ++v)
+    if (mesh.V()(v, 0) < mesh.V()(hand, 0)) hand = v;
+  const bool left_positive = curve.side[hand] >= 0;
+  const double larger = left_positive ? curve.area_positive : curve.area_negative;
+  const double smaller = left_positive ? curve.area_negative : curve.area_positive;
+  std::printf("stretched arm: halves %.4f and %.4f of the area (x < 0: %.4f, x > 0: %.4f)\n",
+              larger / mesh.total_area(), smaller / mesh.total_area(), left / mesh.total_area(),
+              right / mesh.total_area());
+  EXPECT_GT(larger, smaller);
+  EXPECT_NEAR((larger - smaller) / (left - right), 1.0, 0.1);
 }
 
 TEST(FixedCurve, PentapusReflectionsCrossTheirPlanes) {

@@ -195,12 +195,16 @@ void add_detect_commands(CLI::App& app) {
         write_polyline_obj((fs::path(*out) / curve_file).string(), curve.points, curve.segments);
         const std::string side_file = "side_" + std::to_string(k) + ".txt";
         write_value_file((fs::path(*out) / side_file).string(), curve.side);
+        const double split = curve.area_positive + curve.area_negative;
         list.back()["fixed_curve"] = {{"file", curve_file},
                                       {"side", side_file},
                                       {"length_over_diameter", curve.length / r.diameter},
                                       {"length_raw", curve.length},
                                       {"components", curve.components},
-                                      {"points", curve.points.rows()}};
+                                      {"points", curve.points.rows()},
+                                      {"area_positive_raw", curve.area_positive},
+                                      {"area_negative_raw", curve.area_negative},
+                                      {"area_imbalance", split > 0 ? std::abs(curve.area_positive - curve.area_negative) / split : 0.0}};
       }
     }
     report["symmetries"] = list;

@@ -76,7 +76,7 @@ struct SymmetryOptions {
   double accept_fallback_cap = 0.016;
   /// A refined map that keeps more than this fraction of the area in place (Symmetry::fixed_patch)
   /// is rejected as piecewise, whatever its distortion (> 1: never). Measured at 5k vertices:
-  /// the TOSCA/FAUST reflections and the SHREC'07 octopi's and tables' symmetries at most 0.024
+  /// the TOSCA/FAUST reflections and the SHREC'07 octopi's and tables' symmetries at most 0.027
   /// (cat2); the generated humanoid without a foot 0.10-0.11 (its reflection keeps the
   /// partnerless leg in place); the identity with SHREC'07 human 9's legs swapped 0.32-0.37.
   double max_fixed_patch = 0.25;
@@ -328,6 +328,10 @@ struct FixedCurve {
   /// isometric involution), so its sign says which side a vertex is on; the curve is its zero level.
   Eigen::VectorXd side;
   std::vector<int> side_samples;              ///< indices into the samples that set the side
+  /// The area where side >= 0 and where it is < 0, split at the zero level of its linear
+  /// interpolation (islands the curve drops included), absolute units: the two halves' areas
+  /// an asymmetry measure compares (equal for an exact mirror).
+  double area_positive = 0, area_negative = 0;
 };
 
 /// The zero level of FixedCurve::side, by marching triangles. samples, sample_maps: the

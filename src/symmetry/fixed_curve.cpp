@@ -116,6 +116,23 @@ FixedCurve reflection_fixed_curve(const TriMesh& mesh, const std::vector<int>& s
     }
     if (count == 2) curve.segments.push_back({ends[0], ends[1]});
   }
+  // The area on each side of the zero level of side's linear interpolation: a face it crosses
+  // is split there (its lone corner's triangle has area t1 t2 of the face's).
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    const int c[3] = {mesh.F()(f, 0), mesh.F()(f, 1), mesh.F()(f, 2)};
+    const int positives = positive(c[0]) + positive(c[1]) + positive(c[2]);
+    const double area = mesh.face_areas()[f];
+    if (positives == 0 || positives == 3) {
+      (positives == 3 ? curve.area_positive : curve.area_negative) += area;
+      continue;
+    }
+    int lone = 0;
+    while (positive(c[lone]) == (positives == 2)) ++lone;
+    const double s = curve.side[c[lone]], s1 = curve.side[c[(lone + 1) % 3]], s2 = curve.side[c[(lone + 2) % 3]];
+    const double corner = area * (s / (s - s1)) * (s / (s - s2));
+    (positives == 1 ? curve.area_positive : curve.area_negative) += corner;
+    (positives == 1 ? curve.area_negative : curve.area_positive) += area - corner;
+  }
   // Pieces, and the islands among them dropped.
   const int P = static_cast<int>(points.size());
   std::vector<int> parent(P);

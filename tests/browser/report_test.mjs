@@ -178,7 +178,11 @@ try {
       kind: (window.ISOSYM_DATA.meta.symmetries[window.isosymViewer.state().symmetry] || {}).kind,
       segments: Number(document.body.dataset.curveSegments),
     }));
-    if (shown.kind === 'reflection') check(shown.segments > 20, `the reflection's fixed curve is drawn (${shown.segments} segments)`);
+    if (shown.kind === 'reflection') {
+      check(shown.segments > 20, `the reflection's fixed curve is drawn (${shown.segments} segments)`);
+      const note = await page.$eval('#colorbar', (e) => e.textContent);
+      check(/halves of 0\.\d+ and 0\.\d+ of the area/.test(note), `the halves' areas are shown: "${note.slice(note.indexOf('The fixed'))}"`);
+    }
     else check(shown.segments === 0, `a ${shown.kind} draws no fixed curve`);
     // The pentapus's first turn shows its two poles.
     if (rep.name === 'pentapus') {

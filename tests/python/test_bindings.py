@@ -134,6 +134,8 @@ check(c["components"] == 1 and len(c["segments"]) > 50,
       "fixed curve: %d piece(s), %d segments" % (c["components"], len(c["segments"])))
 check(np.abs(c["points"][:, 0]).max() < 1e-9, "fixed curve on the mirror plane: |x| <= %.2g" % np.abs(c["points"][:, 0]).max())
 check(np.allclose(c["side"], -c["side"][mirror]), "fixed curve: the side function is odd under the mirror")
+areas = (c["area_positive"], c["area_negative"])
+check(abs(areas[0] - areas[1]) < 1e-3 * sum(areas), "fixed curve: the mirror's halves have equal areas %.4f, %.4f" % areas)
 # The area kept in place: none by the mirror, all by the identity, the upper body by a leg swap.
 legs_swapped = np.where(V[mirror, 2] < 0.8, mirror, np.arange(len(V)))
 kept = [isosym.map_fixed_patch_fraction(V, F, m) for m in (mirror, np.arange(len(V)), legs_swapped)]

@@ -93,6 +93,13 @@ const viewerBox = h('div', { id: 'viewer' });
 const caption = h('div', { class: 'caption' });
 viewerBox.append(caption, h('div', { class: 'hint hide-in-shot', text: 'drag: rotate · wheel: zoom · right drag: pan' }));
 const colorbar = h('div', { class: 'colorbar', id: 'colorbar' });
+// A reflection's fixed curve parts the surface in two halves; their areas measure its asymmetry.
+function halvesNote(curve) {
+  if (!curve || !(curve.area_positive_raw + curve.area_negative_raw > 0)) return '';
+  const total = curve.area_positive_raw + curve.area_negative_raw;
+  return ` The fixed curve parts the surface into halves of ${fmt(curve.area_positive_raw / total, 4)} and ` +
+    `${fmt(curve.area_negative_raw / total, 4)} of the area (imbalance ${fmt(curve.area_imbalance, 4)}).`;
+}
 colViewer.append(controls, viewerBox, colorbar);
 
 // ---------------------------------------------------------------- three.js view
@@ -301,7 +308,7 @@ async function update() {
           (curveSegments ? '; black: the fixed curve' : '') + ((s.fixed_points || []).length ? '; black: the fixed points' : '');
         colorbar.replaceChildren(h('div', { class: 'note',
           text: `Mean distortion ${fmt(s.distortion_mean)}, max ${fmt(s.distortion_max)} (fractions of the diameter). ` +
-            'Points of matching colour correspond under the selected symmetry.' }));
+            'Points of matching colour correspond under the selected symmetry.' + halvesNote(s.fixed_curve) }));
       } else {
         const a = data.asymmetry ? decode(data.asymmetry) : new Float32Array(view.n);
         let hi = 0;
