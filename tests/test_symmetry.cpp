@@ -323,9 +323,6 @@ TEST(SymmetryRealData, CatFallbackIsTheMapThatTearsNothing) {
   EXPECT_LT(d_c, 0.035);  // 0.027 measured; the fold scores 0.047
 }
 
-// SHREC'07 octopus 124's legs come in two lengths with 0.1 of spread within each, so its
-// symmetries' pair distortions exceed 2.5 R: nothing is found there. Searched again at 3 R,
-// its half turn is.
 // SHREC'07 human 9 is far from isometric at the arms (its arm landmarks' distortion under the
 // left-right swap is 0.027 of the diameter). Its least distorted refined maps (0.011) swap the
 // legs and keep the rest of the body in place: piecewise, no isometry, and until the
@@ -361,6 +358,9 @@ TEST(SymmetryRealData, HumanWithOnlyItsLegsSwappedIsNoSymmetry) {
   }
 }
 
+// SHREC'07 octopus 124's legs come in two lengths with 0.1 of spread within each, so its
+// symmetries' pair distortions exceed 2.5 R: nothing is found there. Searched again at 3 R,
+// its half turn is.
 TEST(SymmetryRealData, OctopusWithUnequalLegsIsSearchedAgainWithAWiderEpsilon) {
   const std::string path = shrec07(124);
   ISOSYM_REQUIRE_SHARED(path);
