@@ -70,7 +70,8 @@ TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
   EXPECT_EQ(p["even_copy_retry"].get<bool>(), true);
   EXPECT_EQ(p["larger_copy_vertices"].get<int>(), 8000);
   EXPECT_EQ(p["simplified_vertices"].get<int>(), 5000);
-  EXPECT_EQ(p["epsilon_retry_factor"].get<double>(), 3.0);
+  EXPECT_EQ(p["epsilon_retry_factor"].get<double>(), 3.5);
+  EXPECT_EQ(p["retry_accept_relative"].get<double>(), 1.7);
   EXPECT_EQ(p["zoomout"]["mend_radii_over_covering_radius"].size(), 4u);
   EXPECT_EQ(p["max_refined"].get<int>(), 32);
   EXPECT_EQ(p["max_completion_refined"].get<int>(), 32);

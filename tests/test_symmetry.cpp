@@ -359,8 +359,8 @@ TEST(SymmetryRealData, HumanWithOnlyItsLegsSwappedIsNoSymmetry) {
 }
 
 // SHREC'07 octopus 124's legs come in two lengths with 0.1 of spread within each, so its
-// symmetries' pair distortions exceed 2.5 R: nothing is found there. Searched again at 3 R,
-// its half turn is.
+// symmetries' pair distortions exceed 2.5 R: nothing is found there. Searched again at 3.5 R,
+// its half turn is, and its reflection s5 at 1.6 times the half turn's distortion.
 TEST(SymmetryRealData, OctopusWithUnequalLegsIsSearchedAgainWithAWiderEpsilon) {
   const std::string path = shrec07(124);
   ISOSYM_REQUIRE_SHARED(path);
@@ -380,15 +380,19 @@ TEST(SymmetryRealData, OctopusWithUnequalLegsIsSearchedAgainWithAWiderEpsilon) {
               r.group.name.c_str(), r.symmetries.size(), r.epsilon / r.covering_radius);
   EXPECT_EQ(narrow.group.name, "C1");
   ASSERT_GT(r.symmetries.size(), 1u) << log;
-  EXPECT_NE(log.find("searched again at 3.00 R"), std::string::npos) << log;
-  EXPECT_NEAR(r.epsilon, 3.0 * r.covering_radius, 1e-9 * r.diameter);
-  EXPECT_FALSE(r.symmetries[1].orientation_reversing);  // the half turn
+  EXPECT_NE(log.find("searched again at 3.50 R"), std::string::npos) << log;
+  EXPECT_NEAR(r.epsilon, 3.5 * r.covering_radius, 1e-9 * r.diameter);
+  int turns = 0;  // the half turn among them
+  for (size_t k = 1; k < r.symmetries.size(); ++k) turns += !r.symmetries[k].orientation_reversing;
+  EXPECT_GE(turns, 1);
   EXPECT_GT(r.timings_s.at("epsilon_retry"), 0);
   // The retry reuses the samples, descriptors and cached distance maps: one sampling, and the
-  // same maps as a search at 3 R from the start.
+  // same maps as a search at 3.5 R from the start with the retry's acceptance.
   EXPECT_EQ(samplings, 1);
   SymmetryOptions at_three;
-  at_three.epsilon_factor = 3.0;
+  at_three.epsilon_factor = 3.5;
+  at_three.accept_relative = o.retry_accept_relative;
+  at_three.accept_fallback_cap = 0;
   at_three.epsilon_retry_factor = 0;
   const SymmetryResult direct = detect_symmetries(mesh, at_three);
   ASSERT_EQ(direct.symmetries.size(), r.symmetries.size());
@@ -397,6 +401,11 @@ TEST(SymmetryRealData, OctopusWithUnequalLegsIsSearchedAgainWithAWiderEpsilon) {
   SymmetryOptions fixed;
   fixed.epsilon_relative = narrow.epsilon / narrow.diameter;
   EXPECT_EQ(detect_symmetries(mesh, fixed).symmetries.size(), 1u);
+  // The default pipeline (its polish and group rules over these maps): the half turn, the
+  // reflection s5 that the retry's wider relative acceptance lets in, and their composition.
+  const SymmetryResult polished = detect_symmetries_with("isosym", mesh);
+  EXPECT_EQ(polished.group.name, "C2xC2");
+  EXPECT_EQ(polished.symmetries.size(), 4u);
 }
 
 namespace {

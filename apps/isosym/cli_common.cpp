@@ -156,6 +156,11 @@ void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
                  "When nothing but the identity is found, search once more with ε this many R (<= "
                  "--epsilon-factor: never; not with --epsilon)")
       ->capture_default_str();
+  cmd.add_option("--retry-accept-relative", options.retry_accept_relative,
+                 "In that second search, accept maps up to this multiple of the best map's distortion (if above "
+                 "--accept-relative); it accepts none above --accept-cap")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd.add_option("--max-symmetries", options.max_symmetries, "At most K symmetries (identity included)")
       ->capture_default_str();
   cmd.add_option("--anchors", options.anchors, "Anchor samples searched by branch and bound")

@@ -89,6 +89,7 @@ void add_detect_commands(CLI::App& app) {
         {"epsilon", r.epsilon},
         {"epsilon_factor", opts->epsilon_factor},
         {"epsilon_retry_factor", opts->epsilon_retry_factor},
+        {"retry_accept_relative", opts->retry_accept_relative},
         {"epsilon_over_diameter", r.epsilon / r.diameter},
         {"epsilon_over_R", r.epsilon / r.covering_radius},
         {"delta", r.delta},

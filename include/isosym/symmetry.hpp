@@ -30,8 +30,16 @@ struct SymmetryOptions {
   /// When nothing but the identity is found with ε from epsilon_factor, the search runs once
   /// more at this factor (<= epsilon_factor: never). Legs of unequal length put a symmetry's
   /// pair distortions above 2.5 R: SHREC'07 octopus 124 finds nothing at 2.5 R, its half turn
-  /// at 3 R. Only shapes that would read C1 pay for it.
-  double epsilon_retry_factor = 3.0;
+  /// at 3 R, and at 3.5 R also its reflection s5 (0.0111 of the diameter, 1.6 times the half
+  /// turn's). Only shapes that would read C1 pay for it.
+  double epsilon_retry_factor = 3.5;
+  /// In that retry, maps up to this multiple of the best are accepted (accept_relative if
+  /// larger): a shape with nothing within 2.5 R is far from isometric, and its symmetries'
+  /// distortions spread further (octopus 124: C2 -> C2xC2). The retry has no fallback above
+  /// accept_cap: with one, a bumpy sphere with no symmetry reads C2 at 3.5 R. Applied to every
+  /// search, 1.7 costs SHREC'07 table 143 at 20k two of its four elements (a map carried back
+  /// from the 5k copy then passes the transfer's guard).
+  double retry_accept_relative = 1.7;
   double delta_factor = 1.5;   ///< δ for "same map" (d_Π, mean form) = factor × R
   int max_symmetries = 32;     ///< cap on reported symmetries (identity included)
   unsigned seed = 0;           ///< for every randomised step

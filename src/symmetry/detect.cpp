@@ -278,6 +278,9 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
        options.epsilon_retry_factor);
   SymmetryOptions wider = options;
   wider.epsilon_factor = options.epsilon_retry_factor;
+  wider.accept_relative = std::max(options.accept_relative, options.retry_accept_relative);
+  wider.accept_fallback_cap = 0;  // no map above the cap on top of the wider ε
+
   SymmetryResult second = detect_at_one_epsilon(mesh, prepared, wider, progress);
   second.timings_s["sampling"] = prepared.t_sampling;
   second.timings_s["descriptors"] = prepared.t_descriptors;
