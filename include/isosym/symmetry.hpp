@@ -358,6 +358,9 @@ FixedCurve reflection_fixed_curve(const TriMesh& mesh, const std::vector<int>& s
 /// \throws InvalidInput when the sizes disagree or an index is out of range.
 double map_fixed_patch_fraction(const TriMesh& mesh, const MatrixXfR& sample_maps, const std::vector<int>& map,
                                 double tolerance);
+/// The same with the mesh's area_weighted_vertex_normals computed once by the caller.
+double map_fixed_patch_fraction(const TriMesh& mesh, const MatrixXfR& sample_maps, const std::vector<int>& map,
+                                double tolerance, const Eigen::MatrixXd& vertex_normals);
 
 struct FixedPointOptions {
   /// Vertices moved by less than this many covering radii (by the samples' lower bound on

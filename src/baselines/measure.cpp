@@ -182,7 +182,7 @@ SymmetryResult measure_symmetries(const GeodesicSolver& solver, const FarthestPo
     s.local_asymmetry = local_asymmetry(fps.maps, I, map, &s.global_asymmetry);
     s.orientation_reversing = reverses_orientation(mesh, normals, fps, map);
     s.seam_edges = map_seam_edges(mesh, map, options.seam_jump);
-    s.fixed_patch = map_fixed_patch_fraction(mesh, fps.maps, map, 0.5 * fps.covering_radius);
+    s.fixed_patch = map_fixed_patch_fraction(mesh, fps.maps, map, 0.5 * fps.covering_radius, normals);
     syms.push_back(std::move(s));
     image_maps.push_back(std::move(I));
   }

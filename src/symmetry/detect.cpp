@@ -201,7 +201,7 @@ void measure_refined(Context& c, const std::vector<SurfacePoint>& images, Symmet
   s.local_asymmetry = local_asymmetry(c.fps.maps, I, s.map, &s.global_asymmetry);
   s.orientation_reversing = reverses_orientation(c, images);
   s.seam_edges = map_seam_edges(c.mesh, s.map);
-  s.fixed_patch = map_fixed_patch_fraction(c.mesh, c.fps.maps, s.map, 0.5 * c.R);
+  s.fixed_patch = map_fixed_patch_fraction(c.mesh, c.fps.maps, s.map, 0.5 * c.R, c.vertex_normals);
 }
 
 // d_Π between a map given by sample images (vertices) and a symmetry (Sec. 3), in its mean

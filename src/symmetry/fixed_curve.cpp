@@ -20,19 +20,28 @@ int find_root(std::vector<int>& parent, int a) {
   return a;
 }
 
-void check_fixed_set_input(const char* what, const TriMesh& mesh, const std::vector<int>& samples,
-                           const MatrixXfR& sample_maps, const std::vector<int>& map) {
+// The map is a dense self-map of the mesh, and sample_maps has one row per sample over its vertices.
+void check_map_input(const char* what, const TriMesh& mesh, const MatrixXfR& sample_maps, const std::vector<int>& map,
+                     int expected_rows) {
   const int n = mesh.num_vertices();
-  const int M = static_cast<int>(samples.size());
   if (static_cast<int>(map.size()) != n)
     throw InvalidInput(std::string(what) + ": the map has " + std::to_string(map.size()) + " entries, the mesh " +
                        std::to_string(n) + " vertices");
   for (int g : map)
     if (g < 0 || g >= n) throw InvalidInput(std::string(what) + ": image " + std::to_string(g) + " out of range");
-  if (M == 0 || sample_maps.rows() != M || sample_maps.cols() != n)
-    throw InvalidInput(std::string(what) + ": " + std::to_string(M) + " samples, " +
+  if (sample_maps.rows() == 0 || (expected_rows >= 0 && sample_maps.rows() != expected_rows) ||
+      sample_maps.cols() != n)
+    throw InvalidInput(std::string(what) + ": " + (expected_rows >= 0 ? std::to_string(expected_rows) + " samples, " : "") +
                        std::to_string(sample_maps.rows()) + " by " + std::to_string(sample_maps.cols()) +
-                       " sample maps");
+                       " sample maps for " + std::to_string(n) + " vertices");
+}
+
+void check_fixed_set_input(const char* what, const TriMesh& mesh, const std::vector<int>& samples,
+                           const MatrixXfR& sample_maps, const std::vector<int>& map) {
+  const int n = mesh.num_vertices();
+  const int M = static_cast<int>(samples.size());
+  if (M == 0) throw InvalidInput(std::string(what) + ": no samples");
+  check_map_input(what, mesh, sample_maps, map, M);
   for (int x : samples)
     if (x < 0 || x >= n) throw InvalidInput(std::string(what) + ": sample " + std::to_string(x) + " out of range");
 }
@@ -204,32 +213,30 @@ std::vector<FixedPoint> rotation_fixed_points(const TriMesh& mesh, const std::ve
 
 double map_fixed_patch_fraction(const TriMesh& mesh, const MatrixXfR& sample_maps, const std::vector<int>& map,
                                 double tolerance) {
-  const int n = mesh.num_vertices();
-  if (static_cast<int>(map.size()) != n)
-    throw InvalidInput("map_fixed_patch_fraction: the map has " + std::to_string(map.size()) + " entries, the mesh " +
-                       std::to_string(n) + " vertices");
-  for (int g : map)
-    if (g < 0 || g >= n) throw InvalidInput("map_fixed_patch_fraction: image " + std::to_string(g) + " out of range");
-  if (sample_maps.rows() == 0 || sample_maps.cols() != n)
-    throw InvalidInput("map_fixed_patch_fraction: " + std::to_string(sample_maps.rows()) + " by " +
-                       std::to_string(sample_maps.cols()) + " sample maps for " + std::to_string(n) + " vertices");
+  return map_fixed_patch_fraction(mesh, sample_maps, map, tolerance, area_weighted_vertex_normals(mesh));
+}
+
+double map_fixed_patch_fraction(const TriMesh& mesh, const MatrixXfR& sample_maps, const std::vector<int>& map,
+                                double tolerance, const Eigen::MatrixXd& vertex_normals) {
+  check_map_input("map_fixed_patch_fraction", mesh, sample_maps, map, -1);
+  if (vertex_normals.rows() != mesh.num_vertices() || vertex_normals.cols() != 3)
+    throw InvalidInput("map_fixed_patch_fraction: " + std::to_string(vertex_normals.rows()) + " vertex normals for " +
+                       std::to_string(mesh.num_vertices()) + " vertices");
   if (mesh.num_faces() == 0 || !(mesh.total_area() > 0)) return 0;
   const Eigen::VectorXd moved = moved_lower_bound(sample_maps, map);
-  const Eigen::MatrixXd normals = area_weighted_vertex_normals(mesh);
   const auto& V = mesh.V();
   const auto& F = mesh.F();
+  // The turning sense of a triangle against the surface normal at its first corner (intrinsic:
+  // a reflection reverses it even where it moves nothing, on its curve).
+  const auto turning = [&](int p, int q, int r) {
+    const Eigen::Vector3d xp = V.row(p), xq = V.row(q), xr = V.row(r), np = vertex_normals.row(p);
+    return np.dot((xq - xp).cross(xr - xp));
+  };
   double kept = 0;
   for (int f = 0; f < mesh.num_faces(); ++f) {
     const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
     if (moved[a] >= tolerance || moved[b] >= tolerance || moved[c] >= tolerance) continue;
-    // The turning sense of the face and of its image, each against the surface normal where it
-    // lies (intrinsic: a reflection reverses it even where it moves nothing, on its curve).
-    const auto turning = [&](int p, int q, int r) {
-      const Eigen::Vector3d xp = V.row(p), xq = V.row(q), xr = V.row(r), np = normals.row(p);
-      return np.dot((xq - xp).cross(xr - xp));
-    };
-    const double own = turning(a, b, c), image = turning(map[a], map[b], map[c]);
-    if (own * image > 0) kept += mesh.face_areas()[f];
+    if (turning(a, b, c) * turning(map[a], map[b], map[c]) > 0) kept += mesh.face_areas()[f];
   }
   return kept / mesh.total_area();
 }
