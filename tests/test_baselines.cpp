@@ -602,9 +602,8 @@ struct LoggedPolish {
   SymmetryResult polished;
   std::string log;
 };
-LoggedPolish polish_logged(const TriMesh& mesh, const SymmetryResult& detected) {
+LoggedPolish polish_logged(const TriMesh& mesh, const SymmetryResult& detected, ZoomOutOptions logged = {}) {
   LoggedPolish p;
-  ZoomOutOptions logged;
   logged.log = [&p](const std::string& line) { p.log += line + "\n"; };
   p.polished = refine_symmetries_spectrally(mesh, detected, logged);
   return p;
@@ -665,7 +664,24 @@ TEST(BaselineHybridRealData, PolishDropsAMapThatIsNoHomeomorphism) {
   unsettled.max_fixed_patch = 2;
   const SymmetryResult detected = detect_symmetries(mesh, unsettled);
   ASSERT_EQ(detected.symmetries.size(), 3u);
-  const auto [polished, log] = polish_logged(mesh, detected);
+  {
+    // With the polish's own fixed-patch rule on, the completion does not add the compositions
+    // of the reflection with the half-reflection (each keeps 0.34 of the area in place).
+    const auto [ruled, ruled_log] = polish_logged(mesh, detected);
+    EXPECT_EQ(ruled.group.name, "C2");
+    ASSERT_EQ(ruled.symmetries.size(), 2u);
+    EXPECT_TRUE(ruled.symmetries[1].orientation_reversing);
+    EXPECT_NE(ruled_log.find("of the area in place, not added"), std::string::npos) << ruled_log;
+    // Without it they form a false C2xC2 with the two.
+    ZoomOutOptions patch_rule_off;
+    patch_rule_off.max_fixed_patch = 2;
+    EXPECT_EQ(refine_symmetries_spectrally(mesh, detected, patch_rule_off).group.name, "C2xC2");
+  }
+  // The polish's other rules, without the fixed-patch rule and the completion.
+  ZoomOutOptions rule_off;
+  rule_off.max_fixed_patch = 2;
+  rule_off.polish_complete_group = false;
+  const auto [polished, log] = polish_logged(mesh, detected, rule_off);
   EXPECT_EQ(polished.group.name, "C2");
   ASSERT_EQ(polished.symmetries.size(), 2u);
   EXPECT_TRUE(polished.symmetries[1].orientation_reversing);
@@ -673,11 +689,11 @@ TEST(BaselineHybridRealData, PolishDropsAMapThatIsNoHomeomorphism) {
   // with nothing (an incomplete group), so the retried map is the one that goes.
   EXPECT_NE(log.find("polished again turned the"), std::string::npos) << log;
   EXPECT_NE(log.find("a map saved by the retry or the mending"), std::string::npos) << log;
-  ZoomOutOptions no_retry;
+  ZoomOutOptions no_retry = rule_off;
   no_retry.retry_turned_the_other_way = false;
   EXPECT_EQ(refine_symmetries_spectrally(mesh, detected, no_retry).symmetries.back().map,
             polished.symmetries[1].map);
-  ZoomOutOptions keep_all;
+  ZoomOutOptions keep_all = rule_off;
   keep_all.polish_drop_relative = 1e9;
   keep_all.polish_require_group = false;
   keep_all.drop_seamed_maps = false;
@@ -695,7 +711,7 @@ TEST(BaselineHybridRealData, PolishDropsAMapThatIsNoHomeomorphism) {
   // one: with the two detected figures swapped, the other map is kept.
   SymmetryResult swapped = detected;
   std::swap(swapped.symmetries[1].distortion_mean, swapped.symmetries[2].distortion_mean);
-  ZoomOutOptions no_seam_rule;
+  ZoomOutOptions no_seam_rule = rule_off;
   no_seam_rule.drop_seamed_maps = false;
   const SymmetryResult other = refine_symmetries_spectrally(mesh, swapped, no_seam_rule);
   ASSERT_EQ(other.symmetries.size(), 2u);
@@ -706,7 +722,7 @@ TEST(BaselineHybridRealData, PolishDropsAMapThatIsNoHomeomorphism) {
               other.symmetries[1].seam_edges);
   EXPECT_LE(polished.symmetries[1].seam_edges, 16);
   EXPECT_GT(other.symmetries[1].seam_edges, 16);
-  const SymmetryResult seam_ruled = refine_symmetries_spectrally(mesh, swapped);
+  const SymmetryResult seam_ruled = refine_symmetries_spectrally(mesh, swapped, rule_off);
   ASSERT_EQ(seam_ruled.symmetries.size(), 2u);
   EXPECT_EQ(seam_ruled.symmetries[1].map, polished.symmetries[1].map);
 }
@@ -726,13 +742,22 @@ TEST(BaselineHybridRealData, IncompleteSetLosesItsMapOfUndeterminedOrder) {
   EXPECT_EQ(detect_symmetries(mesh, longer).symmetries.size(), 2u);
   longer.max_fixed_patch = 2;
   const SymmetryResult detected = detect_symmetries(mesh, longer);
-  const auto [polished, log] = polish_logged(mesh, detected);
+  {
+    const SymmetryResult ruled = refine_symmetries_spectrally(mesh, detected);
+    EXPECT_EQ(ruled.group.name, "C2");
+    ASSERT_EQ(ruled.symmetries.size(), 2u);
+  }
+  // The polish's group rules, without its fixed-patch rule and the completion.
+  ZoomOutOptions rule_off;
+  rule_off.max_fixed_patch = 2;
+  rule_off.polish_complete_group = false;
+  const auto [polished, log] = polish_logged(mesh, detected, rule_off);
   EXPECT_NE(detected.group.name, "incomplete");
   EXPECT_EQ(polished.group.name, "C2");
   ASSERT_EQ(polished.symmetries.size(), 2u);
   EXPECT_TRUE(polished.symmetries[1].orientation_reversing);
   EXPECT_NE(log.find("the most distorted map of undetermined order"), std::string::npos) << log;
-  ZoomOutOptions no_group_rule;
+  ZoomOutOptions no_group_rule = rule_off;
   no_group_rule.polish_require_group = false;
   const SymmetryResult kept = refine_symmetries_spectrally(mesh, detected, no_group_rule);
   EXPECT_EQ(kept.group.name, "incomplete");
@@ -834,6 +859,32 @@ TEST(BaselineHybridRealData, OpenHeadCropKeepsItsReflection) {
   EXPECT_EQ(r.group.name, "C2");
   EXPECT_LE(e.d_c, 0.012);
   EXPECT_GE(e.within[2], 0.95);
+}
+
+// SHREC'07 human 9 detected with the fixed-patch rule off: its least distorted maps swap the
+// legs and keep the upper body in place (0.32-0.37 of the area). ZoomOut polishes such a map
+// as smoothly as a symmetry, so the polish applies the rule too (ZoomOutOptions::max_fixed_patch).
+TEST(BaselineHybridRealData, PolishDropsAMapThatKeepsTheUpperBodyInPlace) {
+  const std::string path = test::shrec07(9);
+  ISOSYM_REQUIRE_SHARED(path);
+  const TriMesh mesh = read_mesh(path);
+  SymmetryOptions rule_off;
+  rule_off.max_fixed_patch = 2;
+  const SymmetryResult detected = detect_symmetries(mesh, rule_off);
+  ZoomOutOptions keep;
+  keep.max_fixed_patch = 2;
+  const SymmetryResult kept = refine_symmetries_spectrally(mesh, detected, keep);
+  const auto [polished, log] = polish_logged(mesh, detected);
+  const auto largest_patch = [](const SymmetryResult& r) {
+    double p = 0;
+    for (size_t k = 1; k < r.symmetries.size(); ++k) p = std::max(p, r.symmetries[k].fixed_patch);
+    return p;
+  };
+  std::printf("human 9 polished: %s, largest area kept in place %.3f; with the rule %s, %.3f\n", kept.group.name.c_str(),
+              largest_patch(kept), polished.group.name.c_str(), largest_patch(polished));
+  EXPECT_GT(largest_patch(kept), 0.3);
+  EXPECT_LE(largest_patch(polished), ZoomOutOptions{}.max_fixed_patch);
+  EXPECT_NE(log.find("of the area in place dropped"), std::string::npos) << log;
 }
 
 }  // namespace isosym

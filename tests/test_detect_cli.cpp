@@ -67,6 +67,7 @@ TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
   EXPECT_EQ(p["copy_agreement"].get<double>(), 0.9);
   EXPECT_EQ(p["zoomout"]["retry_turned_the_other_way"].get<bool>(), true);
   EXPECT_EQ(p["zoomout"]["keep_seamless_detected"].get<bool>(), true);
+  EXPECT_EQ(p["zoomout"]["polish_complete_group"].get<bool>(), true);
   EXPECT_EQ(p["even_copy_retry"].get<bool>(), true);
   EXPECT_EQ(p["larger_copy_vertices"].get<int>(), 8000);
   EXPECT_EQ(p["simplified_vertices"].get<int>(), 5000);
@@ -155,12 +156,13 @@ TEST(DetectCli, RequireSymmetryAndBadInput) {
   // Without --require-symmetry the same run succeeds with the identity alone; the polish's
   // switches reach the report.
   const CliRun plain =
-      run_cli("detect " + off + " --out " + dir.file("d2") + " -q --no-mend --no-retry-other-way", dir);
+      run_cli("detect " + off + " --out " + dir.file("d2") + " -q --no-mend --no-retry-other-way --no-polish-completion", dir);
   ASSERT_EQ(plain.code, 0) << plain.err;
   const nlohmann::json plain_report = nlohmann::json::parse(iotest::read_raw(dir.file("d2/report.json")));
   EXPECT_EQ(plain_report["group"]["name"], "C1");
   EXPECT_EQ(plain_report["parameters"]["zoomout"]["keep_seamless_detected"].get<bool>(), false);
   EXPECT_EQ(plain_report["parameters"]["zoomout"]["retry_turned_the_other_way"].get<bool>(), false);
+  EXPECT_EQ(plain_report["parameters"]["zoomout"]["polish_complete_group"].get<bool>(), false);
   const CliRun no_steps = run_cli("detect " + off + " --out " + dir.file("d3") + " -q --gmds-iterations 0", dir);
   EXPECT_NE(no_steps.code, 0);
   EXPECT_NE(no_steps.err.find("--gmds-iterations"), std::string::npos) << no_steps.err;

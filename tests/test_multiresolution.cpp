@@ -491,3 +491,56 @@ TEST(Multiresolution, NonManifoldVertexIsSimplifiedAndDetected) {
   EXPECT_GE(r.symmetries.size(), 1u);
   EXPECT_EQ(r.symmetries[0].map.size(), size_t(bowtie.num_vertices()));
 }
+
+// SHREC'07 octopus 124 Loop-subdivided (12k vertices), detected on its 5k copy: the half turn
+// and two reflections are found, but one reflection's polish tears (60 edges) and it is dropped,
+// which leaves the other two without their product. The polish completes the set with the
+// dense composition of the two (Sec. 6.5), and C2xC2 is back with all four elements the shape
+// supports, each realised by one map; without the completion only C2 remains.
+TEST(MultiresolutionRealData, OctopusWhoseReflectionTearsIsCompletedByComposition) {
+  const std::string dir = test::shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/");
+  ISOSYM_REQUIRE_SHARED(dir + "Meshes/124.off");
+  const TriMesh original = read_mesh(dir + "Meshes/124.off");
+  MatrixV V = original.V();
+  MatrixF F = original.F();
+  subdivide_loop(V, F);  // the original vertices keep their indices, and so the landmarks
+  const TriMesh fine(std::move(V), std::move(F));
+  MethodOptions o;
+  std::string log;
+  o.zoomout.log = [&log](const std::string& line) { log += line + "\n"; };
+  const SymmetryResult r = detect_symmetries_with("isosym", fine, o);
+  MethodOptions no_completion;
+  no_completion.zoomout.polish_complete_group = false;
+  const SymmetryResult without = detect_symmetries_with("isosym", fine, no_completion);
+
+  const GeodesicSolver solver(fine);
+  const LandmarkOrbits orbits = read_landmark_orbits(dir + "Corrs/124.vts", dir + "Corrs/7.sym.info", fine.num_vertices());
+  const std::vector<LandmarkPermutationFit> fits =
+      fit_landmark_permutations(solver, orbits, shrec07_symmetry_permutations(7, orbits), r.diameter);
+  int supported = 0;
+  for (const auto& f : fits) supported += f.supported;
+  const auto realised = [&](const SymmetryResult& x) {
+    std::vector<std::vector<int>> maps;
+    for (const Symmetry& s : x.symmetries) maps.push_back(s.map);
+    return score_landmark_maps(solver, maps, orbits, fits, r.diameter).supported_found;
+  };
+  std::printf("octopus 124 at %d vertices (detected on %d): %s with %zu maps, %d of %d supported elements; "
+              "without the completion %s, %d\n",
+              fine.num_vertices(), r.detected_on_vertices, r.group.name.c_str(), r.symmetries.size(), realised(r),
+              supported, without.group.name.c_str(), realised(without));
+  EXPECT_GT(r.detected_on_vertices, 0);
+  EXPECT_NE(log.find("completion"), std::string::npos) << log;
+  EXPECT_EQ(r.group.name, "C2xC2");
+  ASSERT_EQ(r.symmetries.size(), 4u);
+  EXPECT_EQ(supported, 4);
+  EXPECT_EQ(realised(r), 4);
+  for (const SymmetryResult* x : {&r, &without})
+    for (size_t k = 1; k < x->symmetries.size(); ++k)
+      std::printf("  %s %zu: %s, mean distortion %.4f, %d torn edges\n", x == &r ? "with" : "without", k,
+                  x->symmetries[k].kind.c_str(), x->symmetries[k].distortion_mean / x->diameter,
+                  x->symmetries[k].seam_edges);
+  EXPECT_EQ(without.group.name, "C2");
+  EXPECT_LT(realised(without), 4);
+  for (size_t k = 1; k < r.symmetries.size(); ++k)
+    EXPECT_LE(r.symmetries[k].seam_edges, 16 * fine.num_vertices() / 5000) << k;
+}

@@ -335,7 +335,8 @@ TEST(SymmetryRealData, HumanWithOnlyItsLegsSwappedIsNoSymmetry) {
   const GeodesicSolver solver(mesh);
   const LandmarkOrbits orbits = read_landmark_orbits(dir + "Corrs/9.vts", dir + "Corrs/1.sym.info", mesh.num_vertices());
   MethodOptions options;
-  options.isosym.max_fixed_patch = 2;  // never: the rule off
+  options.isosym.max_fixed_patch = 2;  // never: the rule off, in the detection
+  options.zoomout.max_fixed_patch = 2;  // and in the polish
   const SymmetryResult without = detect_symmetries_with("isosym", mesh, options);
   double worst_patch = 0;
   for (size_t k = 1; k < without.symmetries.size(); ++k) worst_patch = std::max(worst_patch, without.symmetries[k].fixed_patch);

@@ -117,6 +117,10 @@ void add_zoomout_options(CLI::App& cmd, ZoomOutOptions& options) {
       "--no-mend", [&options] { options.keep_seamless_detected = false; },
       "isosym: drop a map whose polish tears even when its detected map tears nothing (by default the "
       "polished map takes the detected images back round its tears, or the detected map is kept)");
+  cmd.add_flag_callback(
+      "--no-polish-completion", [&options] { options.polish_complete_group = false; },
+      "isosym: when the polished maps lack a product of two of them, do not add their composition (by default it "
+      "is added, tearing at most the seam limit, and kept when the maps then form a group)");
   cmd.add_option("--seam-max-edges", options.seam_max_edges,
                  "isosym: a polished map is dropped when more edges than this (at 5000 vertices; "
                  "x #V/5000 otherwise) have images over 8 x max(mean edge length, own length) apart")
@@ -182,8 +186,8 @@ void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
                   "distorted) if it is at most this and forms a group with the identity (<= the cap: never)")
       ->capture_default_str();
   cmd.add_option("--max-fixed-patch", options.max_fixed_patch,
-                 "Reject a refined map that keeps more than this fraction of the area in place (the identity "
-                 "with limbs swapped: piecewise, no isometry; > 1: never)")
+                 "Reject a refined or polished map that keeps more than this fraction of the area in place (the "
+                 "identity with limbs swapped: piecewise, no isometry; > 1: never)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd.add_option("--copy-agreement", options.copy_agreement,

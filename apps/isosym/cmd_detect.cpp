@@ -64,6 +64,7 @@ void add_detect_commands(CLI::App& app) {
     const TriMesh mesh = load_mesh(*in);
     ProgressBar bar(in->quiet);
     mo->isosym = *opts;
+    mo->zoomout.max_fixed_patch = opts->max_fixed_patch;  // --max-fixed-patch: the detection's and the polish's
     mo->ovsjanikov.log = mo->canonical.log = mo->zoomout.log = opts->log;
     const SymmetryResult r = detect_symmetries_with(*method, mesh, *mo, bar.callback());
     bar.finish();
@@ -139,6 +140,8 @@ void add_detect_commands(CLI::App& app) {
                                          {"drop_seamed_maps", z.drop_seamed_maps},
                                          {"retry_turned_the_other_way", z.retry_turned_the_other_way},
                                          {"keep_seamless_detected", z.keep_seamless_detected},
+                                         {"polish_complete_group", z.polish_complete_group},
+                                         {"max_fixed_patch", z.max_fixed_patch},
                                          {"mend_detected_seam_fraction", z.mend_detected_seam_fraction},
                                          {"mend_radii_over_covering_radius", z.mend_radii},
                                          {"seam_max_edges_at_5000_vertices", z.seam_max_edges},

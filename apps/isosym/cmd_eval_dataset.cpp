@@ -363,6 +363,7 @@ void add_eval_dataset_command(CLI::App& app) {
     MethodOptions mo = *simplify;
     mo.isosym = *opts;
     mo.zoomout = *zoomout;
+    mo.zoomout.max_fixed_patch = opts->max_fixed_patch;  // --max-fixed-patch: the detection's and the polish's
     mo.ovsjanikov.log = mo.canonical.log = mo.zoomout.log = opts->log;
     // One table for one method or several: without --methods, the default pipeline alone.
     std::vector<std::string> list{"isosym"};

@@ -124,6 +124,18 @@ struct ZoomOutOptions {
   /// Then, while the polished maps form no group (classify_group names them "inconsistent"),
   /// the one whose detected (pre-polish) distortion is highest is dropped.
   bool polish_require_group = true;
+  /// Before that, when the polished maps' table is not closed, each missing product of two
+  /// kept maps joins as their dense composition (completion, Sec. 6.5), if it tears no more
+  /// than the seam limit; the set so completed replaces the maps when it is a group. A true
+  /// symmetry whose own polish tears is then the product of two that polish whole (SHREC'07
+  /// octopus 124 on its 5k copy of a 12k mesh: a reflection torn at 60 edges, dropped, left
+  /// the half turn and the other reflection incomplete).
+  bool polish_complete_group = true;
+  /// A polished map (or a composition the completion would add) that keeps more than this
+  /// fraction of the area in place (Symmetry::fixed_patch) is dropped as piecewise, as
+  /// SymmetryOptions::max_fixed_patch rejects it in the detection (> 1: never). The CLI's
+  /// --max-fixed-patch sets both.
+  double max_fixed_patch = 0.25;
   int k_init = 20;   ///< size of the initial diagonal ±1 functional map
   /// ZoomOut upsamples to this many eigenfunctions. Median d_C over the 23 TOSCA and FAUST
   /// shapes (isosym / zoomout): 0.0073 / 0.0076 at 100 in steps of 4 without the involutive

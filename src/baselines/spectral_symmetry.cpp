@@ -782,14 +782,31 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
   const double t_zoomout = seconds_since(t);
   t = Clock::now();
   SymmetryResult r = measure_symmetries(solver, fps, maps, options.measure);
+  // A map that keeps a patch of the surface in place is piecewise (SymmetryOptions::max_fixed_patch),
+  // however it was detected or polished.
+  {
+    std::vector<std::vector<int>> whole;
+    for (size_t k = 1; k < r.symmetries.size(); ++k) {
+      if (r.symmetries[k].fixed_patch <= options.max_fixed_patch) {
+        whole.push_back(r.symmetries[k].map);
+        continue;
+      }
+      logf(options.log, "spectral refinement: a %s keeping %.3f of the area in place dropped (limit %.3f)",
+           r.symmetries[k].kind.c_str(), r.symmetries[k].fixed_patch, options.max_fixed_patch);
+    }
+    if (whole.size() + 1 < r.symmetries.size()) r = measure_symmetries(solver, fps, whole, options.measure);
+  }
+  // The distortion a polished map may have: more is no symmetry.
+  const auto distortion_limit = [&] {
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t k = 1; k < r.symmetries.size(); ++k) best = std::min(best, r.symmetries[k].distortion_mean);
+    return std::max(options.polish_drop_relative * best, options.polish_drop_floor * detected.accept_distortion);
+  };
   // A functional map represents smooth maps: a detected map that is no homeomorphism (a fold,
   // a half-reflection) comes back from ZoomOut far more distorted than the symmetries do
   // (victoria1: 0.052 of the diameter against 0.013 for its reflection), and is dropped.
   if (r.symmetries.size() > 2) {
-    double best = std::numeric_limits<double>::infinity();
-    for (size_t k = 1; k < r.symmetries.size(); ++k) best = std::min(best, r.symmetries[k].distortion_mean);
-    const double limit = std::max(options.polish_drop_relative * best,
-                                  options.polish_drop_floor * detected.accept_distortion);
+    const double limit = distortion_limit();
     const double diameter = r.diameter;
     for (const Symmetry& s : detail::drop_maps_above(solver, fps, r, limit, options.measure))
       logf(options.log, "spectral refinement: a map at mean distortion %.5f of the diameter dropped (limit %.5f)",
@@ -814,6 +831,47 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
       if (k != worst) kept.push_back(r.symmetries[k].map);
     r = measure_symmetries(solver, fps, kept, options.measure);
   };
+  if (options.polish_complete_group && !r.group.closed && r.symmetries.size() > 2) {
+    std::vector<std::vector<int>> completed;
+    for (size_t k = 1; k < r.symmetries.size(); ++k) completed.push_back(r.symmetries[k].map);
+    const size_t kept = completed.size();
+    std::vector<std::pair<int, std::vector<int>>> products;  // (torn edges, map)
+    const Eigen::MatrixXd normals = area_weighted_vertex_normals(mesh);
+    for (size_t a = 1; a < r.symmetries.size(); ++a)
+      for (size_t b = 1; b < r.symmetries.size(); ++b) {
+        if (r.group.cayley[a][b] >= 0) continue;
+        const std::vector<int>& ga = r.symmetries[a].map;
+        const std::vector<int>& gb = r.symmetries[b].map;
+        std::vector<int> product(n);
+        for (int v = 0; v < n; ++v) product[v] = ga[gb[v]];  // g_a ∘ g_b: g_b first
+        const int torn = map_seam_edges(mesh, product, options.measure.seam_jump);
+        const double in_place = map_fixed_patch_fraction(mesh, fps.maps, product, 0.5 * fps.covering_radius, normals);
+        const bool whole = torn <= seam_limit && in_place <= options.max_fixed_patch;
+        logf(options.log,
+             "spectral refinement: completion: symmetry %zu o %zu is missing; their composition tears %d edges and "
+             "keeps %.3f of the area in place%s",
+             a, b, torn, in_place, whole ? "" : ", not added");
+        if (whole) products.emplace_back(torn, std::move(product));
+      }
+    // Least torn first: of two compositions that are one element (g_a ∘ g_b and g_b ∘ g_a in
+    // an abelian group), measure_symmetries keeps the first.
+    std::stable_sort(products.begin(), products.end(),
+                     [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (auto& p : products) completed.push_back(std::move(p.second));
+    if (completed.size() > kept) {
+      SymmetryResult c = measure_symmetries(solver, fps, completed, options.measure);
+      const double limit = distortion_limit();  // of the maps before the completion
+      double worst = 0;
+      for (size_t k = 1; k < c.symmetries.size(); ++k) worst = std::max(worst, c.symmetries[k].distortion_mean);
+      const bool group = c.group.is_group && c.group.closed && worst <= limit;
+      logf(options.log,
+           "spectral refinement: completion: %zu compositions tried, the maps now read %s, most distorted %.5f of "
+           "the diameter (limit %.5f)%s",
+           completed.size() - kept, c.group.name.c_str(), worst / c.diameter, limit / c.diameter,
+           group ? ", kept" : ", not kept");
+      if (group) r = std::move(c);
+    }
+  }
   // A map saved by the retry or the mending is a guess: while the maps form no group
   // (incomplete or inconsistent), such maps go first (victoria1: its half-reflection, turned
   // the other way, polishes without a tear but composes with nothing).
