@@ -6,7 +6,7 @@
 // the dropped region {u < 0.5} with the ideal one (the vertices whose mirror was removed), the
 // fraction kept of the vertices whose mirror survived, and d_C of the part's map.
 // Run: ./build/bench_partial [--shapes michael0,david0,cat0] [--spectral]
-//      [--set TOL,ETA,BUMP,SMOOTHING,OUTER,RESTART,FACTOR]... (PartialOptions fields; TOL 0:
+//      [--set TOL,ETA,BUMP,SMOOTHING,OUTER,RESTART,FACTOR,FIXED]... (PartialOptions fields; TOL 0:
 //      FACTOR × the start map's noise level; missing fields keep their defaults)
 //      [--dump DIR] (per vertex: u, ideal state, position and asymmetries, one CSV per
 //      shape and setting). --spectral starts from refine_symmetries_spectrally's map.
@@ -90,6 +90,7 @@ int main(int argc, char** argv) {
       if (v.size() > 4) o.outer_iterations = std::stoi(v[4]);
       if (v.size() > 5) o.restart_membership = std::stoi(v[5]) != 0;
       if (v.size() > 6) o.tolerance_factor = std::stod(v[6]);
+      if (v.size() > 7) o.drop_fixed_patches = std::stoi(v[7]) != 0;
       settings.push_back(o);
     } else if (arg == "--spectral") {
       spectral = true;
@@ -98,7 +99,7 @@ int main(int argc, char** argv) {
     } else if (arg == "--dump" && i + 1 < argc) {
       dump = argv[++i];
     } else {
-      std::fprintf(stderr, "usage: %s [--shapes A,B] [--spectral] [--set TOL,ETA,BUMP,SM,OUTER,RESTART,FACTOR]... [--dump DIR] [--subdivided]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--shapes A,B] [--spectral] [--set TOL,ETA,BUMP,SM,OUTER,RESTART,FACTOR,FIXED]... [--dump DIR] [--subdivided]\n", argv[0]);
       return 2;
     }
   }
@@ -136,7 +137,7 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
-  std::printf("%-10s %8s %24s %6s %5s %3s %2s %2s | %6s %6s %7s %7s %7s %6s\n", "shape", "tol", "(used, median)", "eta", "bump", "sm", "it", "rs", "IoU", "kept",
+  std::printf("%-10s %8s %24s %6s %5s %3s %2s %2s %2s | %6s %6s %7s %7s %7s %6s\n", "shape", "tol", "(used, median)", "eta", "bump", "sm", "it", "rs", "fx", "IoU", "kept",
               "d_C", "dist", "full", "s");
   for (const std::string& name : shapes) {
     const FootCut c = cut_foot(dir, name, 0);
@@ -154,9 +155,9 @@ int main(int argc, char** argv) {
       const PartialResult r = solver.solve(o);
       const CutPartScore score = score_part_on_cut(geodesics, c.cut, c.whole_vertices, c.truth, r, full.diameter);
       const std::vector<int>& state = score.state;
-      std::printf("%-10s %8.4f (%.4f, med %.4f) %6.3f %5.2f %3d %2d %2d | %6.3f %6.3f %7.4f %7.4f %7.4f %6.2f\n",
+      std::printf("%-10s %8.4f (%.4f, med %.4f) %6.3f %5.2f %3d %2d %2d %2d | %6.3f %6.3f %7.4f %7.4f %7.4f %6.2f\n",
                   name.c_str(), o.tolerance, r.tolerance, r.start_asymmetry_median, o.eta, o.bump_width,
-                  o.asymmetry_smoothing, o.outer_iterations, int(o.restart_membership), score.iou, score.kept,
+                  o.asymmetry_smoothing, o.outer_iterations, int(o.restart_membership), int(o.drop_fixed_patches), score.iou, score.kept,
                   score.d_c, r.distortion_mean, r.full_distortion_mean, r.timings_s.at("total"));
       std::fflush(stdout);
       if (!dump.empty()) {

@@ -403,6 +403,7 @@ TEST(PartialCli, CutAndPartialWriteTheirFilesAndRejectBadInput) {
   EXPECT_TRUE(part.err.empty()) << "quiet run printed: " << part.err;
   const nlohmann::json report = nlohmann::json::parse(iotest::read_raw(dir.file("p/partial.json")));
   ASSERT_EQ(report["points"].size(), 4u);
+  EXPECT_EQ(report["parameters"]["drop_fixed_patches"].get<bool>(), true);
   int pareto = 0;
   for (const auto& p : report["points"]) {
     pareto += p["pareto"].get<bool>();
@@ -477,4 +478,74 @@ TEST(PartialRealData, ExactlySymmetricConeKeepsItsWholeSurface) {
   const PartialResult old = solver.solve(unfloored);
   EXPECT_LT(old.tolerance, 0.1 * r.tolerance);
   EXPECT_LT(old.area_fraction, 0.95);  // the discretisation's noise dropped as asymmetry
+}
+
+// SHREC'07 human 9: its best full map is a reflection of the legs and the torso that leaves the
+// arms unswapped (their landmark pairs are far from isometric: elbow to navel 0.35 and 0.66 of
+// the diameter on the two sides; test SymmetryRealData.HumanWithOnlyItsLegsSwappedIsNoSymmetry).
+// The partial start takes it, not the identity with the legs swapped, which keeps more of the
+// area in place (0.32-0.37) than a part may drop (partial_start_options). The part keeps the
+// legs and hips, each landmark mapped to its partner as the start map has it or better, and
+// drops the right arm. Measured: 0.914 of the area kept, distortion 0.0099 (full 0.0117); leg
+// and hip landmarks 0.000-0.081 from their partners (the knees 5 and 6 at 0.081 and 0.075,
+// as in the start map), mean 0.025. The map keeps the left arm in place; the u-step keeps it
+// (u = 1), and the fixed-patch rule drops the patch about its elbow, not the hand, which the
+// map reflects onto itself.
+TEST(PartialRealData, HumanWithAsymmetricArmsKeepsItsLegsAndDropsAnArm) {
+  const std::string dir = shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/");
+  ISOSYM_REQUIRE_SHARED(dir + "Meshes/9.off");
+  const TriMesh mesh = read_mesh(dir + "Meshes/9.off");
+  const LandmarkOrbits orbits = read_landmark_orbits(dir + "Corrs/9.vts", dir + "Corrs/1.sym.info", mesh.num_vertices());
+  const PartialStart start = start_partial_symmetry(mesh);
+  ASSERT_TRUE(start.solver) << "no full candidate";
+  const Symmetry& full = start.full.symmetries[start.symmetry];
+  EXPECT_EQ(full.kind, "reflection");
+  EXPECT_LE(full.fixed_patch, 0.1);
+  const PartialResult r = start.solver->solve({});
+  const GeodesicSolver solver(mesh);
+  const double diameter = start.full.diameter;
+  const auto u = [&](int l) { return r.membership[orbits.landmarks[l]]; };
+  std::printf("human 9: part %.3f of the area, distortion %.4f (full %.4f); u on the right arm %.2f %.2f %.2f, "
+              "left arm %.2f %.2f %.2f\n",
+              r.area_fraction, r.distortion_mean, r.full_distortion_mean, u(11), u(13), u(15), u(12), u(14), u(16));
+  // Landmarks 0-9 (legs) and 34-35 (hips) are left-right pairs (2l, 2l + 1).
+  double mean_error = 0;
+  const std::vector<int> paired = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 34, 35};
+  for (int l : paired) {
+    EXPECT_GE(u(l), 0.5) << "landmark " << l;
+    const Eigen::VectorXd from_partner = solver.distances_from({orbits.landmarks[l ^ 1]});
+    const double error = from_partner[r.full_map[orbits.landmarks[l]]] / diameter;
+    const double start_error = from_partner[full.map[orbits.landmarks[l]]] / diameter;
+    std::printf("landmark %d: error %.4f (start %.4f)\n", l, error, start_error);
+    EXPECT_LE(error, start_error + 0.005) << "landmark " << l;
+    mean_error += error / paired.size();
+  }
+  EXPECT_LT(mean_error, 0.05);
+  for (int l : {11, 13, 15}) EXPECT_LT(u(l), 0.5) << "right-arm landmark " << l;  // finger, elbow outside and inside
+  EXPECT_GT(r.area_fraction, 0.7);
+  EXPECT_LT(r.area_fraction, 0.97);
+  EXPECT_LT(r.distortion_mean, r.full_distortion_mean);
+  // The map keeps most of the left arm in place (PartialOptions::drop_fixed_patches): the part
+  // keeps none of the area it fixes in patches larger than a disc of radius R; without the rule
+  // it keeps the arm whole.
+  const auto fixed_in_part = [&](const PartialResult& x) {
+    const std::vector<char> fixed = map_fixed_faces(mesh, start.full.sample_maps, x.full_map,
+                                                    0.5 * start.full.covering_radius, area_weighted_vertex_normals(mesh));
+    double area = 0;
+    for (int f = 0; f < mesh.num_faces(); ++f) {
+      bool in_part = fixed[f];
+      for (int c = 0; c < 3 && in_part; ++c) in_part = x.membership[mesh.F()(f, c)] >= 0.5;
+      if (in_part) area += mesh.face_areas()[f] / mesh.total_area();
+    }
+    return area;
+  };
+  PartialOptions keep;
+  keep.drop_fixed_patches = false;
+  const PartialResult kept = start.solver->solve(keep);
+  std::printf("fixed area in the part %.4f; without the rule %.4f (part %.3f, left elbow u %.2f)\n", fixed_in_part(r),
+              fixed_in_part(kept), kept.area_fraction, kept.membership[orbits.landmarks[14]]);
+  EXPECT_LT(u(14), 0.5);  // elbow, outside, left arm
+  EXPECT_GE(kept.membership[orbits.landmarks[14]], 0.5);
+  EXPECT_LT(fixed_in_part(r), 0.5 * fixed_in_part(kept));
+  EXPECT_LT(r.area_fraction, kept.area_fraction);
 }

@@ -93,6 +93,9 @@ void add_partial_commands(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--outer-iterations", po->outer_iterations, "Alternations of the u- and g-steps")
         ->capture_default_str();
+    cmd->add_flag("!--keep-fixed-patches", po->drop_fixed_patches,
+                  "Leave in the part a patch the map keeps in place (by default such a patch, larger than a disc "
+                  "of radius R, is dropped: an isometry fixing an open set of a connected part is the identity)");
     cmd->add_flag("--sweep", *sweep, "Solve every (λ0, η) of --lambdas × --etas; mark the Pareto set");
     cmd->add_option("--lambdas", *lambdas, "λ0 grid for --sweep (comma-separated)")->capture_default_str();
     cmd->add_option("--etas", *etas, "η grid for --sweep (comma-separated)")->capture_default_str();
@@ -174,6 +177,7 @@ void add_partial_commands(CLI::App& app) {
                               {"tolerance_floor_edges", po->tolerance_floor_edges},
                               {"asymmetry_smoothing", po->asymmetry_smoothing},
                               {"restart_membership", po->restart_membership},
+                              {"drop_fixed_patches", po->drop_fixed_patches},
                               {"bump_width", po->bump_width},
                               {"outer_iterations", po->outer_iterations},
                               {"u_iterations", po->u_iterations},

@@ -74,6 +74,13 @@ struct PartialOptions {
   /// 0.91 / 0.93 / 0.89 / 0.83, victoria0 0.87 / 0.86 / 0.92 / 0.88; at 1.0 the humanoid
   /// keeps its fold (part 0.68 of the area instead of 0.88).
   double trusted_fraction = 0.65;
+  /// After the minimisation, a patch the map keeps in place (map_fixed_faces at R/2: corners
+  /// moved less than R/2, turning sense kept; connected, larger than a geodesic disc of radius
+  /// R) leaves the part, u = 0 at its corners: an isometry of a connected part that fixes an
+  /// open set is the identity, so a part on which the start's non-identity symmetry acts holds
+  /// none (SHREC'07 human 9: the reflection of its legs and torso maps the left arm onto
+  /// itself, and the u-step kept it; the smaller patches about a rotation's poles stay).
+  bool drop_fixed_patches = true;
   int outer_iterations = 8;      ///< alternations u-step / g-step, at most
   double outer_tolerance = 0.03; ///< stop when an alternation lowers the objective by less (relative)
   int u_iterations = 150;        ///< projected-gradient steps per u-step
@@ -140,7 +147,9 @@ class PartialSymmetrySolver {
 /// full map is worse than a whole shape's, so candidates up to 5% of the diameter are accepted,
 /// and only the best is needed, so the search stops after 4 rejections in a row; the kept maps
 /// are not settled (gmds_settle_iterations 0), the partial solver refines its start itself;
-/// a map may keep any area in place (max_fixed_patch off: the partnerless part may map onto itself).
+/// a map may keep in place as much area as the part may drop by default (max_fixed_patch =
+/// PartialOptions::partiality, 0.3: the partnerless part may map onto itself, but a map keeping
+/// more in place is no λ0-partial symmetry; SHREC'07 human 9's leg swap keeps 0.32-0.37).
 SymmetryOptions partial_start_options();
 /// The non-identity symmetry with the least mean distortion (the default start), or -1.
 int least_distorted_symmetry(const SymmetryResult& result);

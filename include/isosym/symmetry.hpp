@@ -361,6 +361,10 @@ double map_fixed_patch_fraction(const TriMesh& mesh, const MatrixXfR& sample_map
 /// The same with the mesh's area_weighted_vertex_normals computed once by the caller.
 double map_fixed_patch_fraction(const TriMesh& mesh, const MatrixXfR& sample_maps, const std::vector<int>& map,
                                 double tolerance, const Eigen::MatrixXd& vertex_normals);
+/// The faces map_fixed_patch_fraction counts, one flag per face.
+/// \throws InvalidInput as map_fixed_patch_fraction.
+std::vector<char> map_fixed_faces(const TriMesh& mesh, const MatrixXfR& sample_maps, const std::vector<int>& map,
+                                  double tolerance, const Eigen::MatrixXd& vertex_normals);
 
 struct FixedPointOptions {
   /// Vertices moved by less than this many covering radii (by the samples' lower bound on

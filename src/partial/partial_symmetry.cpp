@@ -491,6 +491,36 @@ PartialResult PartialSymmetrySolver::solve_on_working_mesh(const PartialOptions&
     if (steps == 0) break;
   }
 
+  if (o.drop_fixed_patches) {
+    const std::vector<char> fixed =
+        map_fixed_faces(mesh, s.S, g.map, 0.5 * s.R, area_weighted_vertex_normals(mesh));
+    // Connected patches of fixed faces (across shared edges), each measured against πR².
+    const double disc = M_PI * s.R * s.R / (s.sqrt_area * s.sqrt_area);  // as a fraction of the area
+    std::vector<int> patch(mesh.num_faces(), -1), stack;
+    for (int f0 = 0; f0 < mesh.num_faces(); ++f0) {
+      if (!fixed[f0] || patch[f0] >= 0) continue;
+      std::vector<int> faces;
+      double area = 0;
+      patch[f0] = f0;
+      stack.assign(1, f0);
+      while (!stack.empty()) {
+        const int f = stack.back();
+        stack.pop_back();
+        faces.push_back(f);
+        area += mesh.face_areas()[f] / mesh.total_area();
+        for (int k = 0; k < 3; ++k) {
+          const int h = mesh.face_neighbor(f, k);
+          if (h >= 0 && fixed[h] && patch[h] < 0) {
+            patch[h] = f0;
+            stack.push_back(h);
+          }
+        }
+      }
+      if (area <= disc) continue;
+      for (int f : faces)
+        for (int c = 0; c < 3; ++c) u[mesh.F()(f, c)] = 0;
+    }
+  }
   // Crisp part and its measures.
   result.membership = u;
   result.full_map = g.map;
@@ -546,8 +576,11 @@ SymmetryOptions partial_start_options() {
   // its noise: settled starts lowered the noise and moved bench_partial's IoUs both ways
   // (david0 0.908 -> 0.966, victoria0 0.913 -> 0.861), for 0.1 s a map.
   o.gmds_settle_iterations = 0;
-  // A partial symmetry's full map may keep the partnerless part in place, however large.
-  o.max_fixed_patch = 2;
+  // A partial symmetry's full map may keep the partnerless part in place: up to the area a
+  // part may drop (the generated humanoid without a foot keeps 0.10-0.11), no more (SHREC'07
+  // human 9: the identity with the legs swapped keeps 0.32-0.37, and started from it the part
+  // kept the torso unmoved).
+  o.max_fixed_patch = PartialOptions{}.partiality;
   return o;
 }
 

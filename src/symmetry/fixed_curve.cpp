@@ -218,11 +218,23 @@ double map_fixed_patch_fraction(const TriMesh& mesh, const MatrixXfR& sample_map
 
 double map_fixed_patch_fraction(const TriMesh& mesh, const MatrixXfR& sample_maps, const std::vector<int>& map,
                                 double tolerance, const Eigen::MatrixXd& vertex_normals) {
-  check_map_input("map_fixed_patch_fraction", mesh, sample_maps, map, -1);
+  if (mesh.num_faces() == 0 || !(mesh.total_area() > 0)) {
+    check_map_input("map_fixed_patch_fraction", mesh, sample_maps, map, -1);
+    return 0;
+  }
+  const std::vector<char> fixed = map_fixed_faces(mesh, sample_maps, map, tolerance, vertex_normals);
+  double kept = 0;
+  for (int f = 0; f < mesh.num_faces(); ++f)
+    if (fixed[f]) kept += mesh.face_areas()[f];
+  return kept / mesh.total_area();
+}
+
+std::vector<char> map_fixed_faces(const TriMesh& mesh, const MatrixXfR& sample_maps, const std::vector<int>& map,
+                                  double tolerance, const Eigen::MatrixXd& vertex_normals) {
+  check_map_input("map_fixed_faces", mesh, sample_maps, map, -1);
   if (vertex_normals.rows() != mesh.num_vertices() || vertex_normals.cols() != 3)
-    throw InvalidInput("map_fixed_patch_fraction: " + std::to_string(vertex_normals.rows()) + " vertex normals for " +
+    throw InvalidInput("map_fixed_faces: " + std::to_string(vertex_normals.rows()) + " vertex normals for " +
                        std::to_string(mesh.num_vertices()) + " vertices");
-  if (mesh.num_faces() == 0 || !(mesh.total_area() > 0)) return 0;
   const Eigen::VectorXd moved = moved_lower_bound(sample_maps, map);
   const auto& V = mesh.V();
   const auto& F = mesh.F();
@@ -232,13 +244,13 @@ double map_fixed_patch_fraction(const TriMesh& mesh, const MatrixXfR& sample_map
     const Eigen::Vector3d xp = V.row(p), xq = V.row(q), xr = V.row(r), np = vertex_normals.row(p);
     return np.dot((xq - xp).cross(xr - xp));
   };
-  double kept = 0;
+  std::vector<char> fixed(mesh.num_faces(), 0);
   for (int f = 0; f < mesh.num_faces(); ++f) {
     const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
     if (moved[a] >= tolerance || moved[b] >= tolerance || moved[c] >= tolerance) continue;
-    if (turning(a, b, c) * turning(map[a], map[b], map[c]) > 0) kept += mesh.face_areas()[f];
+    fixed[f] = turning(a, b, c) * turning(map[a], map[b], map[c]) > 0;
   }
-  return kept / mesh.total_area();
+  return fixed;
 }
 
 }  // namespace isosym
