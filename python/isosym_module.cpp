@@ -328,6 +328,29 @@ PYBIND11_MODULE(isosym, m) {
         "the samples' lower bound, turning sense kept): about 0 for a reflection or rotation, 1 for the "
         "identity, the kept part's share for the identity with limbs swapped.");
 
+  m.def("region_asymmetry", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& map,
+                               const std::vector<int>& labels, const Eigen::VectorXd& local_asymmetry) {
+    const TriMesh mesh = mesh_of(V, F);
+    py::list out;
+    for (const RegionPair& p : region_asymmetry(mesh, map, labels, local_asymmetry)) {
+      py::dict d;
+      d["label"] = p.label;
+      d["vertices"] = p.vertices;
+      d["area"] = p.area;
+      d["partner"] = p.partner;
+      d["overlap"] = p.overlap;
+      d["partner_area"] = p.partner_area;
+      d["area_ratio"] = p.area_ratio;
+      d["asymmetry_mean"] = p.asymmetry_mean;
+      out.append(d);
+    }
+    return out;
+  }, py::arg("V"), py::arg("F"), py::arg("map"), py::arg("labels"), py::arg("local_asymmetry") = Eigen::VectorXd(),
+        "Paired-region asymmetry, as `isosym detect --regions`: for each region (vertices sharing a "
+        "non-negative label) the label most of its image carries ('partner', by area), the share that does "
+        "('overlap'), both areas (fractions of the total), their ratio and the mean of `local_asymmetry` "
+        "over the region (a detect() symmetry's 'local_asymmetry'; 0 without).");
+
   m.def("evaluate_landmarks", [](const MatrixV& V, const MatrixF& F, const std::vector<std::vector<int>>& maps,
                                  const std::string& vts, const std::string& sym_info, int shape_class,
                                  double diameter) {

@@ -11,9 +11,11 @@
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <numeric>
 #include <sstream>
@@ -284,4 +286,109 @@ TEST(FixedPatch, MirrorKeepsNothingInPlaceALegSwapItsUpperBody) {
   legs_swapped[7] = mesh.num_vertices();
   EXPECT_THROW(map_fixed_patch_fraction(mesh, fps.maps, legs_swapped, tolerance), InvalidInput);
   EXPECT_THROW(map_fixed_patch_fraction(mesh, MatrixXfR(), mirror, tolerance), InvalidInput);
+}
+
+namespace {
+// The generated humanoid with its left arm 1.3 times as long, labelled: 2 = the right arm beyond
+// 0.6 of its reach, 1 = its mirror image (the exact vertex permutation: the left arm's same
+// stretch of template), 0 = the rest.
+struct LabelledHumanoid {
+  GeneratedShape shape;
+  std::vector<int> labels;
+};
+LabelledHumanoid stretched_humanoid_with_arm_labels() {
+  HumanoidOptions options;
+  options.stretch_left_arm = 1.3;
+  LabelledHumanoid h{make_humanoid(options), {}};
+  const auto& V = h.shape.V;
+  const std::vector<int>& mirror = h.shape.symmetries.at(1);
+  h.labels.assign(V.rows(), 0);
+  const double reach = V.col(0).maxCoeff();  // the right hand's tip (+x; the stretched left arm is at -x)
+  for (int v = 0; v < V.rows(); ++v)
+    if (V(v, 0) > 0.6 * reach) h.labels[v] = 2;
+  for (int v = 0; v < V.rows(); ++v)
+    if (h.labels[v] == 2) h.labels[mirror[v]] = 1;
+  return h;
+}
+}  // namespace
+
+// Paired-region asymmetry: the detected reflection pairs the two arms, and the stretched arm is
+// the larger of its pair by its stretch; the arms carry the asymmetry, the rest next to none.
+TEST(RegionAsymmetry, StretchedArmIsTheLargerOfItsPair) {
+  const LabelledHumanoid h = stretched_humanoid_with_arm_labels();
+  const TriMesh mesh(h.shape.V, h.shape.F);
+  const SymmetryResult r = detect_symmetries_with("isosym", mesh);
+  ASSERT_EQ(r.group.name, "C2");
+  const Symmetry& s = r.symmetries[1];
+  const std::vector<RegionPair> pairs = region_asymmetry(mesh, s.map, h.labels, s.local_asymmetry);
+  ASSERT_EQ(pairs.size(), 3u);
+  for (const RegionPair& p : pairs)
+    std::printf("region %d: %d vertices, area %.4f, partner %d (overlap %.3f, area %.4f), ratio %.3f, "
+                "asymmetry %.4f of the diameter\n",
+                p.label, p.vertices, p.area, p.partner, p.overlap, p.partner_area, p.area_ratio,
+                p.asymmetry_mean / r.diameter);
+  const RegionPair &rest = pairs[0], &left = pairs[1], &right = pairs[2];
+  EXPECT_EQ(rest.partner, 0);
+  EXPECT_EQ(left.partner, 2);
+  EXPECT_EQ(right.partner, 1);
+  EXPECT_GT(rest.overlap, 0.95);
+  EXPECT_GT(left.overlap, 0.95);
+  // The labels follow the template, the map the geodesics: the short arm's labelled stretch
+  // starts nearer the body than its stretched partner's, and its inner part maps short of it
+  // (measured overlap 0.83).
+  EXPECT_GT(right.overlap, 0.75);
+  EXPECT_NEAR(left.area_ratio * right.area_ratio, 1.0, 1e-12);
+  EXPECT_GT(left.area_ratio, 1.15);  // the arm is 1.3 times as long
+  EXPECT_LT(left.area_ratio, 1.45);
+  EXPECT_NEAR(rest.area_ratio, 1.0, 1e-12);
+  EXPECT_NEAR(rest.area + left.area + right.area, 1.0, 1e-9);
+  EXPECT_GT(left.asymmetry_mean, 2 * rest.asymmetry_mean);
+  EXPECT_GT(right.asymmetry_mean, 2 * rest.asymmetry_mean);
+  // The exact mirror pairs every vertex: overlap 1. Unlabelled vertices count for no region,
+  // and an image that is unlabelled for no partner.
+  std::vector<int> partial_labels = h.labels;
+  for (int& l : partial_labels)
+    if (l == 2) l = -1;
+  const std::vector<RegionPair> exact = region_asymmetry(mesh, h.shape.symmetries[1], partial_labels);
+  ASSERT_EQ(exact.size(), 2u);
+  EXPECT_EQ(exact[1].label, 1);
+  EXPECT_EQ(exact[1].partner, -1);
+  EXPECT_EQ(exact[1].overlap, 0.0);
+  EXPECT_EQ(exact[0].overlap, 1.0);
+  EXPECT_EQ(exact[0].asymmetry_mean, 0.0);  // no local asymmetry given
+  EXPECT_THROW(region_asymmetry(mesh, s.map, std::vector<int>(3, 0)), InvalidInput);
+  EXPECT_THROW(region_asymmetry(mesh, s.map, h.labels, Eigen::VectorXd::Zero(3)), InvalidInput);
+}
+
+// `detect --regions`: each symmetry's report pairs the regions; a label file of the wrong length
+// is refused before anything is written.
+TEST(RegionAsymmetry, DetectReportsTheRegionsAndRefusesAWrongLabelFile) {
+  const LabelledHumanoid h = stretched_humanoid_with_arm_labels();
+  iotest::TempDir dir;
+  const std::string off = dir.file("humanoid.off");
+  write_mesh(off, h.shape.V, h.shape.F);
+  write_index_file(dir.file("labels.txt"), h.labels);
+  const iotest::CliRun run =
+      iotest::run_cli("detect " + off + " --out " + dir.file("d") + " -q --regions " + dir.file("labels.txt"), dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  std::ifstream in(dir.file("d/report.json"));
+  std::stringstream text;
+  text << in.rdbuf();
+  const nlohmann::json report = nlohmann::json::parse(text.str());
+  EXPECT_EQ(report["regions_file"], dir.file("labels.txt"));
+  ASSERT_GE(report["symmetries"].size(), 2u);
+  EXPECT_FALSE(report["symmetries"][0].contains("regions"));  // the identity
+  const nlohmann::json& regions = report["symmetries"][1]["regions"];
+  ASSERT_EQ(regions.size(), 3u);
+  EXPECT_EQ(regions[1]["label"], 1);
+  EXPECT_EQ(regions[1]["partner"], 2);
+  EXPECT_GT(regions[1]["area_ratio"].get<double>(), 1.15);
+  EXPECT_GT(regions[1]["asymmetry_mean"].get<double>(), regions[0]["asymmetry_mean"].get<double>());
+
+  write_index_file(dir.file("short.txt"), std::vector<int>(10, 0));
+  const iotest::CliRun bad =
+      iotest::run_cli("detect " + off + " --out " + dir.file("e") + " -q --regions " + dir.file("short.txt"), dir);
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.err.find("short.txt: 10 region labels"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("e/report.json")));
 }

@@ -37,6 +37,7 @@ void add_detect_commands(CLI::App& app) {
   auto require = std::make_shared<bool>(false);
   auto method = std::make_shared<std::string>("isosym");
   auto mo = std::make_shared<MethodOptions>();
+  auto regions = std::make_shared<std::string>();
   in->add_to(*cmd);
   cmd->add_option("--method", *method,
                   "isosym (this paper's detection, then each reflection polished by involutive "
@@ -55,13 +56,23 @@ void add_detect_commands(CLI::App& app) {
   cmd->add_option("-o,--out", *out, "Output folder")->required();
   add_symmetry_options(*cmd, *opts);
   cmd->add_flag("--require-symmetry", *require, "Exit with code 3 when no symmetry is found");
+  cmd->add_option("--regions", *regions,
+                  "Per-vertex region labels (one integer per line, negative = unlabelled): each symmetry's "
+                  "report pairs every region with the region its image falls in (areas, overlap, asymmetry)");
   auto html = std::make_shared<bool>(false);
   cmd->add_flag("--report", *html, "Also write DIR/index.html (isosym report)");
   cmd->add_flag("-v,--verbose", [opts](int64_t) {
     opts->log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   }, "Log each stage's sizes and decisions on stderr");
-  cmd->callback([in, out, opts, require, method, html, mo] {
+  cmd->callback([in, out, opts, require, method, html, mo, regions] {
     const TriMesh mesh = load_mesh(*in);
+    std::vector<int> labels;
+    if (!regions->empty()) {
+      labels = read_index_file(*regions);
+      if (static_cast<int>(labels.size()) != mesh.num_vertices())
+        throw InvalidInput(*regions + ": " + std::to_string(labels.size()) + " region labels for the " +
+                           std::to_string(mesh.num_vertices()) + " vertices of " + in->path);
+    }
     ProgressBar bar(in->quiet);
     mo->isosym = *opts;
     mo->zoomout.max_fixed_patch = opts->max_fixed_patch;  // --max-fixed-patch: the detection's and the polish's
@@ -83,6 +94,7 @@ void add_detect_commands(CLI::App& app) {
                       {"area", mesh.total_area()},
                       {"diameter", r.diameter}};
     report["method"] = *method;
+    if (!regions->empty()) report["regions_file"] = *regions;
     report["parameters"] = {
         {"samples", opts->samples},
         {"anchors", opts->anchors},
@@ -184,6 +196,20 @@ void add_detect_commands(CLI::App& app) {
                       {"map", map_file},
                       {"asymmetry", asym_file},
                       {"ply", ply_file}});
+      if (!labels.empty() && k > 0) {
+        nlohmann::json pairs = nlohmann::json::array();
+        for (const RegionPair& p : region_asymmetry(mesh, s.map, labels, s.local_asymmetry))
+          pairs.push_back({{"label", p.label},
+                           {"vertices", p.vertices},
+                           {"area", p.area},
+                           {"partner", p.partner},
+                           {"overlap", p.overlap},
+                           {"partner_area", p.partner_area},
+                           {"area_ratio", p.area_ratio},
+                           {"asymmetry_mean", p.asymmetry_mean / r.diameter},
+                           {"asymmetry_mean_raw", p.asymmetry_mean}});
+        list.back()["regions"] = pairs;
+      }
       if (s.kind == "rotation") {
         nlohmann::json points = nlohmann::json::array();
         for (const FixedPoint& p : rotation_fixed_points(mesh, curve_samples, curve_maps, s.map, curve_radius))

@@ -79,7 +79,8 @@ struct PartialOptions {
   /// R) leaves the part, u = 0 at its corners: an isometry of a connected part that fixes an
   /// open set is the identity, so a part on which the start's non-identity symmetry acts holds
   /// none (SHREC'07 human 9: the reflection of its legs and torso maps the left arm onto
-  /// itself, and the u-step kept it; the smaller patches about a rotation's poles stay).
+  /// itself, and the u-step kept it; the smaller patches about a rotation's poles stay). The
+  /// part may then drop more than λ0: the patches go whatever the budget.
   bool drop_fixed_patches = true;
   int outer_iterations = 8;      ///< alternations u-step / g-step, at most
   double outer_tolerance = 0.03; ///< stop when an alternation lowers the objective by less (relative)

@@ -231,6 +231,28 @@ std::vector<int> dense_map_at(const MatrixXfR& sample_maps, const MatrixXfR& ima
 Eigen::VectorXd local_asymmetry(const MatrixXfR& sample_maps, const MatrixXfR& image_maps,
                                 const std::vector<int>& map, double* global = nullptr);
 
+/// One labelled region of the surface under a self-map: the region its image mostly falls in,
+/// and how the two compare (paired-region asymmetry: left arm against right arm, one half of a
+/// face or an organ against the other).
+struct RegionPair {
+  int label = 0;
+  int vertices = 0;
+  double area = 0;            ///< the region's area, fraction of the total
+  int partner = -1;           ///< the label most of the image carries (by area); -1: unlabelled
+  double overlap = 0;         ///< fraction of the region's area whose image carries `partner`
+  double partner_area = 0;    ///< the partner region's area, fraction of the total
+  double area_ratio = 0;      ///< area / partner_area (> 1: this region is the larger)
+  double asymmetry_mean = 0;  ///< area-weighted mean of the local asymmetry over the region
+};
+/// Every region (vertices sharing a non-negative label) paired with the region its image falls
+/// in, by vertex areas. A vertex whose image is unlabelled counts for no partner.
+/// \param labels  one per vertex, negative = unlabelled
+/// \param local_asymmetry  per vertex (Symmetry::local_asymmetry), or empty (means reported 0)
+/// \throws InvalidInput when the sizes disagree or an image is out of range.
+std::vector<RegionPair> region_asymmetry(const TriMesh& mesh, const std::vector<int>& map,
+                                         const std::vector<int>& labels,
+                                         const Eigen::VectorXd& local_asymmetry = {});
+
 /// Vertices where a dense self-map turns the wrong way: most of their faces' image triangles
 /// keep the orientation (reversing = true, a reflection) or reverse it (reversing = false).
 /// Faces whose corners share an image do not vote. \param[out] wrong_faces  may be null

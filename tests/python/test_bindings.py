@@ -141,6 +141,13 @@ legs_swapped = np.where(V[mirror, 2] < 0.8, mirror, np.arange(len(V)))
 kept = [isosym.map_fixed_patch_fraction(V, F, m) for m in (mirror, np.arange(len(V)), legs_swapped)]
 check(kept[0] < 0.02 and kept[1] > 0.99 and 0.3 < kept[2] < 0.95,
       "kept in place: mirror %.3f, identity %.3f, legs swapped %.3f" % tuple(kept))
+# Paired regions: the legs (z < 0.8) by side, the rest unlabelled; the mirror pairs them exactly.
+labels = np.where(V[:, 2] < 0.8, np.where(V[:, 0] < 0, 1, 2), -1)
+regions = isosym.region_asymmetry(V, F, mirror, labels)
+check([(r["label"], r["partner"]) for r in regions] == [(1, 2), (2, 1)] and all(r["overlap"] == 1.0 for r in regions)
+      and abs(regions[0]["area_ratio"] - 1) < 1e-9,
+      "regions: legs paired %s, overlap %s, area ratio %.6f" % ([(r["label"], r["partner"]) for r in regions],
+                                                              [r["overlap"] for r in regions], regions[0]["area_ratio"]))
 try:
     isosym.reflection_fixed_curve(V, F, mirror[:10])
     check(False, "a map of the wrong size rejected")

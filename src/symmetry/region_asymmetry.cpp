@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: MPL-2.0
+// Paired-region asymmetry: labelled regions against the regions their images fall in.
+#include "isosym/symmetry.hpp"
+
+#include <map>
+#include <string>
+
+namespace isosym {
+
+std::vector<RegionPair> region_asymmetry(const TriMesh& mesh, const std::vector<int>& map,
+                                         const std::vector<int>& labels, const Eigen::VectorXd& local_asymmetry) {
+  const int n = mesh.num_vertices();
+  if (static_cast<int>(map.size()) != n || static_cast<int>(labels.size()) != n)
+    throw InvalidInput("region_asymmetry: " + std::to_string(map.size()) + " map entries and " +
+                       std::to_string(labels.size()) + " labels for " + std::to_string(n) + " vertices");
+  if (local_asymmetry.size() != 0 && local_asymmetry.size() != n)
+    throw InvalidInput("region_asymmetry: " + std::to_string(local_asymmetry.size()) +
+                       " local asymmetry values for " + std::to_string(n) + " vertices");
+  for (int w : map)
+    if (w < 0 || w >= n) throw InvalidInput("region_asymmetry: map index out of range");
+  const double total = mesh.total_area();
+  const Eigen::VectorXd& a = mesh.vertex_areas();
+  struct Sums {
+    int vertices = 0;
+    double area = 0, asymmetry = 0;
+    std::map<int, double> image_area;  // by the image's label
+  };
+  std::map<int, Sums> regions;  // ordered by label
+  for (int v = 0; v < n; ++v) {
+    if (labels[v] < 0) continue;
+    Sums& r = regions[labels[v]];
+    ++r.vertices;
+    r.area += a[v];
+    if (local_asymmetry.size() == n) r.asymmetry += a[v] * local_asymmetry[v];
+    if (labels[map[v]] >= 0) r.image_area[labels[map[v]]] += a[v];
+  }
+  std::vector<RegionPair> out;
+  for (const auto& [label, r] : regions) {
+    RegionPair p;
+    p.label = label;
+    p.vertices = r.vertices;
+    p.area = r.area / total;
+    p.asymmetry_mean = r.area > 0 ? r.asymmetry / r.area : 0;
+    for (const auto& [image_label, area] : r.image_area)
+      if (area > p.overlap) {
+        p.overlap = area;
+        p.partner = image_label;
+      }
+    p.overlap = r.area > 0 ? p.overlap / r.area : 0;
+    if (p.partner >= 0) {
+      p.partner_area = regions.at(p.partner).area / total;
+      p.area_ratio = p.partner_area > 0 ? p.area / p.partner_area : 0;
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace isosym
