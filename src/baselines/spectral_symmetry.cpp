@@ -784,18 +784,11 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
   SymmetryResult r = measure_symmetries(solver, fps, maps, options.measure);
   // A map that keeps a patch of the surface in place is piecewise (SymmetryOptions::max_fixed_patch),
   // however it was detected or polished.
-  {
-    std::vector<std::vector<int>> whole;
-    for (size_t k = 1; k < r.symmetries.size(); ++k) {
-      if (r.symmetries[k].fixed_patch <= options.max_fixed_patch) {
-        whole.push_back(r.symmetries[k].map);
-        continue;
-      }
-      logf(options.log, "spectral refinement: a %s keeping %.3f of the area in place dropped (limit %.3f)",
-           r.symmetries[k].kind.c_str(), r.symmetries[k].fixed_patch, options.max_fixed_patch);
-    }
-    if (whole.size() + 1 < r.symmetries.size()) r = measure_symmetries(solver, fps, whole, options.measure);
-  }
+  for (const Symmetry& s : detail::drop_maps_where(
+           solver, fps, r, [&](const Symmetry& x) { return x.fixed_patch > options.max_fixed_patch; },
+           options.measure))
+    logf(options.log, "spectral refinement: a %s keeping %.3f of the area in place dropped (limit %.3f)",
+         s.kind.c_str(), s.fixed_patch, options.max_fixed_patch);
   // The distortion a polished map may have: more is no symmetry.
   const auto distortion_limit = [&] {
     double best = std::numeric_limits<double>::infinity();

@@ -494,14 +494,17 @@ PartialResult PartialSymmetrySolver::solve_on_working_mesh(const PartialOptions&
   if (o.drop_fixed_patches) {
     const std::vector<char> fixed =
         map_fixed_faces(mesh, s.S, g.map, 0.5 * s.R, area_weighted_vertex_normals(mesh));
-    // Connected patches of fixed faces (across shared edges), each measured against πR².
+    // Connected patches of fixed faces across shared edges, each measured against πR² (not the
+    // corners' vertex regions: joined at single vertices, those merge small patches into ones
+    // above the disc, and bench_partial's cat0 lost IoU 0.858 -> 0.562, centaur0 0.925 -> 0.396).
     const double disc = M_PI * s.R * s.R / (s.sqrt_area * s.sqrt_area);  // as a fraction of the area
-    std::vector<int> patch(mesh.num_faces(), -1), stack;
+    std::vector<char> seen(mesh.num_faces(), 0);
+    std::vector<int> stack;
     for (int f0 = 0; f0 < mesh.num_faces(); ++f0) {
-      if (!fixed[f0] || patch[f0] >= 0) continue;
+      if (!fixed[f0] || seen[f0]) continue;
       std::vector<int> faces;
       double area = 0;
-      patch[f0] = f0;
+      seen[f0] = 1;
       stack.assign(1, f0);
       while (!stack.empty()) {
         const int f = stack.back();
@@ -510,8 +513,8 @@ PartialResult PartialSymmetrySolver::solve_on_working_mesh(const PartialOptions&
         area += mesh.face_areas()[f] / mesh.total_area();
         for (int k = 0; k < 3; ++k) {
           const int h = mesh.face_neighbor(f, k);
-          if (h >= 0 && fixed[h] && patch[h] < 0) {
-            patch[h] = f0;
+          if (h >= 0 && fixed[h] && !seen[h]) {
+            seen[h] = 1;
             stack.push_back(h);
           }
         }

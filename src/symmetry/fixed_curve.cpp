@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MPL-2.0
 // Fixed sets: a reflection's curve (its intrinsic symmetry curve: a body's midline), as the
 // zero level of a function the reflection negates; a rotation's isolated fixed points (poles).
+#include "../detail/vertex_regions.hpp"
 #include "isosym/symmetry.hpp"
 
 #include <Eigen/Geometry>
@@ -181,22 +182,10 @@ std::vector<FixedPoint> rotation_fixed_points(const TriMesh& mesh, const std::ve
   const double limit = options.radius_factor * covering_radius;
   // Connected regions below the limit; each holds one fixed point, where the vertex and its
   // image are closest.
-  std::vector<char> seen(n, 0);
+  std::vector<char> near(n);
+  for (int v = 0; v < n; ++v) near[v] = moved[v] <= limit;
   std::vector<FixedPoint> points;
-  const auto& off = mesh.vv_offsets();
-  const auto& nbr = mesh.vertex_neighbors();
-  for (int start = 0; start < n; ++start) {
-    if (seen[start] || moved[start] > limit) continue;
-    std::vector<int> region{start};
-    seen[start] = 1;
-    for (size_t q = 0; q < region.size(); ++q)
-      for (int e = off[region[q]]; e < off[region[q] + 1]; ++e) {
-        const int w = nbr[e];
-        if (!seen[w] && moved[w] <= limit) {
-          seen[w] = 1;
-          region.push_back(w);
-        }
-      }
+  for (const std::vector<int>& region : detail::flagged_vertex_regions(mesh, near)) {
     int best = region[0];
     double best_gap = std::numeric_limits<double>::infinity();
     for (int v : region) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MPL-2.0
 // Re-places the vertices of a dense self-map where it turns the wrong way (a reflection that
 // locally folds onto the identity near its fixed curve, where the two maps agree).
+#include "../detail/vertex_regions.hpp"
 #include "isosym/symmetry.hpp"
 
 #include <Eigen/Geometry>
@@ -48,23 +49,7 @@ std::vector<std::vector<int>> flagged_regions(const TriMesh& mesh, std::vector<c
         for (int e = off[v]; e < off[v + 1]; ++e) grown[nbr[e]] = 1;
     flagged.swap(grown);
   }
-  std::vector<char> seen(n, 0);
-  std::vector<std::vector<int>> regions;
-  for (int v = 0; v < n; ++v) {
-    if (!flagged[v] || seen[v]) continue;
-    std::vector<int> members{v};
-    seen[v] = 1;
-    for (size_t q = 0; q < members.size(); ++q)
-      for (int e = off[members[q]]; e < off[members[q] + 1]; ++e) {
-        const int w = nbr[e];
-        if (flagged[w] && !seen[w]) {
-          seen[w] = 1;
-          members.push_back(w);
-        }
-      }
-    regions.push_back(std::move(members));
-  }
-  return regions;
+  return detail::flagged_vertex_regions(mesh, flagged);
 }
 
 // One pass: every region of at least min_region vertices is placed by the dense map (least
