@@ -107,6 +107,15 @@ PYBIND11_MODULE(isosym, m) {
   }, py::arg("V"), py::arg("F"), py::arg("sources"),
         "Fast-marching geodesic distance from the nearest of the source vertices, per vertex.");
 
+  m.def("geodesic_voronoi_labels", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& seeds) {
+    const TriMesh mesh = mesh_of(V, F);
+    py::gil_scoped_release release;
+    const GeodesicSolver solver(mesh);
+    return geodesic_voronoi_labels(solver, seeds);
+  }, py::arg("V"), py::arg("F"), py::arg("seeds"),
+        "Geodesic Voronoi cells: per vertex, the position in seeds of its nearest seed (regions for "
+        "region_asymmetry from a landmark list).");
+
   m.def("farthest_point_samples", [](const MatrixV& V, const MatrixF& F, int count) {
     const TriMesh mesh = mesh_of(V, F);
     FarthestPointSamples f;

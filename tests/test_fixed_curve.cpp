@@ -392,3 +392,67 @@ TEST(RegionAsymmetry, DetectReportsTheRegionsAndRefusesAWrongLabelFile) {
   EXPECT_NE(bad.err.find("short.txt: 10 region labels"), std::string::npos) << bad.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("e/report.json")));
 }
+
+// `detect --region-seeds`: the regions are the seeds' geodesic Voronoi cells. With seeds in
+// mirrored pairs (the hands, the feet) and one on the head, the reflection pairs each hand's
+// cell with the other's and the head's with itself, and the stretched arm's hand cell is the
+// larger; the labels are written beside the report, and a seed out of range is refused
+// before anything is written.
+TEST(RegionAsymmetry, DetectPairsTheVoronoiCellsOfMirroredSeeds) {
+  HumanoidOptions options;
+  options.stretch_left_arm = 1.3;
+  const GeneratedShape shape = make_humanoid(options);
+  const auto& V = shape.V;
+  const std::vector<int>& mirror = shape.symmetries.at(1);
+  int hand = 0, foot = 0, head = 0;
+  for (int v = 0; v < V.rows(); ++v) {
+    if (V(v, 0) > V(hand, 0)) hand = v;  // the right hand's tip (+x)
+    if (V(v, 0) > 0 && V(v, 1) < V(foot, 1)) foot = v;  // the right foot's sole
+    if (V(v, 1) > V(head, 1)) head = v;
+  }
+  if (V(foot, 0) <= 0) foot = mirror[foot];
+  const std::vector<int> seeds = {hand, mirror[hand], foot, mirror[foot], head};
+  iotest::TempDir dir;
+  const std::string off = dir.file("humanoid.off");
+  write_mesh(off, shape.V, shape.F);
+  write_index_file(dir.file("seeds.txt"), seeds);
+  const iotest::CliRun run = iotest::run_cli(
+      "detect " + off + " --out " + dir.file("d") + " -q --region-seeds " + dir.file("seeds.txt"), dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  std::ifstream in(dir.file("d/report.json"));
+  std::stringstream text;
+  text << in.rdbuf();
+  const nlohmann::json report = nlohmann::json::parse(text.str());
+  EXPECT_EQ(report["region_seeds_file"], dir.file("seeds.txt"));
+  ASSERT_EQ(report["region_labels"], "regions.txt");
+  const std::vector<int> labels = read_index_file(dir.file("d/regions.txt"));
+  ASSERT_EQ(labels.size(), static_cast<size_t>(V.rows()));
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(labels[seeds[k]], k);
+  ASSERT_GE(report["symmetries"].size(), 2u);
+  const nlohmann::json& regions = report["symmetries"][1]["regions"];
+  ASSERT_EQ(regions.size(), 5u);
+  for (const auto& r : regions)
+    std::printf("cell %d: partner %d, overlap %.3f, area %.4f, ratio %.3f, asymmetry %.4f\n", r["label"].get<int>(),
+                r["partner"].get<int>(), r["overlap"].get<double>(), r["area"].get<double>(),
+                r["area_ratio"].get<double>(), r["asymmetry_mean"].get<double>());
+  const int partner[5] = {1, 0, 3, 2, 4};
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(regions[k]["partner"], partner[k]) << "cell " << k;
+  EXPECT_GT(regions[1]["area_ratio"].get<double>(), 1.1);  // the stretched arm's hand
+  EXPECT_NEAR(regions[2]["area_ratio"].get<double>(), 1.0, 0.1);  // the feet
+  // Most of each cell maps into its partner (measured 0.82 for the short arm's hand, whose upper
+  // part maps short of the stretched arm's cell, 0.96-1.00 for the others).
+  for (int k = 0; k < 5; ++k) EXPECT_GT(regions[k]["overlap"].get<double>(), 0.75) << "cell " << k;
+
+  write_index_file(dir.file("bad.txt"), {0, static_cast<int>(V.rows())});
+  const iotest::CliRun bad = iotest::run_cli(
+      "detect " + off + " --out " + dir.file("e") + " -q --region-seeds " + dir.file("bad.txt"), dir);
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.err.find("bad.txt: seed vertex " + std::to_string(V.rows()) + " out of range"), std::string::npos)
+      << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("e")));
+  const iotest::CliRun both = iotest::run_cli("detect " + off + " --out " + dir.file("f") + " -q --region-seeds " +
+                                                  dir.file("seeds.txt") + " --regions " + dir.file("d/regions.txt"),
+                                              dir);
+  EXPECT_NE(both.code, 0);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("f")));
+}

@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 
 using namespace isosym;
@@ -164,6 +166,33 @@ TEST(Geodesic, DistanceMatrixMatchesSingleSourceRuns) {
   }
   EXPECT_THROW(solver.distances_from({-1}), InvalidInput);
   EXPECT_THROW(solver.distances_from({}), InvalidInput);
+}
+
+// Geodesic Voronoi cells: each vertex is labelled with its nearest seed, computed block by block
+// (more than one block of 64 seeds here); a repeated seed leaves its cell to the first copy.
+TEST(Geodesic, VoronoiCellsAreTheNearestSeeds) {
+  MatrixV V;
+  MatrixF F;
+  icosphere(3, V, F);
+  const TriMesh mesh(V, F);
+  GeodesicSolver solver(mesh);
+  std::vector<int> seeds;
+  for (int k = 0; k < 70; ++k) seeds.push_back((k * 37) % static_cast<int>(V.rows()));
+  seeds.push_back(seeds[3]);  // a repeat: label 70 takes no vertex
+  const std::vector<int> labels = geodesic_voronoi_labels(solver, seeds);
+  ASSERT_EQ(labels.size(), static_cast<size_t>(V.rows()));
+  std::vector<Eigen::VectorXd> maps;
+  for (int s : seeds) maps.push_back(solver.distances_from({s}));
+  for (int v = 0; v < V.rows(); ++v) {
+    ASSERT_GE(labels[v], 0);
+    ASSERT_LT(labels[v], 70);
+    double best = std::numeric_limits<double>::infinity();
+    for (const Eigen::VectorXd& d : maps) best = std::min(best, static_cast<double>(static_cast<float>(d[v])));
+    EXPECT_FLOAT_EQ(static_cast<float>(maps[labels[v]][v]), static_cast<float>(best)) << "vertex " << v;
+  }
+  for (int k = 0; k < 70; ++k) EXPECT_EQ(labels[seeds[k]], k);
+  EXPECT_THROW(geodesic_voronoi_labels(solver, {}), InvalidInput);
+  EXPECT_THROW(geodesic_voronoi_labels(solver, {0, static_cast<int>(V.rows())}), InvalidInput);
 }
 
 // The cache computes only the maps an interpolated distance reads, and its interpolation is the

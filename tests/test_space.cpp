@@ -8,6 +8,7 @@
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -301,6 +302,30 @@ TEST(Report, WritesAnOfflinePageWithLazyDataFiles) {
   EXPECT_NE(meta.find("\"C2\""), std::string::npos);
   EXPECT_NE(meta.find("\"report_files/part_0.js\""), std::string::npos);
   EXPECT_GT(r.bytes, 0u);
+  fs::remove_all(dir);
+}
+
+// Region labels named by report.json (detect --regions / --region-seeds) go into their own data
+// file for the paired-regions view; a label file that does not fit the mesh is refused.
+TEST(Report, CarriesTheRegionLabels) {
+  const GeneratedShape shape = make_bent_square();
+  const fs::path dir = make_folder(shape, "regions");
+  const int n = int(shape.V.rows());
+  std::vector<int> labels(n);
+  for (int v = 0; v < n; ++v) labels[v] = shape.V(v, 0) > 0 ? 1 : (v % 7 == 0 ? -1 : 0);
+  write_index_file((dir / "regions.txt").string(), labels);
+  nlohmann::json report = nlohmann::json::parse(slurp(dir / "report.json"));
+  report["region_labels"] = "regions.txt";
+  write_text_file((dir / "report.json").string(), report.dump());
+  ReportOptions o;
+  o.viewer_dir = (dir / "no-viewer").string();
+  write_report(dir.string(), o);
+  ASSERT_TRUE(fs::is_regular_file(dir / "report_files" / "regions.js"));
+  EXPECT_NE(slurp(dir / "report_files" / "meta.js").find("\"report_files/regions.js\""), std::string::npos);
+  const std::string data = slurp(dir / "report_files" / "regions.js");
+  EXPECT_NE(data.find("\"u16\""), std::string::npos);  // labels 0-1, unlabelled as 65535
+  write_index_file((dir / "regions.txt").string(), {0, 1, 0});
+  EXPECT_THROW(write_report(dir.string(), o), InvalidInput);
   fs::remove_all(dir);
 }
 

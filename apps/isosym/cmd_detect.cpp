@@ -38,6 +38,7 @@ void add_detect_commands(CLI::App& app) {
   auto method = std::make_shared<std::string>("isosym");
   auto mo = std::make_shared<MethodOptions>();
   auto regions = std::make_shared<std::string>();
+  auto region_seeds = std::make_shared<std::string>();
   in->add_to(*cmd);
   cmd->add_option("--method", *method,
                   "isosym (this paper's detection, then each reflection polished by involutive "
@@ -56,15 +57,19 @@ void add_detect_commands(CLI::App& app) {
   cmd->add_option("-o,--out", *out, "Output folder")->required();
   add_symmetry_options(*cmd, *opts);
   cmd->add_flag("--require-symmetry", *require, "Exit with code 3 when no symmetry is found");
-  cmd->add_option("--regions", *regions,
+  auto* regions_opt = cmd->add_option("--regions", *regions,
                   "Per-vertex region labels (one integer per line, negative = unlabelled): each symmetry's "
                   "report pairs every region with the region its image falls in (areas, overlap, asymmetry)");
+  cmd->add_option("--region-seeds", *region_seeds,
+                  "Vertex indices (0-based, one per line), e.g. landmarks: the regions are their geodesic "
+                  "Voronoi cells, label k = the k-th seed (instead of --regions)")
+      ->excludes(regions_opt);
   auto html = std::make_shared<bool>(false);
   cmd->add_flag("--report", *html, "Also write DIR/index.html (isosym report)");
   cmd->add_flag("-v,--verbose", [opts](int64_t) {
     opts->log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   }, "Log each stage's sizes and decisions on stderr");
-  cmd->callback([in, out, opts, require, method, html, mo, regions] {
+  cmd->callback([in, out, opts, require, method, html, mo, regions, region_seeds] {
     const TriMesh mesh = load_mesh(*in);
     std::vector<int> labels;
     if (!regions->empty()) {
@@ -72,6 +77,15 @@ void add_detect_commands(CLI::App& app) {
       if (static_cast<int>(labels.size()) != mesh.num_vertices())
         throw InvalidInput(*regions + ": " + std::to_string(labels.size()) + " region labels for the " +
                            std::to_string(mesh.num_vertices()) + " vertices of " + in->path);
+    }
+    std::vector<int> seeds;
+    if (!region_seeds->empty()) {
+      seeds = read_index_file(*region_seeds);
+      if (seeds.empty()) throw InvalidInput(*region_seeds + ": no seed vertices");
+      for (int v : seeds)
+        if (v < 0 || v >= mesh.num_vertices())
+          throw InvalidInput(*region_seeds + ": seed vertex " + std::to_string(v) + " out of range for the " +
+                             std::to_string(mesh.num_vertices()) + " vertices of " + in->path);
     }
     ProgressBar bar(in->quiet);
     mo->isosym = *opts;
@@ -86,6 +100,9 @@ void add_detect_commands(CLI::App& app) {
     const GeodesicSolver solver(mesh);
     const auto base = base_colours(solver, r.samples);
     const double sqrt_area = std::sqrt(mesh.total_area());
+    if (!seeds.empty()) labels = geodesic_voronoi_labels(solver, seeds);
+    // The labels go with the results, so that the report page can draw the regions.
+    if (!labels.empty()) write_index_file((fs::path(*out) / "regions.txt").string(), labels);
 
     nlohmann::json report;
     report["mesh"] = {{"file", in->path},
@@ -95,6 +112,8 @@ void add_detect_commands(CLI::App& app) {
                       {"diameter", r.diameter}};
     report["method"] = *method;
     if (!regions->empty()) report["regions_file"] = *regions;
+    if (!seeds.empty()) report["region_seeds_file"] = *region_seeds;
+    if (!labels.empty()) report["region_labels"] = "regions.txt";
     report["parameters"] = {
         {"samples", opts->samples},
         {"anchors", opts->anchors},

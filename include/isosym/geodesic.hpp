@@ -123,6 +123,13 @@ Eigen::VectorXd geodesic_distances_from(const MatrixV& V, const MatrixF& F,
                                         const std::vector<int>& sources,
                                         const FastMarchingOptions& options = {});
 
+/// Geodesic Voronoi cells: per vertex, the position in `seeds` of its geodesically nearest seed
+/// (ties go to the earlier seed; a vertex no seed reaches gets -1). Regions from landmarks, for
+/// paired-region asymmetry when no segmentation is at hand.
+/// \throws InvalidInput on an empty list or a seed out of range.
+std::vector<int> geodesic_voronoi_labels(const GeodesicSolver& solver, const std::vector<int>& seeds,
+                                         const ProgressFn& progress = {});
+
 /// Dijkstra on the edge graph (an upper bound of the geodesic distance; test oracle and
 /// benchmark baseline).
 Eigen::VectorXd edge_dijkstra_distances_from(const TriMesh& mesh, const std::vector<int>& sources);

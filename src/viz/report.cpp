@@ -261,6 +261,21 @@ ReportResult write_report(const std::string& dir_string, const ReportOptions& op
                     {"area", mesh.total_area()}};
   }
 
+  // Region labels (detect --regions / --region-seeds), for the paired-regions view.
+  if (has_report && has_mesh && report.contains("region_labels")) {
+    const fs::path file = dir / report["region_labels"].get<std::string>();
+    if (fs::is_regular_file(file, ec)) {
+      const std::vector<int> labels = read_index_file(file.string());
+      if (int(labels.size()) != n)
+        throw InvalidInput(file.string() + ": " + std::to_string(labels.size()) +
+                           " region labels for a mesh of " + std::to_string(n) + " vertices");
+      const int top = labels.empty() ? 0 : *std::max_element(labels.begin(), labels.end());
+      write_data_script(dir / kDataDir / "regions.js", "regions", {{"labels", index_array(labels, top + 1)}});
+      add_file(data_rel("regions.js"));
+      meta["regions"] = {{"data", data_rel("regions.js")}};
+    }
+  }
+
   // Symmetries (detect): per-symmetry map + asymmetry in their own lazily loaded files.
   if (has_report) {
     json syms = json::array();
@@ -440,6 +455,8 @@ PngResult write_report_pngs(const std::string& dir_string, const PngOptions& opt
       shots.push_back({"symmetry_" + std::to_string(k) + ".png",
                        "shot=viewer&mode=correspondence&symmetry=" + std::to_string(k)});
     if (syms > 1) shots.push_back({"asymmetry_1.png", "shot=viewer&mode=asymmetry&symmetry=1"});
+    if (syms > 1 && meta_doc.contains("regions"))
+      shots.push_back({"regions_1.png", "shot=viewer&mode=regions&symmetry=1"});
     if (meta_doc.contains("partial") && !meta_doc["partial"]["points"].empty())
       shots.push_back({"part_0.png", "shot=viewer&mode=membership&part=0"});
   }

@@ -97,6 +97,19 @@ if (existsSync(tosca)) {
   console.log(`(no TOSCA shape at ${tosca}: skipping that report)`);
 }
 
+// 2b. Paired regions: a humanoid with a stretched arm, its regions the Voronoi cells of 12 samples.
+{
+  console.log('isosym detect humanoid --region-seeds --report');
+  const dir = join(out, 'humanoid-regions');
+  rmSync(dir, { recursive: true, force: true });
+  mkdirSync(dir, { recursive: true });
+  const off = join(dir, 'humanoid.off');
+  run(isosym, ['generate', 'humanoid', '--stretch-arm', '1.3', '-o', off]);
+  run(isosym, ['sample', off, '-m', '12', '-o', join(dir, 'seeds.txt'), '-q']);
+  run(isosym, ['detect', off, '--out', dir, '--region-seeds', join(dir, 'seeds.txt'), '--report', '-q']);
+  reports.push({ name: 'humanoid-regions', dir, minSymmetries: 2, space: false, regions: 12 });
+}
+
 // 3. Parts: the demo's own partial.json once `isosym partial` is in the demo, else a hand-made
 // one (membership u = 1 on one side, the partial map = the first reflection there, -1 outside).
 {
@@ -224,6 +237,24 @@ try {
       check(dots > 20, `symmetry-space scatter has ${dots} points`);
       await page.$eval('#space-plot', (e) => e.scrollIntoView());
       await page.screenshot({ path: join(out, 'screenshots', `${rep.name}-space.png`), fullPage: true });
+    }
+    if (rep.regions) {
+      await page.selectOption('#symmetry-select', '1');
+      await page.selectOption('#mode-select', 'regions');
+      await page.waitForFunction(() => document.body.dataset.state === 'ready' && document.body.dataset.mode === 'regions' &&
+        document.body.dataset.symmetry === '1');
+      const regions = await page.evaluate(() => window.isosymViewer.pixels());
+      check(regions.fraction > 0.03, 'paired regions drawn');
+      const rows = await page.$$eval('#region-table tr', (r) => r.length - 1);
+      check(rows === rep.regions, `paired-region table lists ${rows} regions (expected ${rep.regions})`);
+      await page.screenshot({ path: join(out, 'screenshots', `${rep.name}-regions.png`) });
+      await page.click('#region-table tr:nth-child(2)');
+      await page.waitForFunction(() => document.body.dataset.state === 'ready' && document.body.dataset.region === '0');
+      const pair = await page.evaluate(() => window.isosymViewer.pixels());
+      check(pair.hash !== regions.hash, 'clicking a region shows its pair alone');
+      const selected = await page.$$eval('#region-table tr.selected', (r) => r.length);
+      check(selected === 1, 'the clicked region row is marked');
+      await page.screenshot({ path: join(out, 'screenshots', `${rep.name}-region-pair.png`) });
     }
     if (rep.parts) {
       const partOptions = await page.$$eval('#part-select option', (os) => os.map((o) => o.value));

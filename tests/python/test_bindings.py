@@ -148,6 +148,14 @@ check([(r["label"], r["partner"]) for r in regions] == [(1, 2), (2, 1)] and all(
       and abs(regions[0]["area_ratio"] - 1) < 1e-9,
       "regions: legs paired %s, overlap %s, area ratio %.6f" % ([(r["label"], r["partner"]) for r in regions],
                                                               [r["overlap"] for r in regions], regions[0]["area_ratio"]))
+# Regions from landmarks: the Voronoi cells of two mirrored feet seeds are each other's mirror,
+# up to a band along the midline where the triangulation is not mirrored (measured 2.2%).
+feet = [int(np.argmin(np.where(V[:, 0] < 0, V[:, 2], np.inf)))]
+feet.append(int(mirror[feet[0]]))
+cells = np.asarray(isosym.geodesic_voronoi_labels(V, F, feet))
+check(cells.shape == (len(V),) and cells[feet[0]] == 0 and cells[feet[1]] == 1
+      and (cells[mirror] == 1 - cells).mean() > 0.95,
+      "Voronoi cells of mirrored seeds: %.4f of the vertices map into the other cell" % (cells[mirror] == 1 - cells).mean())
 try:
     isosym.reflection_fixed_curve(V, F, mirror[:10])
     check(False, "a map of the wrong size rejected")

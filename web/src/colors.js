@@ -53,3 +53,15 @@ export function elementColor(k, n) {
   const h = Math.round((360 * k) / Math.max(1, n));
   return `hsl(${h}, 65%, ${k === 0 ? 96 : 82}%)`;
 }
+
+/** RGB bytes of region label k: hues a golden angle apart, so neighbouring labels differ. */
+export function labelColor(k) {
+  const hue = ((k * 137.508) % 360) / 60;
+  const s = 0.62, l = 0.56;
+  const c = (1 - Math.abs(2 * l - 1)) * s;
+  const x = c * (1 - Math.abs((hue % 2) - 1));
+  const [r, g, b] = hue < 1 ? [c, x, 0] : hue < 2 ? [x, c, 0] : hue < 3 ? [0, c, x]
+    : hue < 4 ? [0, x, c] : hue < 5 ? [x, 0, c] : [c, 0, x];
+  const m = l - c / 2;
+  return [r, g, b].map((t) => Math.round(255 * (t + m)));
+}

@@ -5,7 +5,7 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 
-import { HEAT_STOPS, elementColor, gradient, ramp, srgbByteToLinear } from './colors.js';
+import { HEAT_STOPS, css, elementColor, gradient, labelColor, ramp, srgbByteToLinear } from './colors.js';
 import { decode, load, registry } from './data.js';
 import { fmt, paretoPlot, spaceScatter, sweepPlot } from './plots.js';
 
@@ -72,6 +72,7 @@ app.append(layout);
 // Controls.
 const modes = [];
 if (symmetries.length) modes.push(['correspondence', 'Correspondence'], ['asymmetry', 'Local asymmetry']);
+if (symmetries.length && meta.regions) modes.push(['regions', 'Paired regions']);
 if (parts.length) modes.push(['membership', 'Part membership'], ['partmap', 'Partial correspondence']);
 const modeSelect = h('select', { id: 'mode-select' },
   ...modes.map(([v, label]) => h('option', { value: v, text: label })));
@@ -108,6 +109,7 @@ const state = {
   symmetry: Number(hash.get('symmetry') ?? (symmetries.length > 1 ? 1 : 0)),
   part: Number(hash.get('part') ?? 0),
   compare: hash.get('compare') !== '0',
+  region: hash.has('region') ? Number(hash.get('region')) : null,  // a highlighted region pair
 };
 if (!modes.some(([v]) => v === state.mode) && modes.length) state.mode = modes[0][0];
 const clampIndex = (k, n) => (Number.isInteger(k) && k >= 0 && k < n ? k : 0);
@@ -248,6 +250,35 @@ function setColors(fn) {
   attr.needsUpdate = true;
 }
 
+// The reference copy: its own correspondence colours, or (regions mode) its region labels.
+function setRefColors(fn) {
+  const attr = view.ref.geometry.getAttribute('color');
+  const a = attr.array;
+  const rgb = [0, 0, 0];
+  for (let v = 0; v < view.n; ++v) {
+    if (fn) fn(v, rgb);
+    else { rgb[0] = view.base[3 * v]; rgb[1] = view.base[3 * v + 1]; rgb[2] = view.base[3 * v + 2]; }
+    a[3 * v] = srgbByteToLinear(rgb[0]);
+    a[3 * v + 1] = srgbByteToLinear(rgb[1]);
+    a[3 * v + 2] = srgbByteToLinear(rgb[2]);
+  }
+  attr.needsUpdate = true;
+  view.refLabelled = !!fn;
+}
+
+// Region label colours; grey where unlabelled or outside the highlighted pair.
+function regionPainter(labels, highlight) {
+  const none = labels.BYTES_PER_ELEMENT === 2 ? 65535 : 0xffffffff;
+  return (label, rgb) => {
+    if (label === none || (highlight && !highlight.has(label))) {
+      rgb[0] = rgb[1] = rgb[2] = label === none ? 185 : 215;
+      return;
+    }
+    const c = labelColor(label);
+    rgb[0] = c[0]; rgb[1] = c[1]; rgb[2] = c[2];
+  };
+}
+
 function showColorbar(label, lo, hi, note) {
   colorbar.replaceChildren(...[
     h('div', { text: label }),
@@ -260,10 +291,11 @@ async function update() {
   document.body.dataset.state = 'loading';
   const symCtl = document.getElementById('symmetry-control');
   const partCtl = document.getElementById('part-control');
-  const usesSym = state.mode === 'correspondence' || state.mode === 'asymmetry';
+  const usesSym = state.mode === 'correspondence' || state.mode === 'asymmetry' || state.mode === 'regions';
   if (symCtl) symCtl.style.display = usesSym ? '' : 'none';
   if (partCtl) partCtl.style.display = usesSym ? 'none' : '';
   highlightRows();
+  showRegionTable();
   if (!view) {
     document.body.dataset.state = 'ready';
     return;
@@ -298,7 +330,20 @@ async function update() {
         view.main.add(ball);
         view.poles.push(ball);
       }
-      if (state.mode === 'correspondence') {
+      if (state.mode === 'regions') {
+        // x takes the colour of the region g(x) lies in; the copy beside shows the regions.
+        const map = decode(data.map);
+        const labels = decode((await load('regions', meta.regions.data)).labels);
+        const pair = regionPair(s);
+        const paint = regionPainter(labels, pair);
+        setColors((v, rgb) => paint(labels[map[v]], rgb));
+        setRefColors((v, rgb) => paint(labels[v], rgb));
+        caption.textContent = `${symmetryName(k)}: x has the colour of the region g(x) lies in` +
+          (state.compare ? ' (left: the regions)' : '') + (pair ? `; regions ${[...pair].join(' and ')} only` : '');
+        colorbar.replaceChildren(h('div', { class: 'note', text:
+          'A region of the right copy coloured as its partner on the left maps onto it; ' +
+          'the table lists each region\'s partner, overlap and area ratio.' }));
+      } else if (state.mode === 'correspondence') {
         const map = decode(data.map);
         setColors((v, rgb) => {
           const w = map[v];
@@ -359,7 +404,8 @@ async function update() {
   } catch (e) {
     caption.textContent = `error: ${e.message}`;
   }
-  const compareModes = state.mode === 'correspondence' || state.mode === 'partmap';
+  if (state.mode !== 'regions' && view.refLabelled) setRefColors(null);
+  const compareModes = state.mode === 'correspondence' || state.mode === 'partmap' || state.mode === 'regions';
   const wasVisible = view.ref.visible;
   view.ref.visible = state.compare && compareModes;
   if (wasVisible !== view.ref.visible || view.frames === 0) fit();
@@ -369,6 +415,7 @@ async function update() {
   document.body.dataset.mode = state.mode;
   document.body.dataset.curveSegments = String(curveSegments);
   document.body.dataset.fixedPoints = String(view.poles.length);
+  document.body.dataset.region = state.region === null ? '' : String(state.region);
 }
 
 // ---------------------------------------------------------------- side panels
@@ -382,7 +429,7 @@ function highlightRows() {
 function selectSymmetry(k) {
   state.symmetry = k;
   symSelect.value = String(k);
-  if (state.mode !== 'correspondence' && state.mode !== 'asymmetry') {
+  if (state.mode !== 'correspondence' && state.mode !== 'asymmetry' && state.mode !== 'regions') {
     state.mode = 'correspondence';
     modeSelect.value = state.mode;
   }
@@ -414,6 +461,55 @@ if (symmetries.length) {
     t.append(r);
   });
   colSide.append(t, h('p', { class: 'note', text: 'Distortion and asymmetry as fractions of the geodesic diameter. Click a row to show it.' }));
+}
+
+// Paired regions (detect --regions / --region-seeds): each region of the selected symmetry,
+// the region its image falls in, how much of it does, and how their areas compare.
+const regionPanel = symmetries.some((s) => s.regions) ? h('div', { id: 'region-panel' }) : null;
+if (regionPanel) colSide.append(regionPanel);
+
+// The highlighted region and its partner under symmetry s, or null.
+function regionPair(s) {
+  if (state.region === null || !s || !s.regions) return null;
+  const r = s.regions.find((x) => x.label === state.region);
+  return r ? new Set([r.label, r.partner]) : null;
+}
+
+function selectRegion(label) {
+  state.region = state.region === label ? null : label;
+  if (state.mode !== 'regions' && meta.regions) {
+    state.mode = 'regions';
+    modeSelect.value = state.mode;
+  }
+  return update();
+}
+
+function swatch(label) {
+  return h('span', { class: 'swatch', style: `background:${label >= 0 ? css(labelColor(label)) : '#b9b9b9'}` });
+}
+
+function showRegionTable() {
+  if (!regionPanel) return;
+  const s = symmetries[state.symmetry];
+  if (!s || !s.regions) {
+    regionPanel.replaceChildren(h('h2', { text: 'Paired regions' }),
+      h('p', { class: 'note', text: `${symmetryName(state.symmetry)} pairs no regions (the identity maps each onto itself).` }));
+    return;
+  }
+  const t = h('table', { id: 'region-table' },
+    h('tr', {}, ...['region', 'partner', 'overlap', 'area', 'partner area', 'area ratio', 'asymmetry mean']
+      .map((x) => h('th', { text: x }))));
+  for (const r of s.regions) {
+    const row = h('tr', { class: 'selectable', onclick: () => selectRegion(r.label) },
+      h('td', {}, swatch(r.label), ` ${r.label}`), h('td', {}, swatch(r.partner), ` ${r.partner >= 0 ? r.partner : '–'}`),
+      h('td', { text: fmt(r.overlap, 3) }), h('td', { text: fmt(r.area, 4) }), h('td', { text: fmt(r.partner_area, 4) }),
+      h('td', { text: fmt(r.area_ratio, 3) }), h('td', { text: fmt(r.asymmetry_mean, 4) }));
+    row.classList.toggle('selected', r.label === state.region);
+    t.append(row);
+  }
+  regionPanel.replaceChildren(h('h2', { text: `Paired regions under ${symmetryName(state.symmetry)}` }), t,
+    h('p', { class: 'note', text: 'Partner: the region most of the image falls in; overlap: the share of the region that does; ' +
+      'area ratio: area / partner area (> 1: the larger); asymmetry as a fraction of the diameter. Click a row to show that pair.' }));
 }
 
 if (group) {
@@ -510,6 +606,7 @@ window.isosymViewer = {
   selectSymmetry,
   selectPart,
   setMode: (m) => { state.mode = m; modeSelect.value = m; return update(); },
+  selectRegion,
   state: () => ({ ...state, frames: view ? view.frames : 0, webgl: !!view }),
   /** Pixel statistics of the canvas: how much of it differs from the background, and a hash. */
   pixels() {
