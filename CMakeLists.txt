@@ -47,6 +47,13 @@ target_compile_options(isosym PRIVATE -Wall -Wextra)
 # CGAL asks for this to silence its own Release-mode assertions cost.
 target_compile_definitions(isosym PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK)
 
+# Eigen's alignment depends on the instruction set, so a program using the installed library
+# must be compiled for the same one (an AVX2 library and an SSE caller free each other's
+# matrices wrongly): the installed target carries the flag.
+if(ISOSYM_NATIVE AND ISOSYM_HAS_MARCH_NATIVE)
+  target_compile_options(isosym INTERFACE $<INSTALL_INTERFACE:-march=native -mno-avx512f>)
+endif()
+
 if(ISOSYM_BUILD_CLI)
   find_package(CLI11 REQUIRED)
   file(GLOB ISOSYM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/isosym/*.cpp)
@@ -138,4 +145,45 @@ if(ISOSYM_BUILD_BENCH)
     target_compile_definitions(${name} PRIVATE ISOSYM_SHARED_DIR="${ISOSYM_SHARED_DIR}"
       CGAL_DISABLE_ROUNDING_MATH_CHECK)
   endforeach()
+endif()
+
+# Installation: the library with find_package(isosym) support, the CLI, the report viewer and
+# the Python module (examples/cpp uses the installed library; CTest install.consumer builds it).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS isosym EXPORT isosymTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/include/isosym DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT isosymTargets NAMESPACE isosym:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/isosym)
+configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/isosymConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/isosymConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/isosym)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/isosymConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/isosymConfig.cmake ${CMAKE_BINARY_DIR}/isosymConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/isosym)
+if(TARGET isosym_cli)
+  install(TARGETS isosym_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+if(ISOSYM_NODE)
+  # Where an installed `isosym report` looks for the viewer (ISOSYM_WEB_INSTALL_DIR).
+  install(DIRECTORY ${ISOSYM_WEB_BUILD_DIR}/ DESTINATION share/isosym/web OPTIONAL)
+endif()
+if(TARGET isosym_python)
+  # Debian's interpreter looks in PREFIX/lib/python3.X/dist-packages (/usr/local by default).
+  set(ISOSYM_PYTHON_INSTALL_DIR
+    "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
+    CACHE STRING "Where (under the prefix) the Python module is installed")
+  install(TARGETS isosym_python LIBRARY DESTINATION ${ISOSYM_PYTHON_INSTALL_DIR})
+endif()
+
+if(ISOSYM_BUILD_TESTS)
+  # Installs into a scratch prefix and builds examples/cpp against it, then runs it on the
+  # built-in pentapus: the installed headers, targets and flags make a working program.
+  add_test(NAME install.consumer
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+      -DWORK_DIR=${CMAKE_BINARY_DIR}/install-test -DGENERATOR=${CMAKE_GENERATOR}
+      -P ${CMAKE_SOURCE_DIR}/cmake/test_install_consumer.cmake)
+  set_tests_properties(install.consumer PROPERTIES TIMEOUT 600
+    PASS_REGULAR_EXPRESSION "group D5, 10 symmetries")
 endif()
