@@ -19,4 +19,13 @@ run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/cpp -B ${WORK_DIR}/consumer -G ${
     -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix)
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/consumer)
 run(${WORK_DIR}/consumer/symmetry_group)
-message("${last_output}")
+set(consumer_output "${last_output}")
+# The installed CLI bundles the viewer into a report (from PREFIX/share/isosym/web when the build
+# tree is gone: checked by hand, as the build tree is here).
+run(${WORK_DIR}/prefix/bin/isosym generate pentapus -o ${WORK_DIR}/pentapus.off)
+run(${WORK_DIR}/prefix/bin/isosym detect ${WORK_DIR}/pentapus.off --out ${WORK_DIR}/detect -q)
+run(${CMAKE_COMMAND} -E env ISOSYM_WEB_DIR= ${WORK_DIR}/prefix/bin/isosym report ${WORK_DIR}/detect)
+if(NOT EXISTS ${WORK_DIR}/detect/report_files/viewer.js)
+  message(FATAL_ERROR "the installed CLI's report has no viewer: ${last_output}")
+endif()
+message("${consumer_output}")

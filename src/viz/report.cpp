@@ -137,6 +137,10 @@ std::vector<std::string> viewer_candidates(const ReportOptions& options) {
   if (const char* env = std::getenv("ISOSYM_WEB_DIR"); env && *env) c.push_back(env);
   if (*ISOSYM_WEB_BUILD_DIR) c.push_back(ISOSYM_WEB_BUILD_DIR);
   if (*ISOSYM_WEB_INSTALL_DIR) c.push_back(ISOSYM_WEB_INSTALL_DIR);
+  // An install moved elsewhere (cmake --install --prefix P): P/bin/isosym finds P/share/isosym/web.
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) c.push_back((exe.parent_path().parent_path() / "share" / "isosym" / "web").string());
   return c;
 }
 
