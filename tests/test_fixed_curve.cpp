@@ -447,8 +447,18 @@ TEST(RegionAsymmetry, DetectPairsTheVoronoiCellsOfMirroredSeeds) {
   const iotest::CliRun bad = iotest::run_cli(
       "detect " + off + " --out " + dir.file("e") + " -q --region-seeds " + dir.file("bad.txt"), dir);
   EXPECT_NE(bad.code, 0);
-  EXPECT_NE(bad.err.find("bad.txt: seed vertex " + std::to_string(V.rows()) + " out of range"), std::string::npos)
+  EXPECT_NE(bad.err.find("bad.txt: vertex " + std::to_string(V.rows()) + " out of range"), std::string::npos)
       << bad.err;
+  // SHREC'07-style lines ('vertexId x y z'), 1-based: the same cells.
+  {
+    std::ofstream shrec(dir.file("seeds.vts"));
+    for (int v : seeds) shrec << v + 1 << " " << V(v, 0) << " " << V(v, 1) << " " << V(v, 2) << "\n";
+  }
+  const iotest::CliRun based = iotest::run_cli("detect " + off + " --out " + dir.file("g") + " -q --region-seeds " +
+                                                   dir.file("seeds.vts") + " --region-seeds-base 1",
+                                               dir);
+  ASSERT_EQ(based.code, 0) << based.err;
+  EXPECT_EQ(read_index_file(dir.file("g/regions.txt")), labels);
   EXPECT_FALSE(std::filesystem::exists(dir.file("e")));
   const iotest::CliRun both = iotest::run_cli("detect " + off + " --out " + dir.file("f") + " -q --region-seeds " +
                                                   dir.file("seeds.txt") + " --regions " + dir.file("d/regions.txt"),

@@ -2,6 +2,7 @@
 // `isosym detect`: full symmetry detection, written as report.json, maps, asymmetry, PLY.
 #include "cli_common.hpp"
 #include "isosym/baselines.hpp"
+#include "isosym/eval.hpp"
 #include "isosym/sampling.hpp"
 #include "isosym/symmetry.hpp"
 
@@ -39,6 +40,7 @@ void add_detect_commands(CLI::App& app) {
   auto mo = std::make_shared<MethodOptions>();
   auto regions = std::make_shared<std::string>();
   auto region_seeds = std::make_shared<std::string>();
+  auto region_seeds_base = std::make_shared<int>(0);
   in->add_to(*cmd);
   cmd->add_option("--method", *method,
                   "isosym (this paper's detection, then each reflection polished by involutive "
@@ -61,15 +63,17 @@ void add_detect_commands(CLI::App& app) {
                   "Per-vertex region labels (one integer per line, negative = unlabelled): each symmetry's "
                   "report pairs every region with the region its image falls in (areas, overlap, asymmetry)");
   cmd->add_option("--region-seeds", *region_seeds,
-                  "Vertex indices (0-based, one per line), e.g. landmarks: the regions are their geodesic "
-                  "Voronoi cells, label k = the k-th seed (instead of --regions)")
+                  "Landmark vertices, one per line ('vertexId' or SHREC's 'vertexId x y z'): the regions "
+                  "are their geodesic Voronoi cells, label k = the k-th seed (instead of --regions)")
       ->excludes(regions_opt);
+  cmd->add_option("--region-seeds-base", *region_seeds_base, "Index base of --region-seeds (TOSCA's .vts: 1)")
+      ->capture_default_str();
   auto html = std::make_shared<bool>(false);
   cmd->add_flag("--report", *html, "Also write DIR/index.html (isosym report)");
   cmd->add_flag("-v,--verbose", [opts](int64_t) {
     opts->log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   }, "Log each stage's sizes and decisions on stderr");
-  cmd->callback([in, out, opts, require, method, html, mo, regions, region_seeds] {
+  cmd->callback([in, out, opts, require, method, html, mo, regions, region_seeds, region_seeds_base] {
     const TriMesh mesh = load_mesh(*in);
     std::vector<int> labels;
     if (!regions->empty()) {
@@ -79,14 +83,7 @@ void add_detect_commands(CLI::App& app) {
                            std::to_string(mesh.num_vertices()) + " vertices of " + in->path);
     }
     std::vector<int> seeds;
-    if (!region_seeds->empty()) {
-      seeds = read_index_file(*region_seeds);
-      if (seeds.empty()) throw InvalidInput(*region_seeds + ": no seed vertices");
-      for (int v : seeds)
-        if (v < 0 || v >= mesh.num_vertices())
-          throw InvalidInput(*region_seeds + ": seed vertex " + std::to_string(v) + " out of range for the " +
-                             std::to_string(mesh.num_vertices()) + " vertices of " + in->path);
-    }
+    if (!region_seeds->empty()) seeds = read_landmark_vertices(*region_seeds, mesh.num_vertices(), *region_seeds_base);
     ProgressBar bar(in->quiet);
     mo->isosym = *opts;
     mo->zoomout.max_fixed_patch = opts->max_fixed_patch;  // --max-fixed-patch: the detection's and the polish's

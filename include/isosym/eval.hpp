@@ -144,6 +144,13 @@ struct GroundTruthPolish {
 GroundTruthPolish polish_ground_truth(const GeodesicSolver& solver, const GroundTruthPairs& truth,
                                       double diameter, const ZoomOutOptions& options = {});
 
+/// A landmark list: one landmark per line, `vertexId` or `vertexId x y z` (the coordinates, as in
+/// SHREC'07 `.vts` files, are checked to be numbers and otherwise ignored; blank lines skipped).
+/// \param index_base  1 for 1-based ids (TOSCA's `.vts`)
+/// \throws InvalidInput naming the file and line on a malformed line or an id out of range, or
+///   when the file lists none; IOError when it cannot be opened.
+std::vector<int> read_landmark_vertices(const std::string& path, int num_vertices, int index_base = 0);
+
 /// SHREC'07 landmarks: vertex ids (0-based) and the orbits of the symmetry group
 /// (`<class>.sym.info`: one orbit per line; single landmarks after the blank line are fixed).
 struct LandmarkOrbits {

@@ -116,31 +116,35 @@ void require_landmark_permutations(const char* who, const GeodesicSolver& solver
 
 }  // namespace
 
+std::vector<int> read_landmark_vertices(const std::string& path, int num_vertices, int index_base) {
+  std::vector<int> vertices;
+  std::ifstream in = open_or_throw(path);
+  std::string line;
+  for (long line_no = 1; std::getline(in, line); ++line_no) {
+    const std::vector<std::string> t = tokens_of(line);
+    if (t.empty()) continue;
+    int v = 0;
+    if (!parse_int(t[0], v))
+      throw InvalidInput(path + ": expected 'vertexId [x y z]', got '" + t[0] + "'" + at_line(line_no));
+    for (size_t i = 1; i < t.size(); ++i)
+      if (!parse_double(t[i])) throw InvalidInput(path + ": not a number: '" + t[i] + "'" + at_line(line_no));
+    const long long id = static_cast<long long>(v) - index_base;
+    if (id < 0 || id >= num_vertices)
+      throw InvalidInput(path + ": vertex " + std::to_string(v) + " out of range [" + std::to_string(index_base) +
+                         ", " + std::to_string(num_vertices + static_cast<long long>(index_base)) + ")" +
+                         at_line(line_no));
+    vertices.push_back(static_cast<int>(id));
+  }
+  if (in.bad()) throw IOError(path + ": read error");
+  if (vertices.empty()) throw InvalidInput(path + ": no landmarks");
+  return vertices;
+}
+
 LandmarkOrbits read_landmark_orbits(const std::string& vts_path, const std::string& sym_info_path,
                                     int num_vertices) {
   LandmarkOrbits result;
-  {
-    std::ifstream in = open_or_throw(vts_path);
-    std::string line;
-    for (long line_no = 1; std::getline(in, line); ++line_no) {
-      const std::vector<std::string> t = tokens_of(line);
-      if (t.empty()) continue;
-      int v = 0;
-      if (!parse_int(t[0], v))
-        throw InvalidInput(vts_path + ": expected 'vertexId x y z', got '" + t[0] + "'" +
-                           at_line(line_no));
-      for (size_t i = 1; i < t.size(); ++i)
-        if (!parse_double(t[i]))
-          throw InvalidInput(vts_path + ": not a number: '" + t[i] + "'" + at_line(line_no));
-      if (v < 0 || v >= num_vertices)
-        throw InvalidInput(vts_path + ": vertex " + std::to_string(v) + " out of range [0, " +
-                           std::to_string(num_vertices) + ")" + at_line(line_no));
-      result.landmarks.push_back(v);
-    }
-    if (in.bad()) throw IOError(vts_path + ": read error");
-  }
+  result.landmarks = read_landmark_vertices(vts_path, num_vertices);
   const int L = static_cast<int>(result.landmarks.size());
-  if (L == 0) throw InvalidInput(vts_path + ": no landmarks");
 
   result.orbit.assign(L, -1);
   {
