@@ -3,6 +3,7 @@
 // PLY, binary PLY, OBJ (and of outline .txt / .svg files) must either read into a valid mesh or
 // throw isosym::Error; never crash, hang or throw anything else.
 #include "io_test_helpers.hpp"
+#include "isosym/eval.hpp"
 #include "isosym/io.hpp"
 
 #include <gtest/gtest.h>
@@ -292,6 +293,38 @@ TEST(FuzzParsers, PolylineObj) {
     } catch (const std::exception& e) {
       ADD_FAILURE() << "polyline mutant " << i << ": non-isosym exception " << e.what() << "; kept as "
                     << keep_failure(path, "polyline.obj", i);
+    }
+    std::filesystem::remove(path);
+  }
+  EXPECT_GT(rejected, 0);
+  EXPECT_GT(accepted, 0);
+}
+
+// Landmark lists ('vertexId [x y z]' per line, --region-seeds and SHREC'07 .vts): every mutant
+// is read or refused with one line naming the file, and what is read is in range.
+TEST(FuzzParsers, LandmarkList) {
+  TempDir dir;
+  const std::string base = "0 0.5 0.25 1\n3 -1 2e-3 0\n\n5\n 2 1 1 1 \n";
+  const std::string base_path = write_raw(dir.file("base.vts"), base);
+  ASSERT_EQ(read_landmark_vertices(base_path, 6), (std::vector<int>{0, 3, 5, 2}));
+  std::mt19937 rng(10);
+  int accepted = 0, rejected = 0;
+  for (int i = 0; i < mutants_per_format(); ++i) {
+    const std::string path = write_raw(dir.file(iotest::numbered("l", i, ".vts")), mutate(base, rng, ".vts"));
+    try {
+      for (int v : read_landmark_vertices(path, 6, static_cast<int>(rng() % 2))) {
+        EXPECT_GE(v, 0);
+        EXPECT_LT(v, 6);
+      }
+      ++accepted;
+    } catch (const isosym::Error& e) {
+      ++rejected;
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(path), std::string::npos) << "message does not name the file: " << msg;
+      EXPECT_EQ(msg.find('\n'), std::string::npos) << "message is not one line: " << msg;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "landmark mutant " << i << ": non-isosym exception " << e.what() << "; kept as "
+                    << keep_failure(path, "landmarks.vts", i);
     }
     std::filesystem::remove(path);
   }
