@@ -3,8 +3,12 @@
 // D5, and the posed humanoid, C2): generate, detect, space, report; prints the page to open.
 #include "cli_common.hpp"
 #include "cmd_space.hpp"
+#include "isosym/geodesic.hpp"
+#include "isosym/io.hpp"
+#include "isosym/sampling.hpp"
 #include "isosym/shapes.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -83,9 +87,25 @@ void add_demo_command(CLI::App& app) {
       write_mesh(mesh_path, shape.V, shape.F);
       if (!*quiet) std::fprintf(stderr, "%s: %d vertices, detecting symmetries...\n", name.c_str(), int(shape.V.rows()));
 
+      // Paired regions: the Voronoi cells of a few farthest-point samples and all their images
+      // under the shape's known symmetries, so that every symmetry pairs cells with cells.
+      std::vector<std::string> detect_args = {"detect", mesh_path, "--out", dir.string(), "-q"};
+      if (shape.symmetries.size() >= 2) {
+        const TriMesh generated(shape.V, shape.F);
+        const GeodesicSolver solver(generated);
+        FarthestPointOptions fo;
+        fo.with_distance_maps = false;
+        const int count = std::max(2, 20 / static_cast<int>(shape.symmetries.size()));
+        std::vector<int> seeds;
+        for (int s : farthest_point_samples(solver, count, fo).samples)
+          for (const std::vector<int>& g : shape.symmetries)
+            if (std::find(seeds.begin(), seeds.end(), g[s]) == seeds.end()) seeds.push_back(g[s]);
+        const std::string seeds_path = (dir / "region_seeds.txt").string();
+        write_index_file(seeds_path, seeds);
+        detect_args.insert(detect_args.end(), {"--region-seeds", seeds_path});
+      }
       const auto t = Clock::now();
-      const nlohmann::json detect =
-          run_subcommand(add_detect_commands, {"detect", mesh_path, "--out", dir.string(), "-q"});
+      const nlohmann::json detect = run_subcommand(add_detect_commands, detect_args);
       const double detect_s = seconds_since(t);
 
       // Partial symmetry (issue 4) at the default λ0, η: on these whole shapes the part keeps

@@ -84,6 +84,12 @@ const reports = [
   { name: 'pentapus', dir: join(demoDir, 'pentapus'), minSymmetries: 10, space: true },
   { name: 'humanoid-posed', dir: join(demoDir, 'humanoid-posed'), minSymmetries: 2, space: true },
 ];
+// The demo's humanoid has paired regions: the Voronoi cells of the seeds it wrote.
+{
+  const seeds = join(demoDir, 'humanoid-posed', 'region_seeds.txt');
+  if (check(existsSync(seeds), 'the demo wrote region seeds for the humanoid'))
+    reports[1].regions = readFileSync(seeds, 'utf8').split(/\s+/).filter(Boolean).length;
+}
 
 // 2. A TOSCA shape (5k vertices) through detect --report, when the data is there.
 const tosca = join(shared, 'data', 'tosca_r_bcicp', 'Dataset', 'TOSCA_Isometric', 'vtx_5k', 'cat0.off');
@@ -95,19 +101,6 @@ if (existsSync(tosca)) {
   reports.push({ name: 'tosca-cat0', dir, minSymmetries: 2, space: false });
 } else {
   console.log(`(no TOSCA shape at ${tosca}: skipping that report)`);
-}
-
-// 2b. Paired regions: a humanoid with a stretched arm, its regions the Voronoi cells of 12 samples.
-{
-  console.log('isosym detect humanoid --region-seeds --report');
-  const dir = join(out, 'humanoid-regions');
-  rmSync(dir, { recursive: true, force: true });
-  mkdirSync(dir, { recursive: true });
-  const off = join(dir, 'humanoid.off');
-  run(isosym, ['generate', 'humanoid', '--stretch-arm', '1.3', '-o', off]);
-  run(isosym, ['sample', off, '-m', '12', '-o', join(dir, 'seeds.txt'), '-q']);
-  run(isosym, ['detect', off, '--out', dir, '--region-seeds', join(dir, 'seeds.txt'), '--report', '-q']);
-  reports.push({ name: 'humanoid-regions', dir, minSymmetries: 2, space: false, regions: 12 });
 }
 
 // 3. Parts: the demo's own partial.json once `isosym partial` is in the demo, else a hand-made
