@@ -116,6 +116,16 @@ PYBIND11_MODULE(isosym, m) {
         "Geodesic Voronoi cells: per vertex, the position in seeds of its nearest seed (regions for "
         "region_asymmetry from a landmark list).");
 
+  m.def("seeds_closed_under", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& seeds,
+                                 const std::vector<std::vector<int>>& maps, double merge_radius) {
+    const TriMesh mesh = mesh_of(V, F);
+    py::gil_scoped_release release;
+    const GeodesicSolver solver(mesh);
+    return seeds_closed_under(solver, seeds, maps, merge_radius);
+  }, py::arg("V"), py::arg("F"), py::arg("seeds"), py::arg("maps"), py::arg("merge_radius"),
+        "The seeds followed by their images under the maps that lie farther than merge_radius from every "
+        "seed so far (detect --pair-seeds): seeds whose Voronoi cells pair under the maps.");
+
   m.def("farthest_point_samples", [](const MatrixV& V, const MatrixF& F, int count) {
     const TriMesh mesh = mesh_of(V, F);
     FarthestPointSamples f;

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -393,11 +394,24 @@ TEST(RegionAsymmetry, DetectReportsTheRegionsAndRefusesAWrongLabelFile) {
   EXPECT_FALSE(std::filesystem::exists(dir.file("e/report.json")));
 }
 
+namespace {
+// Prints the paired cells of a detect report and checks that cell k pairs with partner[k].
+// \pre regions.size() == partner.size()
+void expect_cell_partners(const nlohmann::json& regions, const std::vector<int>& partner) {
+  for (size_t k = 0; k < partner.size(); ++k) {
+    const nlohmann::json& r = regions[k];
+    std::printf("cell %d: partner %d, overlap %.3f, area %.4f, ratio %.3f, asymmetry %.4f\n", r["label"].get<int>(),
+                r["partner"].get<int>(), r["overlap"].get<double>(), r["area"].get<double>(),
+                r["area_ratio"].get<double>(), r["asymmetry_mean"].get<double>());
+    EXPECT_EQ(r["partner"], partner[k]) << "cell " << k;
+  }
+}
+}  // namespace
+
 // `detect --region-seeds`: the regions are the seeds' geodesic Voronoi cells. With seeds in
-// mirrored pairs (the hands, the feet) and one on the head, the reflection pairs each hand's
-// cell with the other's and the head's with itself, and the stretched arm's hand cell is the
-// larger; the labels are written beside the report, and a seed out of range is refused
-// before anything is written.
+// mirrored pairs (the hands' tips, the soles) and one on top of the head, the reflection pairs
+// each hand's cell with the other's, the feet's likewise and the head's with itself; the labels
+// are written beside the report, and a seed out of range is refused before anything is written.
 TEST(RegionAsymmetry, DetectPairsTheVoronoiCellsOfMirroredSeeds) {
   HumanoidOptions options;
   options.stretch_left_arm = 1.3;
@@ -407,8 +421,8 @@ TEST(RegionAsymmetry, DetectPairsTheVoronoiCellsOfMirroredSeeds) {
   int hand = 0, foot = 0, head = 0;
   for (int v = 0; v < V.rows(); ++v) {
     if (V(v, 0) > V(hand, 0)) hand = v;  // the right hand's tip (+x)
-    if (V(v, 0) > 0 && V(v, 1) < V(foot, 1)) foot = v;  // the right foot's sole
-    if (V(v, 1) > V(head, 1)) head = v;
+    if (V(v, 0) > 0 && V(v, 2) < V(foot, 2)) foot = v;  // the right foot's sole (z is up)
+    if (V(v, 2) > V(head, 2)) head = v;
   }
   if (V(foot, 0) <= 0) foot = mirror[foot];
   const std::vector<int> seeds = {hand, mirror[hand], foot, mirror[foot], head};
@@ -431,17 +445,19 @@ TEST(RegionAsymmetry, DetectPairsTheVoronoiCellsOfMirroredSeeds) {
   ASSERT_GE(report["symmetries"].size(), 2u);
   const nlohmann::json& regions = report["symmetries"][1]["regions"];
   ASSERT_EQ(regions.size(), 5u);
-  for (const auto& r : regions)
-    std::printf("cell %d: partner %d, overlap %.3f, area %.4f, ratio %.3f, asymmetry %.4f\n", r["label"].get<int>(),
-                r["partner"].get<int>(), r["overlap"].get<double>(), r["area"].get<double>(),
-                r["area_ratio"].get<double>(), r["asymmetry_mean"].get<double>());
-  const int partner[5] = {1, 0, 3, 2, 4};
-  for (int k = 0; k < 5; ++k) EXPECT_EQ(regions[k]["partner"], partner[k]) << "cell " << k;
-  EXPECT_GT(regions[1]["area_ratio"].get<double>(), 1.1);  // the stretched arm's hand
-  EXPECT_NEAR(regions[2]["area_ratio"].get<double>(), 1.0, 0.1);  // the feet
-  // Most of each cell maps into its partner (measured 0.82 for the short arm's hand, whose upper
-  // part maps short of the stretched arm's cell, 0.96-1.00 for the others).
-  for (int k = 0; k < 5; ++k) EXPECT_GT(regions[k]["overlap"].get<double>(), 0.75) << "cell " << k;
+  expect_cell_partners(regions, {1, 0, 3, 2, 4});
+  // The feet's cells are mirror images: ratio 1, each mapped into the other.
+  EXPECT_NEAR(regions[2]["area_ratio"].get<double>(), 1.0, 0.1);
+  EXPECT_GT(regions[2]["overlap"].get<double>(), 0.9);
+  EXPECT_GT(regions[3]["overlap"].get<double>(), 0.9);
+  // The hands' are not: a cell's edge lies halfway to the next seed, so the short arm's cell
+  // reaches further into the torso and is the larger (measured ratio 1.58), and its image
+  // spills out of the stretched arm's cell (overlap 0.50). The stretched arm's cell carries the
+  // asymmetry: the largest mean of all cells (measured 0.0105, the others 0.0015-0.0032).
+  EXPECT_GT(std::abs(std::log(regions[0]["area_ratio"].get<double>())), 0.2);
+  EXPECT_LT(regions[0]["overlap"].get<double>(), 0.8);
+  for (int k : {0, 2, 3, 4})
+    EXPECT_GT(regions[1]["asymmetry_mean"].get<double>(), 2 * regions[k]["asymmetry_mean"].get<double>()) << "cell " << k;
 
   write_index_file(dir.file("bad.txt"), {0, static_cast<int>(V.rows())});
   const iotest::CliRun bad = iotest::run_cli(
@@ -465,4 +481,62 @@ TEST(RegionAsymmetry, DetectPairsTheVoronoiCellsOfMirroredSeeds) {
                                               dir);
   EXPECT_NE(both.code, 0);
   EXPECT_FALSE(std::filesystem::exists(dir.file("f")));
+}
+
+// `detect --pair-seeds`: landmarks given on one side only (the right hand and foot) and on the
+// midline (the head) are closed under the detected reflection: the hand and foot get their
+// mirror seeds, the head none (its image lies within R of it), and the cells then pair as
+// mirrored landmarks' do.
+TEST(RegionAsymmetry, PairSeedsAddsTheMirrorImagesOfOneSidedLandmarks) {
+  HumanoidOptions options;
+  options.stretch_left_arm = 1.3;
+  const GeneratedShape shape = make_humanoid(options);
+  const auto& V = shape.V;
+  int hand = 0, foot = 0, head = 0;
+  for (int v = 0; v < V.rows(); ++v) {
+    if (V(v, 0) > V(hand, 0)) hand = v;
+    if (V(v, 0) > 0 && V(v, 2) < V(foot, 2)) foot = v;  // z is up
+    if (V(v, 2) > V(head, 2)) head = v;
+  }
+  if (V(foot, 0) <= 0) foot = shape.symmetries.at(1)[foot];
+  iotest::TempDir dir;
+  const std::string off = dir.file("humanoid.off");
+  write_mesh(off, shape.V, shape.F);
+  write_index_file(dir.file("seeds.txt"), {hand, foot, head});
+  const iotest::CliRun run = iotest::run_cli("detect " + off + " --out " + dir.file("d") + " -q --region-seeds " +
+                                                 dir.file("seeds.txt") + " --pair-seeds",
+                                             dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  std::ifstream in(dir.file("d/report.json"));
+  std::stringstream text;
+  text << in.rdbuf();
+  const nlohmann::json report = nlohmann::json::parse(text.str());
+  EXPECT_EQ(report["region_seeds"]["given"], 3);
+  EXPECT_EQ(report["region_seeds"]["used"], 5);
+  const std::vector<int> used = read_index_file(dir.file("d/region_seeds.txt"));
+  ASSERT_EQ(used.size(), 5u);
+  EXPECT_EQ(std::vector<int>(used.begin(), used.begin() + 3), (std::vector<int>{hand, foot, head}));
+  // The added seeds lie on the other side: the foot's at its template mirror, the hand's on the
+  // stretched arm short of its tip (the reflection keeps geodesic distances).
+  const std::vector<int>& mirror = shape.symmetries.at(1);
+  EXPECT_LT(V(used[3], 0), 0);
+  EXPECT_LT(V(used[4], 0), 0);
+  EXPECT_LT((V.row(used[4]) - V.row(mirror[foot])).norm(), 0.1);
+  const nlohmann::json& regions = report["symmetries"][1]["regions"];
+  ASSERT_EQ(regions.size(), 5u);
+  expect_cell_partners(regions, {3, 4, 2, 0, 1});
+  // Placed by the reflection, the seeds' cells map into their partners almost whole (measured
+  // 0.974-1.000; mirrored landmarks at both tips: 0.50 for the short hand), and the stretched
+  // arm's cell, which holds the arm's extra length, is the larger of its pair (measured 1.172)
+  // and carries the most asymmetry (0.0066, the others 0.0015-0.0032).
+  for (int k = 0; k < 5; ++k) EXPECT_GT(regions[k]["overlap"].get<double>(), 0.95) << "cell " << k;
+  EXPECT_NEAR(regions[1]["area_ratio"].get<double>(), 1.0, 0.1);  // the feet
+  EXPECT_GT(regions[3]["area_ratio"].get<double>(), 1.1);
+  for (int k : {0, 1, 2, 4})
+    EXPECT_GT(regions[3]["asymmetry_mean"].get<double>(), 1.5 * regions[k]["asymmetry_mean"].get<double>()) << "cell " << k;
+
+  const iotest::CliRun bad = iotest::run_cli("detect " + off + " --out " + dir.file("e") + " -q --pair-seeds", dir);
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.err.find("--pair-seeds needs --region-seeds"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("e")));
 }

@@ -87,22 +87,19 @@ void add_demo_command(CLI::App& app) {
       write_mesh(mesh_path, shape.V, shape.F);
       if (!*quiet) std::fprintf(stderr, "%s: %d vertices, detecting symmetries...\n", name.c_str(), int(shape.V.rows()));
 
-      // Paired regions: the Voronoi cells of a few farthest-point samples and all their images
-      // under the shape's known symmetries, so that every symmetry pairs cells with cells.
+      // Paired regions as a user with unpaired landmarks gets them: a few farthest-point samples,
+      // closed under the detected symmetries (--pair-seeds), so that their Voronoi cells pair.
       std::vector<std::string> detect_args = {"detect", mesh_path, "--out", dir.string(), "-q"};
       if (shape.symmetries.size() >= 2) {
         const TriMesh generated(shape.V, shape.F);
         const GeodesicSolver solver(generated);
         FarthestPointOptions fo;
         fo.with_distance_maps = false;
+        // Fewer for a larger group, whose images multiply them (humanoid 10, pentapus 2).
         const int count = std::max(2, 20 / static_cast<int>(shape.symmetries.size()));
-        std::vector<int> seeds;
-        for (int s : farthest_point_samples(solver, count, fo).samples)
-          for (const std::vector<int>& g : shape.symmetries)
-            if (std::find(seeds.begin(), seeds.end(), g[s]) == seeds.end()) seeds.push_back(g[s]);
-        const std::string seeds_path = (dir / "region_seeds.txt").string();
-        write_index_file(seeds_path, seeds);
-        detect_args.insert(detect_args.end(), {"--region-seeds", seeds_path});
+        const std::string seeds_path = (dir / "landmarks.txt").string();
+        write_index_file(seeds_path, farthest_point_samples(solver, count, fo).samples);
+        detect_args.insert(detect_args.end(), {"--region-seeds", seeds_path, "--pair-seeds"});
       }
       const auto t = Clock::now();
       const nlohmann::json detect = run_subcommand(add_detect_commands, detect_args);

@@ -41,6 +41,7 @@ void add_detect_commands(CLI::App& app) {
   auto regions = std::make_shared<std::string>();
   auto region_seeds = std::make_shared<std::string>();
   auto region_seeds_base = std::make_shared<int>(0);
+  auto pair_seeds = std::make_shared<bool>(false);
   in->add_to(*cmd);
   cmd->add_option("--method", *method,
                   "isosym (this paper's detection, then each reflection polished by involutive "
@@ -68,12 +69,15 @@ void add_detect_commands(CLI::App& app) {
       ->excludes(regions_opt);
   cmd->add_option("--region-seeds-base", *region_seeds_base, "Index base of --region-seeds (TOSCA's .vts: 1)")
       ->capture_default_str();
+  cmd->add_flag("--pair-seeds", *pair_seeds,
+                "With --region-seeds: add each seed's images under the detected symmetries (unless within R of "
+                "a seed), so that the cells pair; the seeds used go to DIR/region_seeds.txt");
   auto html = std::make_shared<bool>(false);
   cmd->add_flag("--report", *html, "Also write DIR/index.html (isosym report)");
   cmd->add_flag("-v,--verbose", [opts](int64_t) {
     opts->log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   }, "Log each stage's sizes and decisions on stderr");
-  cmd->callback([in, out, opts, require, method, html, mo, regions, region_seeds, region_seeds_base] {
+  cmd->callback([in, out, opts, require, method, html, mo, regions, region_seeds, region_seeds_base, pair_seeds] {
     const TriMesh mesh = load_mesh(*in);
     std::vector<int> labels;
     if (!regions->empty()) {
@@ -84,6 +88,7 @@ void add_detect_commands(CLI::App& app) {
     }
     std::vector<int> seeds;
     if (!region_seeds->empty()) seeds = read_landmark_vertices(*region_seeds, mesh.num_vertices(), *region_seeds_base);
+    if (*pair_seeds && seeds.empty()) throw InvalidInput("--pair-seeds needs --region-seeds");
     ProgressBar bar(in->quiet);
     mo->isosym = *opts;
     mo->zoomout.max_fixed_patch = opts->max_fixed_patch;  // --max-fixed-patch: the detection's and the polish's
@@ -97,6 +102,13 @@ void add_detect_commands(CLI::App& app) {
     const GeodesicSolver solver(mesh);
     const auto base = base_colours(solver, r.samples);
     const double sqrt_area = std::sqrt(mesh.total_area());
+    const size_t given_seeds = seeds.size();
+    if (*pair_seeds) {
+      std::vector<std::vector<int>> maps;
+      for (const Symmetry& s : r.symmetries) maps.push_back(s.map);
+      seeds = seeds_closed_under(solver, seeds, maps, r.covering_radius);
+      write_index_file((fs::path(*out) / "region_seeds.txt").string(), seeds);
+    }
     if (!seeds.empty()) labels = geodesic_voronoi_labels(solver, seeds);
     // The labels go with the results, so that the report page can draw the regions.
     if (!labels.empty()) write_index_file((fs::path(*out) / "regions.txt").string(), labels);
@@ -109,7 +121,11 @@ void add_detect_commands(CLI::App& app) {
                       {"diameter", r.diameter}};
     report["method"] = *method;
     if (!regions->empty()) report["regions_file"] = *regions;
-    if (!seeds.empty()) report["region_seeds_file"] = *region_seeds;
+    if (!seeds.empty()) {
+      report["region_seeds_file"] = *region_seeds;
+      report["region_seeds"] = {{"given", given_seeds}, {"used", seeds.size()}, {"paired", *pair_seeds}};
+      if (*pair_seeds) report["region_seeds"]["file"] = "region_seeds.txt";
+    }
     if (!labels.empty()) report["region_labels"] = "regions.txt";
     report["parameters"] = {
         {"samples", opts->samples},

@@ -253,6 +253,15 @@ std::vector<RegionPair> region_asymmetry(const TriMesh& mesh, const std::vector<
                                          const std::vector<int>& labels,
                                          const Eigen::VectorXd& local_asymmetry = {});
 
+/// Seeds closed under self-maps, for regions that pair: each seed's image under each map joins
+/// the list (after the given seeds, which keep their order and so their labels) unless it lies
+/// within `merge_radius` (geodesic) of a seed already there, as the mirror of a landmark the
+/// user also gave does. With `maps` a group (e.g. SymmetryResult::symmetries), the seeds'
+/// Voronoi cells then pair under every element.
+/// \throws InvalidInput on a seed out of range or a map of the wrong size.
+std::vector<int> seeds_closed_under(const GeodesicSolver& solver, const std::vector<int>& seeds,
+                                    const std::vector<std::vector<int>>& maps, double merge_radius);
+
 /// Vertices where a dense self-map turns the wrong way: most of their faces' image triangles
 /// keep the orientation (reversing = true, a reflection) or reverse it (reversing = false).
 /// Faces whose corners share an image do not vote. \param[out] wrong_faces  may be null

@@ -56,4 +56,26 @@ std::vector<RegionPair> region_asymmetry(const TriMesh& mesh, const std::vector<
   return out;
 }
 
+std::vector<int> seeds_closed_under(const GeodesicSolver& solver, const std::vector<int>& seeds,
+                                    const std::vector<std::vector<int>>& maps, double merge_radius) {
+  const int n = solver.mesh().num_vertices();
+  for (int s : seeds)
+    if (s < 0 || s >= n) throw InvalidInput("seeds_closed_under: seed " + std::to_string(s) + " out of range");
+  for (const auto& g : maps)
+    if (static_cast<int>(g.size()) != n)
+      throw InvalidInput("seeds_closed_under: a map of " + std::to_string(g.size()) + " entries for " +
+                         std::to_string(n) + " vertices");
+  std::vector<int> out = seeds;
+  if (seeds.empty()) return out;
+  Eigen::VectorXd nearest = solver.distances_from(seeds);  // distance to the nearest seed so far
+  for (int s : seeds)
+    for (const auto& g : maps) {
+      const int w = g[s];
+      if (w < 0 || w >= n || nearest[w] <= merge_radius) continue;
+      out.push_back(w);
+      nearest = nearest.cwiseMin(solver.distances_from({w}));
+    }
+  return out;
+}
+
 }  // namespace isosym

@@ -84,7 +84,8 @@ const reports = [
   { name: 'pentapus', dir: join(demoDir, 'pentapus'), minSymmetries: 10, space: true },
   { name: 'humanoid-posed', dir: join(demoDir, 'humanoid-posed'), minSymmetries: 2, space: true },
 ];
-// The demo's humanoid has paired regions: the Voronoi cells of the seeds it wrote.
+// The demo's humanoid has paired regions: the Voronoi cells of its landmarks closed under the
+// detected reflection (--pair-seeds), as listed in region_seeds.txt.
 {
   const seeds = join(demoDir, 'humanoid-posed', 'region_seeds.txt');
   if (check(existsSync(seeds), 'the demo wrote region seeds for the humanoid'))

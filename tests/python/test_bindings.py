@@ -156,6 +156,8 @@ cells = np.asarray(isosym.geodesic_voronoi_labels(V, F, feet))
 check(cells.shape == (len(V),) and cells[feet[0]] == 0 and cells[feet[1]] == 1
       and (cells[mirror] == 1 - cells).mean() > 0.95,
       "Voronoi cells of mirrored seeds: %.4f of the vertices map into the other cell" % (cells[mirror] == 1 - cells).mean())
+closed = isosym.seeds_closed_under(V, F, feet[:1], [list(range(len(V))), list(mirror)], 0.05)
+check(list(closed) == feet, "seeds closed under the identity and the mirror: %s (expected %s)" % (list(closed), feet))
 try:
     isosym.reflection_fixed_curve(V, F, mirror[:10])
     check(False, "a map of the wrong size rejected")
