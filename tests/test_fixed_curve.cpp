@@ -540,3 +540,24 @@ TEST(RegionAsymmetry, PairSeedsAddsTheMirrorImagesOfOneSidedLandmarks) {
   EXPECT_NE(bad.err.find("--pair-seeds needs --region-seeds"), std::string::npos) << bad.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("e")));
 }
+
+// seeds_closed_under with the pentapus's exact D5: one leg tip gives the five tips (a mirror
+// through that leg keeps it, so its image merges), the given seed first; bad input is refused.
+TEST(RegionAsymmetry, SeedsClosedUnderTheGroupGiveOneSeedPerOrbitPoint) {
+  const GeneratedShape shape = make_pentapus();
+  const TriMesh mesh(shape.V, shape.F);
+  const GeodesicSolver solver(mesh);
+  int tip = 0;
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    if (shape.V.row(v).head<2>().norm() > shape.V.row(tip).head<2>().norm()) tip = v;
+  const double R = 0.05 * approximate_geodesic_diameter(solver);
+  const std::vector<int> closed = seeds_closed_under(solver, {tip}, shape.symmetries, R);
+  ASSERT_EQ(closed.size(), 5u);
+  EXPECT_EQ(closed[0], tip);
+  for (size_t a = 0; a < closed.size(); ++a) {
+    EXPECT_NEAR(shape.V.row(closed[a]).head<2>().norm(), shape.V.row(tip).head<2>().norm(), 1e-6);
+    for (size_t b = 0; b < a; ++b) EXPECT_GT(solver.distances_from({closed[a]})[closed[b]], R);
+  }
+  EXPECT_THROW(seeds_closed_under(solver, {-1}, shape.symmetries, R), InvalidInput);
+  EXPECT_THROW(seeds_closed_under(solver, {tip}, {std::vector<int>(3, 0)}, R), InvalidInput);
+}
