@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <random>
 #include <string>
@@ -188,6 +189,32 @@ std::string keep_failure(const std::string& path, const std::string& name, int i
   return kept.string();
 }
 
+// Reads mutants_per_format() mutants of `base` with `read` (which checks what it reads): each is
+// read or refused by an isosym::Error of one line naming the file; some of each must happen.
+void fuzz_reader(const TempDir& dir, const std::string& base, const std::string& ext, unsigned seed,
+                 const std::function<void(const std::string&, std::mt19937&)>& read) {
+  std::mt19937 rng(seed);
+  int accepted = 0, rejected = 0;
+  for (int i = 0; i < mutants_per_format(); ++i) {
+    const std::string path = write_raw(dir.file(iotest::numbered("r", i, ext)), mutate(base, rng, ext));
+    try {
+      read(path, rng);
+      ++accepted;
+    } catch (const isosym::Error& e) {
+      ++rejected;
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(path), std::string::npos) << "message does not name the file: " << msg;
+      EXPECT_EQ(msg.find('\n'), std::string::npos) << "message is not one line: " << msg;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << ext << " mutant " << i << ": non-isosym exception " << e.what() << "; kept as "
+                    << keep_failure(path, "reader" + ext, i);
+    }
+    std::filesystem::remove(path);
+  }
+  EXPECT_GT(rejected, 0);
+  EXPECT_GT(accepted, 0);
+}
+
 // Reads mutants_per_format() mutants of the base file.
 void fuzz_format(const std::string& name, bool ascii, unsigned seed) {
   TempDir dir;
@@ -271,33 +298,15 @@ TEST(FuzzParsers, PolylineObj) {
   ASSERT_EQ(back.points.rows(), 5);
   EXPECT_TRUE(back.points.isApprox(points));
   EXPECT_EQ(back.segments, segments);
-  const std::string base = read_raw(base_path);
-  std::mt19937 rng(9);
-  int accepted = 0, rejected = 0;
-  for (int i = 0; i < mutants_per_format(); ++i) {
-    const std::string path = write_raw(dir.file(iotest::numbered("p", i, ".obj")), mutate(base, rng, ".obj"));
-    try {
-      const Polyline p = read_polyline_obj(path);
-      EXPECT_TRUE(p.points.allFinite());
-      for (const auto& s : p.segments)
-        for (int e : s) {
-          EXPECT_GE(e, 0);
-          EXPECT_LT(e, p.points.rows());
-        }
-      ++accepted;
-    } catch (const isosym::Error& e) {
-      ++rejected;
-      const std::string msg = e.what();
-      EXPECT_NE(msg.find(path), std::string::npos) << "message does not name the file: " << msg;
-      EXPECT_EQ(msg.find('\n'), std::string::npos) << "message is not one line: " << msg;
-    } catch (const std::exception& e) {
-      ADD_FAILURE() << "polyline mutant " << i << ": non-isosym exception " << e.what() << "; kept as "
-                    << keep_failure(path, "polyline.obj", i);
-    }
-    std::filesystem::remove(path);
-  }
-  EXPECT_GT(rejected, 0);
-  EXPECT_GT(accepted, 0);
+  fuzz_reader(dir, read_raw(base_path), ".obj", 9, [](const std::string& path, std::mt19937&) {
+    const Polyline p = read_polyline_obj(path);
+    EXPECT_TRUE(p.points.allFinite());
+    for (const auto& s : p.segments)
+      for (int e : s) {
+        EXPECT_GE(e, 0);
+        EXPECT_LT(e, p.points.rows());
+      }
+  });
 }
 
 // Landmark lists ('vertexId [x y z]' per line, --region-seeds and SHREC'07 .vts): every mutant
@@ -307,27 +316,10 @@ TEST(FuzzParsers, LandmarkList) {
   const std::string base = "0 0.5 0.25 1\n3 -1 2e-3 0\n\n5\n 2 1 1 1 \n";
   const std::string base_path = write_raw(dir.file("base.vts"), base);
   ASSERT_EQ(read_landmark_vertices(base_path, 6), (std::vector<int>{0, 3, 5, 2}));
-  std::mt19937 rng(10);
-  int accepted = 0, rejected = 0;
-  for (int i = 0; i < mutants_per_format(); ++i) {
-    const std::string path = write_raw(dir.file(iotest::numbered("l", i, ".vts")), mutate(base, rng, ".vts"));
-    try {
-      for (int v : read_landmark_vertices(path, 6, static_cast<int>(rng() % 2))) {
-        EXPECT_GE(v, 0);
-        EXPECT_LT(v, 6);
-      }
-      ++accepted;
-    } catch (const isosym::Error& e) {
-      ++rejected;
-      const std::string msg = e.what();
-      EXPECT_NE(msg.find(path), std::string::npos) << "message does not name the file: " << msg;
-      EXPECT_EQ(msg.find('\n'), std::string::npos) << "message is not one line: " << msg;
-    } catch (const std::exception& e) {
-      ADD_FAILURE() << "landmark mutant " << i << ": non-isosym exception " << e.what() << "; kept as "
-                    << keep_failure(path, "landmarks.vts", i);
+  fuzz_reader(dir, base, ".vts", 10, [](const std::string& path, std::mt19937& rng) {
+    for (int v : read_landmark_vertices(path, 6, static_cast<int>(rng() % 2))) {
+      EXPECT_GE(v, 0);
+      EXPECT_LT(v, 6);
     }
-    std::filesystem::remove(path);
-  }
-  EXPECT_GT(rejected, 0);
-  EXPECT_GT(accepted, 0);
+  });
 }

@@ -372,10 +372,7 @@ TEST(RegionAsymmetry, DetectReportsTheRegionsAndRefusesAWrongLabelFile) {
   const iotest::CliRun run =
       iotest::run_cli("detect " + off + " --out " + dir.file("d") + " -q --regions " + dir.file("labels.txt"), dir);
   ASSERT_EQ(run.code, 0) << run.err;
-  std::ifstream in(dir.file("d/report.json"));
-  std::stringstream text;
-  text << in.rdbuf();
-  const nlohmann::json report = nlohmann::json::parse(text.str());
+  const nlohmann::json report = nlohmann::json::parse(iotest::read_raw(dir.file("d/report.json")));
   EXPECT_EQ(report["regions_file"], dir.file("labels.txt"));
   ASSERT_GE(report["symmetries"].size(), 2u);
   EXPECT_FALSE(report["symmetries"][0].contains("regions"));  // the identity
@@ -433,10 +430,7 @@ TEST(RegionAsymmetry, DetectPairsTheVoronoiCellsOfMirroredSeeds) {
   const iotest::CliRun run = iotest::run_cli(
       "detect " + off + " --out " + dir.file("d") + " -q --region-seeds " + dir.file("seeds.txt"), dir);
   ASSERT_EQ(run.code, 0) << run.err;
-  std::ifstream in(dir.file("d/report.json"));
-  std::stringstream text;
-  text << in.rdbuf();
-  const nlohmann::json report = nlohmann::json::parse(text.str());
+  const nlohmann::json report = nlohmann::json::parse(iotest::read_raw(dir.file("d/report.json")));
   EXPECT_EQ(report["region_seeds_file"], dir.file("seeds.txt"));
   ASSERT_EQ(report["region_labels"], "regions.txt");
   const std::vector<int> labels = read_index_file(dir.file("d/regions.txt"));
@@ -507,10 +501,7 @@ TEST(RegionAsymmetry, PairSeedsAddsTheMirrorImagesOfOneSidedLandmarks) {
                                                  dir.file("seeds.txt") + " --pair-seeds",
                                              dir);
   ASSERT_EQ(run.code, 0) << run.err;
-  std::ifstream in(dir.file("d/report.json"));
-  std::stringstream text;
-  text << in.rdbuf();
-  const nlohmann::json report = nlohmann::json::parse(text.str());
+  const nlohmann::json report = nlohmann::json::parse(iotest::read_raw(dir.file("d/report.json")));
   EXPECT_EQ(report["region_seeds"]["given"], 3);
   EXPECT_EQ(report["region_seeds"]["used"], 5);
   const std::vector<int> used = read_index_file(dir.file("d/region_seeds.txt"));
