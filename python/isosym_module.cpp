@@ -35,6 +35,22 @@ auto with_samples(const char* what, const TriMesh& mesh, int count, Fn fn) {
   return fn(farthest_point_samples(solver, std::min(count, mesh.num_vertices())));
 }
 
+// A RegionPair as `isosym detect` reports it; with diameter > 0, asymmetry_mean is normalised
+// by it (as report.json) and asymmetry_mean_raw keeps the raw value.
+py::dict region_pair_dict(const RegionPair& p, double diameter = 0) {
+  py::dict d;
+  d["label"] = p.label;
+  d["vertices"] = p.vertices;
+  d["area"] = p.area;
+  d["partner"] = p.partner;
+  d["overlap"] = p.overlap;
+  d["partner_area"] = p.partner_area;
+  d["area_ratio"] = p.area_ratio;
+  d["asymmetry_mean"] = diameter > 0 ? p.asymmetry_mean / diameter : p.asymmetry_mean;
+  if (diameter > 0) d["asymmetry_mean_raw"] = p.asymmetry_mean;
+  return d;
+}
+
 py::dict result_dict(const SymmetryResult& r) {
   py::list syms;
   for (const Symmetry& s : r.symmetries) {
@@ -142,7 +158,8 @@ PYBIND11_MODULE(isosym, m) {
   m.def("detect", [](const MatrixV& V, const MatrixF& F, const std::string& method, int samples,
                      int candidates, double accept_cap, double accept_relative, unsigned seed,
                      int simplify_above, int simplified_vertices, double accept_fallback_cap,
-                     int gmds_settle_iterations, int larger_copy_vertices) {
+                     int gmds_settle_iterations, int larger_copy_vertices, const std::vector<int>& regions,
+                     const std::vector<int>& region_seeds, bool pair_seeds) {
     const TriMesh mesh = mesh_of(V, F);
     MethodOptions mo;
     mo.simplify_above = simplify_above;
@@ -157,12 +174,39 @@ PYBIND11_MODULE(isosym, m) {
     mo.isosym.seed = seed;
     if (gmds_settle_iterations < 0) throw InvalidInput("detect: gmds_settle_iterations must be >= 0");
     mo.isosym.gmds_settle_iterations = gmds_settle_iterations;
+    PairedRegionsOptions po;
+    po.labels = regions;
+    po.seeds = region_seeds;
+    po.pair_seeds = pair_seeds;
+    const bool with_regions = !regions.empty() || !region_seeds.empty() || pair_seeds;
+    // Refused before the detection, as the CLI refuses bad flags before it starts.
+    if (!regions.empty() && !region_seeds.empty()) throw InvalidInput("detect: give regions or region_seeds, not both");
+    if (pair_seeds && region_seeds.empty()) throw InvalidInput("detect: pair_seeds needs region_seeds");
+    if (!regions.empty() && static_cast<int>(regions.size()) != mesh.num_vertices())
+      throw InvalidInput("detect: " + std::to_string(regions.size()) + " region labels for " +
+                         std::to_string(mesh.num_vertices()) + " vertices");
+    for (int s : region_seeds)
+      if (s < 0 || s >= mesh.num_vertices()) throw InvalidInput("detect: region seed " + std::to_string(s) + " out of range");
     SymmetryResult r;
+    PairedRegions paired;
     {
       py::gil_scoped_release release;
       r = detect_symmetries_with(method, mesh, mo);
+      if (with_regions) paired = paired_regions(GeodesicSolver(mesh), r, po);
     }
-    return result_dict(r);
+    py::dict out = result_dict(r);
+    if (with_regions) {
+      out["region_labels"] = int_array(paired.labels);
+      if (!region_seeds.empty()) out["region_seeds"] = int_array(paired.seeds);
+      py::list syms = out["symmetries"];
+      for (size_t k = 1; k < paired.pairs.size(); ++k) {
+        py::list pairs;
+        for (const RegionPair& p : paired.pairs[k]) pairs.append(region_pair_dict(p, r.diameter));
+        py::dict d = syms[k];
+        d["regions"] = pairs;
+      }
+    }
+    return out;
   }, py::arg("V"), py::arg("F"), py::arg("method") = "isosym", py::arg("samples") = SymmetryOptions{}.samples,
         py::arg("candidates") = SymmetryOptions{}.candidates, py::arg("accept_cap") = SymmetryOptions{}.accept_cap,
         py::arg("accept_relative") = SymmetryOptions{}.accept_relative, py::arg("seed") = 0u,
@@ -171,13 +215,20 @@ PYBIND11_MODULE(isosym, m) {
         py::arg("accept_fallback_cap") = SymmetryOptions{}.accept_fallback_cap,
         py::arg("gmds_settle_iterations") = SymmetryOptions{}.gmds_settle_iterations,
         py::arg("larger_copy_vertices") = MethodOptions{}.larger_copy_vertices,
+        py::arg("regions") = std::vector<int>{}, py::arg("region_seeds") = std::vector<int>{},
+        py::arg("pair_seeds") = false,
         "Finds the intrinsic symmetries and their group, as `isosym detect`: a dict with "
         "'symmetries' (identity first; kind, order, distortions / diameter, dense 'map', "
         "'local_asymmetry'), 'group' (name, order, generators, cayley), 'diameter', 'timings_s', "
         "'detected_on_vertices' (a mesh above simplify_above vertices is detected on a simplified "
         "copy of simplified_vertices and the maps carried back, on one of larger_copy_vertices when the "
         "copies show nothing but the identity; 0: detected on the mesh itself), "
-        "'warnings' (one line each, e.g. a map dropped because it carried back from the copy as junk).");
+        "'warnings' (one line each, e.g. a map dropped because it carried back from the copy as junk). "
+        "With regions= (a label per vertex, negative = unlabelled) or region_seeds= (landmark vertices: "
+        "their geodesic Voronoi cells; pair_seeds=True first adds their images, as --pair-seeds), each "
+        "non-identity symmetry gets 'regions' (per region: partner, overlap, areas, area_ratio, "
+        "asymmetry_mean / diameter and _raw, as report.json) and the dict 'region_labels' (and "
+        "'region_seeds', the seeds used).");
 
   m.def("cut_geodesic_ball", [](const MatrixV& V, const MatrixF& F, int vertex, double radius) {
     const TriMesh mesh = mesh_of(V, F);
@@ -351,18 +402,7 @@ PYBIND11_MODULE(isosym, m) {
                                const std::vector<int>& labels, const Eigen::VectorXd& local_asymmetry) {
     const TriMesh mesh = mesh_of(V, F);
     py::list out;
-    for (const RegionPair& p : region_asymmetry(mesh, map, labels, local_asymmetry)) {
-      py::dict d;
-      d["label"] = p.label;
-      d["vertices"] = p.vertices;
-      d["area"] = p.area;
-      d["partner"] = p.partner;
-      d["overlap"] = p.overlap;
-      d["partner_area"] = p.partner_area;
-      d["area_ratio"] = p.area_ratio;
-      d["asymmetry_mean"] = p.asymmetry_mean;
-      out.append(d);
-    }
+    for (const RegionPair& p : region_asymmetry(mesh, map, labels, local_asymmetry)) out.append(region_pair_dict(p));
     return out;
   }, py::arg("V"), py::arg("F"), py::arg("map"), py::arg("labels"), py::arg("local_asymmetry") = Eigen::VectorXd(),
         "Paired-region asymmetry, as `isosym detect --regions`: for each region (vertices sharing a "

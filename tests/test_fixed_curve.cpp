@@ -534,13 +534,21 @@ TEST(RegionAsymmetry, PairSeedsAddsTheMirrorImagesOfOneSidedLandmarks) {
 
 // seeds_closed_under with the pentapus's exact D5: one leg tip gives the five tips (a mirror
 // through that leg keeps it, so its image merges), the given seed first; bad input is refused.
+namespace {
+// The vertex farthest from the z axis: on the pentapus, a leg's tip.
+int farthest_from_the_axis(const MatrixV& V) {
+  int tip = 0;
+  for (int v = 0; v < V.rows(); ++v)
+    if (V.row(v).head<2>().norm() > V.row(tip).head<2>().norm()) tip = v;
+  return tip;
+}
+}  // namespace
+
 TEST(RegionAsymmetry, SeedsClosedUnderTheGroupGiveOneSeedPerOrbitPoint) {
   const GeneratedShape shape = make_pentapus();
   const TriMesh mesh(shape.V, shape.F);
   const GeodesicSolver solver(mesh);
-  int tip = 0;
-  for (int v = 0; v < mesh.num_vertices(); ++v)
-    if (shape.V.row(v).head<2>().norm() > shape.V.row(tip).head<2>().norm()) tip = v;
+  const int tip = farthest_from_the_axis(shape.V);
   const double R = 0.05 * approximate_geodesic_diameter(solver);
   const std::vector<int> closed = seeds_closed_under(solver, {tip}, shape.symmetries, R);
   ASSERT_EQ(closed.size(), 5u);
@@ -551,4 +559,60 @@ TEST(RegionAsymmetry, SeedsClosedUnderTheGroupGiveOneSeedPerOrbitPoint) {
   }
   EXPECT_THROW(seeds_closed_under(solver, {-1}, shape.symmetries, R), InvalidInput);
   EXPECT_THROW(seeds_closed_under(solver, {tip}, {std::vector<int>(3, 0)}, R), InvalidInput);
+}
+
+// paired_regions is detect's region report as one call: on the pentapus's exact D5, one leg
+// tip's closed seeds give five leg cells that every rotation and reflection permutes.
+TEST(RegionAsymmetry, PairedRegionsPermuteTheLegCellsUnderTheExactGroup) {
+  const GeneratedShape shape = make_pentapus();
+  const TriMesh mesh(shape.V, shape.F);
+  const GeodesicSolver solver(mesh);
+  const int tip = farthest_from_the_axis(shape.V);
+  SymmetryResult r;
+  for (const auto& map : shape.symmetries) {
+    Symmetry s;
+    s.map = map;
+    r.symmetries.push_back(s);
+  }
+  r.covering_radius = 0.05 * approximate_geodesic_diameter(solver);
+  PairedRegionsOptions o;
+  o.seeds = {tip};
+  o.pair_seeds = true;
+  const PairedRegions p = paired_regions(solver, r, o);
+  ASSERT_EQ(p.seeds.size(), 5u);
+  EXPECT_EQ(p.seeds, seeds_closed_under(solver, {tip}, shape.symmetries, r.covering_radius));
+  EXPECT_EQ(p.labels, geodesic_voronoi_labels(solver, p.seeds));
+  ASSERT_EQ(p.pairs.size(), shape.symmetries.size());
+  EXPECT_TRUE(p.pairs[0].empty());
+  for (size_t k = 1; k < p.pairs.size(); ++k) {
+    ASSERT_EQ(p.pairs[k].size(), 5u) << "symmetry " << k;
+    for (const RegionPair& q : p.pairs[k]) {
+      const int image_of_seed = shape.symmetries[k][p.seeds[q.label]];
+      EXPECT_EQ(q.partner, p.labels[image_of_seed]) << "symmetry " << k << ", cell " << q.label;
+      EXPECT_GT(q.overlap, 0.95) << "symmetry " << k << ", cell " << q.label;
+      EXPECT_NEAR(q.area_ratio, 1.0, 0.05) << "symmetry " << k << ", cell " << q.label;
+    }
+  }
+  // Given labels are reported as region_asymmetry reports them.
+  PairedRegionsOptions by_labels;
+  by_labels.labels = p.labels;
+  const PairedRegions q = paired_regions(solver, r, by_labels);
+  EXPECT_TRUE(q.seeds.empty());
+  const std::vector<RegionPair> direct = region_asymmetry(mesh, shape.symmetries[3], p.labels);
+  ASSERT_EQ(q.pairs[3].size(), direct.size());
+  for (size_t i = 0; i < direct.size(); ++i) {
+    EXPECT_EQ(q.pairs[3][i].partner, direct[i].partner);
+    EXPECT_DOUBLE_EQ(q.pairs[3][i].overlap, direct[i].overlap);
+  }
+  // Both sources, neither, pairing without seeds and labels that do not fit are refused.
+  PairedRegionsOptions both = o;
+  both.labels = p.labels;
+  EXPECT_THROW(paired_regions(solver, r, both), InvalidInput);
+  EXPECT_THROW(paired_regions(solver, r, PairedRegionsOptions{}), InvalidInput);
+  PairedRegionsOptions pair_labels = by_labels;
+  pair_labels.pair_seeds = true;
+  EXPECT_THROW(paired_regions(solver, r, pair_labels), InvalidInput);
+  PairedRegionsOptions short_labels;
+  short_labels.labels = std::vector<int>(10, 0);
+  EXPECT_THROW(paired_regions(solver, r, short_labels), InvalidInput);
 }

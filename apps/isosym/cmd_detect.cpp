@@ -103,15 +103,19 @@ void add_detect_commands(CLI::App& app) {
     const auto base = base_colours(solver, r.samples);
     const double sqrt_area = std::sqrt(mesh.total_area());
     const size_t given_seeds = seeds.size();
-    if (*pair_seeds) {
-      std::vector<std::vector<int>> maps;
-      for (const Symmetry& s : r.symmetries) maps.push_back(s.map);
-      seeds = seeds_closed_under(solver, seeds, maps, r.covering_radius);
-      write_index_file((fs::path(*out) / "region_seeds.txt").string(), seeds);
+    PairedRegions paired;
+    if (!labels.empty() || !seeds.empty()) {
+      PairedRegionsOptions po;
+      po.labels = labels;
+      po.seeds = seeds;
+      po.pair_seeds = *pair_seeds;
+      paired = paired_regions(solver, r, po);
+      seeds = paired.seeds;
+      labels = paired.labels;
+      if (*pair_seeds) write_index_file((fs::path(*out) / "region_seeds.txt").string(), seeds);
+      // The labels go with the results, so that the report page can draw the regions.
+      write_index_file((fs::path(*out) / "regions.txt").string(), labels);
     }
-    if (!seeds.empty()) labels = geodesic_voronoi_labels(solver, seeds);
-    // The labels go with the results, so that the report page can draw the regions.
-    if (!labels.empty()) write_index_file((fs::path(*out) / "regions.txt").string(), labels);
 
     nlohmann::json report;
     report["mesh"] = {{"file", in->path},
@@ -230,7 +234,7 @@ void add_detect_commands(CLI::App& app) {
                       {"ply", ply_file}});
       if (!labels.empty() && k > 0) {
         nlohmann::json pairs = nlohmann::json::array();
-        for (const RegionPair& p : region_asymmetry(mesh, s.map, labels, s.local_asymmetry))
+        for (const RegionPair& p : paired.pairs[k])
           pairs.push_back({{"label", p.label},
                            {"vertices", p.vertices},
                            {"area", p.area},

@@ -262,6 +262,29 @@ std::vector<RegionPair> region_asymmetry(const TriMesh& mesh, const std::vector<
 std::vector<int> seeds_closed_under(const GeodesicSolver& solver, const std::vector<int>& seeds,
                                     const std::vector<std::vector<int>>& maps, double merge_radius);
 
+/// Where paired_regions gets its regions: a label per vertex, or landmarks whose geodesic
+/// Voronoi cells are the regions (label k = the k-th seed), as detect --regions / --region-seeds.
+struct PairedRegionsOptions {
+  std::vector<int> labels;  ///< one per vertex, negative = unlabelled (or empty, with seeds)
+  std::vector<int> seeds;   ///< landmark vertices (or empty, with labels)
+  /// Close the seeds under the detected symmetries first (seeds_closed_under, merge radius the
+  /// covering radius R), so that one-sided landmarks give cells that pair.
+  bool pair_seeds = false;
+};
+struct PairedRegions {
+  std::vector<int> seeds;   ///< the seeds used: the given ones, then the images added; empty with labels
+  std::vector<int> labels;  ///< per vertex
+  /// pairs[k]: region_asymmetry under symmetry k (SymmetryResult::symmetries order); the identity's is empty
+  std::vector<std::vector<RegionPair>> pairs;
+};
+/// The paired-region report of a detection, as `isosym detect --regions / --region-seeds` writes
+/// it: the labels (given or the seeds' Voronoi cells) and, per non-identity symmetry, every
+/// region paired with the region its image falls in.
+/// 	hrows InvalidInput when both or neither of labels and seeds are given, on pair_seeds without
+///         seeds, or when labels, seeds or maps do not fit the mesh.
+PairedRegions paired_regions(const GeodesicSolver& solver, const SymmetryResult& result,
+                             const PairedRegionsOptions& options);
+
 /// Vertices where a dense self-map turns the wrong way: most of their faces' image triangles
 /// keep the orientation (reversing = true, a reflection) or reverse it (reversing = false).
 /// Faces whose corners share an image do not vote. \param[out] wrong_faces  may be null

@@ -78,4 +78,33 @@ std::vector<int> seeds_closed_under(const GeodesicSolver& solver, const std::vec
   return out;
 }
 
+PairedRegions paired_regions(const GeodesicSolver& solver, const SymmetryResult& result,
+                             const PairedRegionsOptions& options) {
+  const int n = solver.mesh().num_vertices();
+  if (options.labels.empty() == options.seeds.empty())
+    throw InvalidInput("paired_regions: give either labels or seeds");
+  if (options.pair_seeds && options.seeds.empty()) throw InvalidInput("paired_regions: pair_seeds needs seeds");
+  PairedRegions out;
+  if (!options.labels.empty()) {
+    if (static_cast<int>(options.labels.size()) != n)
+      throw InvalidInput("paired_regions: " + std::to_string(options.labels.size()) + " labels for " +
+                         std::to_string(n) + " vertices");
+    out.labels = options.labels;
+  } else {
+    out.seeds = options.seeds;
+    if (options.pair_seeds) {
+      std::vector<std::vector<int>> maps;
+      for (const Symmetry& s : result.symmetries) maps.push_back(s.map);
+      out.seeds = seeds_closed_under(solver, out.seeds, maps, result.covering_radius);
+    }
+    out.labels = geodesic_voronoi_labels(solver, out.seeds);
+  }
+  out.pairs.resize(result.symmetries.size());
+  for (size_t k = 1; k < result.symmetries.size(); ++k) {
+    const Symmetry& s = result.symmetries[k];
+    out.pairs[k] = region_asymmetry(solver.mesh(), s.map, out.labels, s.local_asymmetry);
+  }
+  return out;
+}
+
 }  // namespace isosym

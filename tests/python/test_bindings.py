@@ -158,6 +158,29 @@ check(cells.shape == (len(V),) and cells[feet[0]] == 0 and cells[feet[1]] == 1
       "Voronoi cells of mirrored seeds: %.4f of the vertices map into the other cell" % (cells[mirror] == 1 - cells).mean())
 closed = isosym.seeds_closed_under(V, F, feet[:1], [list(range(len(V))), list(mirror)], 0.05)
 check(list(closed) == feet, "seeds closed under the identity and the mirror: %s (expected %s)" % (list(closed), feet))
+# detect(region_seeds=, pair_seeds=True) is that chain in one call, as detect --region-seeds --pair-seeds.
+rh = isosym.detect(V, F, region_seeds=feet[:1], pair_seeds=True)
+mirror_found = rh["symmetries"][1]["map"]
+seeds_used = isosym.seeds_closed_under(V, F, feet[:1], [s["map"] for s in rh["symmetries"]], rh["covering_radius"])
+check(rh["group"]["name"] == "C2" and list(rh["region_seeds"]) == list(seeds_used) and len(seeds_used) == 2,
+      "detect(region_seeds=one foot, pair_seeds=True): seeds %s" % list(rh["region_seeds"]))
+check(np.array_equal(rh["region_labels"], isosym.geodesic_voronoi_labels(V, F, seeds_used)),
+      "detect's region labels are the seeds' Voronoi cells")
+chained = isosym.region_asymmetry(V, F, mirror_found, rh["region_labels"], rh["symmetries"][1]["local_asymmetry"])
+got = rh["symmetries"][1]["regions"]
+check("regions" not in rh["symmetries"][0] and [(q["label"], q["partner"]) for q in got] == [(0, 1), (1, 0)]
+      and [q["overlap"] for q in got] == [q["overlap"] for q in chained]
+      and all(abs(q["asymmetry_mean"] * rh["diameter"] - c["asymmetry_mean"]) < 1e-12 for q, c in zip(got, chained)),
+      "detect's regions: feet cells paired %s, overlaps %s" % ([(q["label"], q["partner"]) for q in got],
+                                                             [round(q["overlap"], 3) for q in got]))
+for kwargs, word in ((dict(regions=list(cells), region_seeds=feet), "not both"),
+                     (dict(pair_seeds=True), "pair_seeds"), (dict(region_seeds=[len(V)]), "out of range"),
+                     (dict(regions=[0, 1]), "labels")):
+    try:
+        isosym.detect(V, F, **kwargs)
+        check(False, "detect(%s) refused" % sorted(kwargs))
+    except ValueError as err:
+        check(word in str(err), "detect(%s) refused before the detection: %s" % (sorted(kwargs), err))
 try:
     isosym.reflection_fixed_curve(V, F, mirror[:10])
     check(False, "a map of the wrong size rejected")
