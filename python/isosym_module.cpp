@@ -8,6 +8,7 @@
 #include "isosym/partial.hpp"
 #include "isosym/sampling.hpp"
 #include "isosym/shapes.hpp"
+#include "isosym/space.hpp"
 #include "isosym/symmetry.hpp"
 
 #include <pybind11/eigen.h>
@@ -16,6 +17,7 @@
 #include <pybind11/stl.h>
 
 #include <array>
+#include <optional>
 
 namespace py = pybind11;
 using namespace isosym;
@@ -83,6 +85,46 @@ py::dict result_dict(const SymmetryResult& r) {
   out["timings_s"] = r.timings_s;
   out["warnings"] = r.warnings;
   return out;
+}
+
+// What partial() and partial_sweep() share: the start (detection, solver, simplified copy) and
+// the points solved on it.
+struct PartialRun {
+  int symmetry = -1;
+  int detected_on_vertices = 0;
+  std::vector<PartialSweepPoint> points;
+};
+
+template <typename Solve>
+PartialRun run_partial(const TriMesh& mesh, int symmetry, int simplify_above, int simplified_vertices, Solve solve) {
+  py::gil_scoped_release release;
+  PartialStartOptions so;
+  so.symmetry = symmetry;
+  so.simplify_above = simplify_above;
+  so.simplified_vertices = simplified_vertices;
+  const PartialStart start = start_partial_symmetry(mesh, so);
+  if (!start.solver) throw InvalidInput("partial: no full-symmetry candidate besides the identity");
+  PartialRun run;
+  run.symmetry = start.symmetry;
+  run.detected_on_vertices = start.copy ? start.copy->num_vertices() : 0;
+  run.points = solve(*start.solver);
+  return run;
+}
+
+py::dict partial_dict(const PartialResult& r, const PartialRun& run) {
+  py::dict d;
+  d["symmetry"] = run.symmetry;
+  d["membership"] = r.membership;
+  d["map"] = int_array(r.map);
+  d["area_fraction"] = r.area_fraction;
+  d["boundary_length_relative"] = r.boundary_length_relative;
+  d["distortion_mean"] = r.distortion_mean;
+  d["full_distortion_mean"] = r.full_distortion_mean;
+  d["tolerance"] = r.tolerance;
+  d["objective"] = r.objective;
+  d["timings_s"] = r.timings_s;
+  d["detected_on_vertices"] = run.detected_on_vertices;
+  return d;
 }
 
 }  // namespace
@@ -230,6 +272,102 @@ PYBIND11_MODULE(isosym, m) {
         "asymmetry_mean / diameter and _raw, as report.json) and the dict 'region_labels' (and "
         "'region_seeds', the seeds used).");
 
+  m.def("symmetry_space", [](const MatrixV& V, const MatrixF& F, std::optional<std::vector<std::vector<int>>> known,
+                             int samples, double epsilon_factor, int max_candidates, const std::string& metric, int dim,
+                             const std::vector<double>& epsilon_sweep, unsigned seed) {
+    const TriMesh mesh = mesh_of(V, F);
+    SymmetrySpaceOptions o;
+    o.samples = samples;
+    o.epsilon_factor = epsilon_factor;
+    o.max_candidates = max_candidates;
+    o.metric = metric;
+    o.dim = dim;
+    o.epsilon_sweep = epsilon_sweep;
+    o.seed = seed;
+    SymmetrySpace sp;
+    std::vector<std::vector<int>> maps;
+    {
+      py::gil_scoped_release release;
+      if (known) {
+        maps = *known;
+      } else {  // as `isosym space` without a detect report: the symmetries detect() finds
+        for (const Symmetry& sym : detect_symmetries_with("isosym", mesh).symmetries) maps.push_back(sym.map);
+      }
+      sp = symmetry_space(mesh, maps, o);
+    }
+    const double diam = sp.diameter;
+    py::list points;
+    for (const SpacePoint& p : sp.points) {
+      py::dict d;
+      d["images"] = int_array(p.images);
+      d["source"] = p.source;
+      d["symmetry"] = p.symmetry;
+      d["distortion_max"] = p.distortion_max / diam;
+      d["distortion_mean"] = p.distortion_mean / diam;
+      d["cluster"] = p.cluster;
+      d["cluster_symmetry"] = p.cluster >= 0 ? sp.clusters[p.cluster].symmetry : -1;
+      points.append(d);
+    }
+    py::list clusters;
+    for (const SpaceCluster& c : sp.clusters) {
+      py::dict d;
+      d["symmetry"] = c.symmetry;
+      d["size"] = c.size;
+      d["best_point"] = c.best_point;
+      d["distortion_min"] = c.distortion_min / diam;
+      clusters.append(d);
+    }
+    py::list sweep;
+    for (const SpaceSweepPoint& e : sp.sweep) {
+      py::dict d;
+      d["epsilon_over_R"] = e.epsilon / sp.covering_radius;
+      d["points"] = e.points;
+      d["clusters"] = e.clusters;
+      d["symmetry_clusters"] = e.symmetry_clusters;
+      sweep.append(d);
+    }
+    py::dict out;
+    out["samples"] = int_array(sp.samples);
+    out["sample_distances"] = sp.sample_distances;
+    out["known_symmetries"] = maps.size();
+    out["points"] = points;
+    out["X"] = sp.X;
+    out["d_max"] = sp.d_max;
+    out["d_mean"] = sp.d_mean;
+    out["stress"] = sp.stress;
+    out["normalized_stress"] = sp.normalized_stress;
+    out["clusters"] = clusters;
+    out["symmetry_clusters"] = sp.symmetry_clusters;
+    out["epsilon_sweep"] = sweep;
+    out["diameter"] = diam;
+    out["covering_radius"] = sp.covering_radius;
+    out["epsilon"] = sp.epsilon / diam;
+    out["cluster_epsilon"] = sp.cluster_epsilon / diam;
+    out["delta"] = sp.delta / diam;
+    out["timings_s"] = sp.timings_s;
+    return out;
+  }, py::arg("V"), py::arg("F"), py::arg("known") = py::none(), py::arg("samples") = SymmetrySpaceOptions{}.samples,
+        py::arg("epsilon_factor") = SymmetrySpaceOptions{}.epsilon_factor,
+        py::arg("max_candidates") = SymmetrySpaceOptions{}.max_candidates,
+        py::arg("metric") = SymmetrySpaceOptions{}.metric, py::arg("dim") = SymmetrySpaceOptions{}.dim,
+        py::arg("epsilon_sweep") = std::vector<double>{}, py::arg("seed") = 0u,
+        "The space of self-maps (paper Sec. 3), as `isosym space`: candidate maps around and between the "
+        "`known` symmetries (dense maps, identity first; default: those detect() finds) as M-tuples of "
+        "sample indices ('points': images, source, distortions / diameter, cluster), d_Π between them "
+        "('d_max', Eq. 13, and 'd_mean', absolute), their SMACOF embedding 'X' (N × dim), the "
+        "single-linkage 'clusters' of the low-distortion maps (each with the known symmetry it holds) and, "
+        "with epsilon_sweep= (units of R), the cluster count per ε (Fig. 14).");
+
+  m.def("map_distance", [](const std::vector<int>& f, const std::vector<int>& g, const Eigen::MatrixXd& D, bool mean) {
+    const int M = static_cast<int>(D.rows());
+    if (f.size() != g.size() || D.cols() != M) throw InvalidInput("map_distance: tuples of unequal length or D not square");
+    for (size_t i = 0; i < f.size(); ++i)
+      if (f[i] < 0 || f[i] >= M || g[i] < 0 || g[i] >= M) throw InvalidInput("map_distance: sample index out of range");
+    return map_distance(f, g, D, mean);
+  }, py::arg("f"), py::arg("g"), py::arg("D"), py::arg("mean") = false,
+        "d_Π of Eq. 13 between two maps as tuples of sample indices: max over i of D[f[i], g[i]] "
+        "(mean=True: the mean).");
+
   m.def("cut_geodesic_ball", [](const MatrixV& V, const MatrixF& F, int vertex, double radius) {
     const TriMesh mesh = mesh_of(V, F);
     CutMesh cut;
@@ -244,38 +382,19 @@ PYBIND11_MODULE(isosym, m) {
 
   m.def("partial", [](const MatrixV& V, const MatrixF& F, double partiality, double eta, int symmetry,
                       int simplify_above, int simplified_vertices) {
-    const TriMesh mesh = mesh_of(V, F);
     PartialOptions po;
     po.partiality = partiality;
     po.eta = eta;
-    PartialResult r;
-    int k = symmetry;
-    int detected_on = 0;
-    {
-      py::gil_scoped_release release;
-      PartialStartOptions so;
-      so.symmetry = symmetry;
-      so.simplify_above = simplify_above;
-      so.simplified_vertices = simplified_vertices;
-      const PartialStart start = start_partial_symmetry(mesh, so);
-      if (!start.solver) throw InvalidInput("partial: no full-symmetry candidate besides the identity");
-      k = start.symmetry;
-      r = start.solver->solve(po);
-      detected_on = start.copy ? start.copy->num_vertices() : 0;
-    }
-    py::dict d;
-    d["symmetry"] = k;
-    d["membership"] = r.membership;
-    d["map"] = int_array(r.map);
-    d["area_fraction"] = r.area_fraction;
-    d["boundary_length_relative"] = r.boundary_length_relative;
-    d["distortion_mean"] = r.distortion_mean;
-    d["full_distortion_mean"] = r.full_distortion_mean;
-    d["tolerance"] = r.tolerance;
-    d["objective"] = r.objective;
-    d["timings_s"] = r.timings_s;
-    d["detected_on_vertices"] = detected_on;
-    return d;
+    const PartialRun run = run_partial(mesh_of(V, F), symmetry, simplify_above, simplified_vertices,
+                                       [&](const PartialSymmetrySolver& solver) {
+                                         PartialSweepPoint p;
+                                         p.partiality = partiality;
+                                         p.eta = eta;
+                                         p.result = solver.solve(po);
+                                         p.pareto = true;
+                                         return std::vector<PartialSweepPoint>{p};
+                                       });
+    return partial_dict(run.points.front().result, run);
   }, py::arg("V"), py::arg("F"), py::arg("partiality") = PartialOptions{}.partiality,
         py::arg("eta") = PartialOptions{}.eta, py::arg("symmetry") = -1,
         py::arg("simplify_above") = MethodOptions{}.simplify_above,
@@ -286,6 +405,30 @@ PYBIND11_MODULE(isosym, m) {
         "distortions / diameter (the part's and the full map's), 'tolerance', 'objective', "
         "'detected_on_vertices' (a mesh above simplify_above vertices is solved on a simplified copy of "
         "simplified_vertices and the results carried back; 0: solved on the mesh itself).");
+
+  m.def("partial_sweep", [](const MatrixV& V, const MatrixF& F, const std::vector<double>& partialities,
+                            const std::vector<double>& etas, int symmetry, int simplify_above, int simplified_vertices) {
+    if (partialities.empty() || etas.empty()) throw InvalidInput("partial_sweep: empty partialities or etas");
+    const PartialRun run = run_partial(mesh_of(V, F), symmetry, simplify_above, simplified_vertices,
+                                       [&](const PartialSymmetrySolver& solver) {
+                                         return partial_symmetry_sweep(solver, partialities, etas);
+                                       });
+    py::list out;
+    for (const PartialSweepPoint& p : run.points) {
+      py::dict d = partial_dict(p.result, run);
+      d["partiality"] = p.partiality;
+      d["eta"] = p.eta;
+      d["pareto"] = p.pareto;
+      out.append(d);
+    }
+    return out;
+  }, py::arg("V"), py::arg("F"), py::arg("partialities") = std::vector<double>{0.005, 0.01, 0.02, 0.05, 0.3},
+        py::arg("etas") = std::vector<double>{0, 0.02, 0.1, 0.5}, py::arg("symmetry") = -1,
+        py::arg("simplify_above") = MethodOptions{}.simplify_above,
+        py::arg("simplified_vertices") = MethodOptions{}.simplified_vertices,
+        "The (λ0, η) sweep, as `isosym partial --sweep` (same default grids): one detection and solver, "
+        "one partial() dict per pair (partialities outer, etas inner) with 'partiality', 'eta' and "
+        "'pareto' (no other point drops less area with a lower mean distortion of the part).");
 
   m.def("map_seam_edges", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& map, double jump) {
     return map_seam_edges(mesh_of(V, F), map, jump);

@@ -118,6 +118,36 @@ try:
 except ValueError as err:
     check("nope" in str(err), "an unknown method raises ValueError")
 
+# The space of self-maps around the pentapus's exact D5: ten clusters, one per element; d_Π is
+# map_distance over the points' sample tuples.
+sp = isosym.symmetry_space(V, F, known=exact, epsilon_sweep=[0, 2, 4])
+pts = sp["points"]
+check(sp["symmetry_clusters"] == 10 and sp["X"].shape == (len(pts), 2),
+      "symmetry_space: %d clusters holding a symmetry, %d maps embedded" % (sp["symmetry_clusters"], len(pts)))
+known_pts = [q for q in pts if q["source"] == "symmetry"]
+check(sorted(q["symmetry"] for q in known_pts) == list(range(10))
+      and all(q["cluster_symmetry"] == q["symmetry"] for q in known_pts),
+      "symmetry_space: each exact symmetry is a point of its own cluster")
+Ds = sp["sample_distances"]
+i, j = 3, len(pts) - 1
+check(abs(isosym.map_distance(pts[i]["images"], pts[j]["images"], Ds) - sp["d_max"][i, j]) < 1e-12
+      and abs(isosym.map_distance(pts[i]["images"], pts[j]["images"], Ds, mean=True) - sp["d_mean"][i, j]) < 1e-12
+      and np.allclose(sp["d_max"], sp["d_max"].T) and np.all(np.diag(sp["d_max"]) == 0),
+      "map_distance is the space's d_Π (max and mean forms)")
+counts = [e["points"] for e in sp["epsilon_sweep"]]
+check(counts == sorted(counts) and sp["epsilon_sweep"][1]["symmetry_clusters"] == 10,
+      "symmetry_space epsilon sweep: maps within ε %s, clusters %s" % (counts, [e["clusters"] for e in sp["epsilon_sweep"]]))
+sp2 = isosym.symmetry_space(V, F, known=exact, epsilon_sweep=[0, 2, 4])
+check(np.array_equal(sp["X"], sp2["X"]), "symmetry_space is deterministic")
+for call, word in ((lambda: isosym.symmetry_space(V, F, known=exact, dim=4), "dim"),
+                   (lambda: isosym.symmetry_space(V, F, known=[exact[0][:10]]), "entries"),
+                   (lambda: isosym.map_distance([0, 99], [1, 2], np.eye(3)), "out of range")):
+    try:
+        call()
+        check(False, "bad symmetry_space / map_distance input rejected (%s)" % word)
+    except ValueError as err:
+        check(word in str(err), "bad input raises ValueError: %s" % err)
+
 # A turn of the pentapus fixes the body's two poles, on the z axis.
 Vp, Fp, exact_p = isosym.make_shape("pentapus")
 poles = isosym.rotation_fixed_points(Vp, Fp, exact_p[1])
@@ -201,6 +231,28 @@ kept = (~dropped) & (partner >= 0)
 check(np.mean(p["map"][kept] == partner[kept]) > 0.9, "partial: the part's map is the mirror")
 check(all(b <= a + 1e-12 for a, b in zip(p["objective"], p["objective"][1:])), "partial: objective never increases")
 check(p["detected_on_vertices"] == 0, "partial: a small mesh is solved on itself")
+# The (λ0, η) sweep: one dict per pair, the Pareto flags those no other point dominates, and the
+# point at partial()'s defaults the same part as partial() gives.
+sweep = isosym.partial_sweep(Vc, Fc, [0.02, 0.3], [0.02, 0.1])
+check([(q["partiality"], q["eta"]) for q in sweep] == [(0.02, 0.02), (0.02, 0.1), (0.3, 0.02), (0.3, 0.1)],
+      "partial_sweep: the grid, partialities outer")
+
+
+def dominated(q, points):
+    dq, eq = 1 - q["area_fraction"], q["distortion_mean"]
+    return any(1 - o["area_fraction"] <= dq and o["distortion_mean"] <= eq
+               and (1 - o["area_fraction"] < dq or o["distortion_mean"] < eq) for o in points)
+
+
+check(all(q["pareto"] == (not dominated(q, sweep)) for q in sweep) and any(q["pareto"] for q in sweep),
+      "partial_sweep: Pareto flags %s" % [q["pareto"] for q in sweep])
+check(np.array_equal(sweep[2]["membership"], p["membership"]) and sweep[2]["area_fraction"] == p["area_fraction"],
+      "partial_sweep at (0.3, 0.02) is partial(): part %.4f" % sweep[2]["area_fraction"])
+try:
+    isosym.partial_sweep(Vc, Fc, [], [0.1])
+    check(False, "an empty sweep grid rejected")
+except ValueError as err:
+    check("empty" in str(err), "an empty sweep grid raises ValueError: %s" % err)
 # Forced onto a simplified copy: the results still come on the mesh given.
 q = isosym.partial(Vc, Fc, simplify_above=1000, simplified_vertices=2000)
 check(1500 < q["detected_on_vertices"] < 2500, "partial: solved on a copy of %d vertices" % q["detected_on_vertices"])
