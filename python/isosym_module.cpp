@@ -201,7 +201,7 @@ PYBIND11_MODULE(isosym, m) {
                      int candidates, double accept_cap, double accept_relative, unsigned seed,
                      int simplify_above, int simplified_vertices, double accept_fallback_cap,
                      int gmds_settle_iterations, int larger_copy_vertices, const std::vector<int>& regions,
-                     const std::vector<int>& region_seeds, bool pair_seeds) {
+                     const std::vector<int>& region_seeds, bool pair_seeds, double area_radius) {
     const TriMesh mesh = mesh_of(V, F);
     MethodOptions mo;
     mo.simplify_above = simplify_above;
@@ -229,14 +229,27 @@ PYBIND11_MODULE(isosym, m) {
                          std::to_string(mesh.num_vertices()) + " vertices");
     for (int s : region_seeds)
       if (s < 0 || s >= mesh.num_vertices()) throw InvalidInput("detect: region seed " + std::to_string(s) + " out of range");
+    if (!(area_radius > 0)) throw InvalidInput("detect: area_radius must be > 0");
+    AreaAsymmetryOptions ao;
+    ao.radius_factor = area_radius;
     SymmetryResult r;
     PairedRegions paired;
+    std::vector<Eigen::VectorXd> area;
     {
       py::gil_scoped_release release;
       r = detect_symmetries_with(method, mesh, mo);
-      if (with_regions) paired = paired_regions(GeodesicSolver(mesh), r, po);
+      const GeodesicSolver solver(mesh);
+      area = area_asymmetries(solver, r, ao);
+      if (with_regions) paired = paired_regions(solver, r, po);
     }
     py::dict out = result_dict(r);
+    {
+      py::list syms = out["symmetries"];
+      for (size_t k = 0; k < area.size(); ++k) {
+        py::dict d = syms[k];
+        d["area_asymmetry"] = area[k];
+      }
+    }
     if (with_regions) {
       out["region_labels"] = int_array(paired.labels);
       if (!region_seeds.empty()) out["region_seeds"] = int_array(paired.seeds);
@@ -258,10 +271,11 @@ PYBIND11_MODULE(isosym, m) {
         py::arg("gmds_settle_iterations") = SymmetryOptions{}.gmds_settle_iterations,
         py::arg("larger_copy_vertices") = MethodOptions{}.larger_copy_vertices,
         py::arg("regions") = std::vector<int>{}, py::arg("region_seeds") = std::vector<int>{},
-        py::arg("pair_seeds") = false,
+        py::arg("pair_seeds") = false, py::arg("area_radius") = AreaAsymmetryOptions{}.radius_factor,
         "Finds the intrinsic symmetries and their group, as `isosym detect`: a dict with "
         "'symmetries' (identity first; kind, order, distortions / diameter, dense 'map', "
-        "'local_asymmetry'), 'group' (name, order, generators, cayley), 'diameter', 'timings_s', "
+        "'local_asymmetry', the signed 'area_asymmetry' at area_radius × R: > 0 where the part is the "
+        "larger of its pair), 'group' (name, order, generators, cayley), 'diameter', 'timings_s', "
         "'detected_on_vertices' (a mesh above simplify_above vertices is detected on a simplified "
         "copy of simplified_vertices and the maps carried back, on one of larger_copy_vertices when the "
         "copies show nothing but the identity; 0: detected on the mesh itself), "

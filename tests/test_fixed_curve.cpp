@@ -382,6 +382,13 @@ TEST(RegionAsymmetry, DetectReportsTheRegionsAndRefusesAWrongLabelFile) {
   EXPECT_EQ(regions[1]["partner"], 2);
   EXPECT_GT(regions[1]["area_ratio"].get<double>(), 1.15);
   EXPECT_GT(regions[1]["asymmetry_mean"].get<double>(), regions[0]["asymmetry_mean"].get<double>());
+  // The signed area asymmetry peaks on the stretched arm (-x), one value per vertex in its file.
+  const nlohmann::json& area = report["symmetries"][1]["area_asymmetry"];
+  EXPECT_GT(area["max"].get<double>(), 0.1);
+  EXPECT_LT(area["max_position"][0].get<double>(), -0.3);
+  const std::string values = iotest::read_raw(dir.file("d/" + area["file"].get<std::string>()));
+  EXPECT_EQ(std::count(values.begin(), values.end(), '\n'), h.shape.V.rows());
+  EXPECT_EQ(report["symmetries"][0]["area_asymmetry"]["max"].get<double>(), 0.0);  // the identity
 
   write_index_file(dir.file("short.txt"), std::vector<int>(10, 0));
   const iotest::CliRun bad =

@@ -6,6 +6,7 @@
 #include "isosym/sampling.hpp"
 #include "isosym/symmetry.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -28,6 +29,28 @@ nlohmann::json group_json(const GroupStructure& g) {
   return j;
 }
 
+// Where a symmetry's signed area asymmetry peaks either way, and how large it runs.
+nlohmann::json area_asymmetry_json(const TriMesh& mesh, const Eigen::VectorXd& a, const std::string& file) {
+  Eigen::Index hi = 0, lo = 0;
+  a.maxCoeff(&hi);
+  a.minCoeff(&lo);
+  std::vector<double> abs(a.data(), a.data() + a.size());
+  for (double& x : abs) x = std::abs(x);
+  const size_t at = static_cast<size_t>(0.95 * (abs.size() - 1));
+  std::nth_element(abs.begin(), abs.begin() + at, abs.end());
+  const auto position = [&](Eigen::Index v) {
+    return std::vector<double>{mesh.V()(v, 0), mesh.V()(v, 1), mesh.V()(v, 2)};
+  };
+  return {{"file", file},
+          {"max", a[hi]},
+          {"max_vertex", hi},
+          {"max_position", position(hi)},
+          {"min", a[lo]},
+          {"min_vertex", lo},
+          {"min_position", position(lo)},
+          {"abs_p95", abs[at]}};
+}
+
 }  // namespace
 
 void add_detect_commands(CLI::App& app) {
@@ -42,6 +65,7 @@ void add_detect_commands(CLI::App& app) {
   auto region_seeds = std::make_shared<std::string>();
   auto region_seeds_base = std::make_shared<int>(0);
   auto pair_seeds = std::make_shared<bool>(false);
+  auto area_options = std::make_shared<AreaAsymmetryOptions>();
   in->add_to(*cmd);
   cmd->add_option("--method", *method,
                   "isosym (this paper's detection, then each reflection polished by involutive "
@@ -60,6 +84,11 @@ void add_detect_commands(CLI::App& app) {
   cmd->add_option("-o,--out", *out, "Output folder")->required();
   add_symmetry_options(*cmd, *opts);
   cmd->add_flag("--require-symmetry", *require, "Exit with code 3 when no symmetry is found");
+  cmd->add_option("--area-radius", area_options->radius_factor,
+                  "Scale of the signed area asymmetry (DIR/area_asymmetry_K.txt), in units of the covering "
+                  "radius R")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   auto* regions_opt = cmd->add_option("--regions", *regions,
                   "Per-vertex region labels (one integer per line, negative = unlabelled): each symmetry's "
                   "report pairs every region with the region its image falls in (areas, overlap, asymmetry)");
@@ -77,7 +106,8 @@ void add_detect_commands(CLI::App& app) {
   cmd->add_flag("-v,--verbose", [opts](int64_t) {
     opts->log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   }, "Log each stage's sizes and decisions on stderr");
-  cmd->callback([in, out, opts, require, method, html, mo, regions, region_seeds, region_seeds_base, pair_seeds] {
+  cmd->callback([in, out, opts, require, method, html, mo, regions, region_seeds, region_seeds_base, pair_seeds,
+                 area_options] {
     const TriMesh mesh = load_mesh(*in);
     std::vector<int> labels;
     if (!regions->empty()) {
@@ -174,7 +204,8 @@ void add_detect_commands(CLI::App& app) {
         {"simplified_vertices", mo->simplified_vertices},
         {"even_copy_retry", mo->even_copy_retry},
         {"larger_copy_vertices", mo->larger_copy_vertices},
-        {"detected_on_vertices", r.detected_on_vertices > 0 ? r.detected_on_vertices : mesh.num_vertices()}};
+        {"detected_on_vertices", r.detected_on_vertices > 0 ? r.detected_on_vertices : mesh.num_vertices()},
+        {"area_radius_over_R", area_options->radius_factor}};
     if (*method == "isosym" || *method == "zoomout") {
       const ZoomOutOptions& z = mo->zoomout;
       report["parameters"]["zoomout"] = {{"k_final", z.k_final},
@@ -204,9 +235,12 @@ void add_detect_commands(CLI::App& app) {
       curve_maps = solver.distance_matrix(curve_samples);
     // The samples' covering radius (a baseline's result may not carry it).
     const double curve_radius = r.covering_radius > 0 ? r.covering_radius : curve_maps.colwise().minCoeff().maxCoeff();
+    const std::vector<Eigen::VectorXd> area = area_asymmetries(solver, r, *area_options);
     nlohmann::json list = nlohmann::json::array();
     for (size_t k = 0; k < r.symmetries.size(); ++k) {
       const Symmetry& s = r.symmetries[k];
+      const std::string area_file = "area_asymmetry_" + std::to_string(k) + ".txt";
+      write_value_file((fs::path(*out) / area_file).string(), area[k]);
       const std::string map_file = "maps/map_" + std::to_string(k) + ".txt";
       const std::string asym_file = "asymmetry_" + std::to_string(k) + ".txt";
       const std::string ply_file = "symmetry_" + std::to_string(k) + ".ply";
@@ -231,7 +265,8 @@ void add_detect_commands(CLI::App& app) {
                       {"fixed_patch", s.fixed_patch},
                       {"map", map_file},
                       {"asymmetry", asym_file},
-                      {"ply", ply_file}});
+                      {"ply", ply_file},
+                      {"area_asymmetry", area_asymmetry_json(mesh, area[k], area_file)}});
       if (!labels.empty() && k > 0) {
         nlohmann::json pairs = nlohmann::json::array();
         for (const RegionPair& p : paired.pairs[k])

@@ -285,6 +285,38 @@ struct PairedRegions {
 PairedRegions paired_regions(const GeodesicSolver& solver, const SymmetryResult& result,
                              const PairedRegionsOptions& options);
 
+/// Signed local area asymmetry (which side is the larger), the log-Jacobian of a left-right
+/// map that morphometry uses: per vertex, the log of the area of a Gaussian neighbourhood over
+/// the area of its image under the map. The local asymmetry above is unsigned; this says which
+/// of a pair of parts is the larger and by how much (0.26 ≈ 30% more area).
+struct AreaAsymmetryOptions {
+  /// σ of the neighbourhoods, in units of the samples' covering radius R. Measured on the
+  /// generated humanoid with its left arm stretched 1.3×: at 1 R the stretched arm reads +0.26
+  /// on average, its partner −0.11 (peak at the stretched hand), while the reflections of
+  /// TOSCA michael0, david0, cat0 and horse0 read |value| ≤ 0.09 at the 95th percentile; 2 R
+  /// halves both.
+  double radius_factor = 1.0;
+};
+/// log(area(N(v)) / area(g(N(v)))) per vertex, N(v) Gaussian-weighted at scale sigma (absolute)
+/// around the samples: each sample's neighbourhood is compared with the image of its triangles
+/// (signed areas about the image's normals, negated for an orientation-reversing map, so that
+/// folds cancel), and the per-sample values are blended at each vertex with the same weights.
+/// A vertex map snaps images to vertices and folds some triangles, so this has a bias shared
+/// by a part and its image; area_asymmetries removes it.
+/// \param sample_maps  M by #V, row i = d(x_i, ·)
+/// 	hrows InvalidInput when the sizes disagree, an image is out of range or sigma <= 0.
+Eigen::VectorXd log_area_ratio(const TriMesh& mesh, const MatrixXfR& sample_maps, const std::vector<int>& map,
+                               bool orientation_reversing, double sigma);
+/// The area asymmetry of every symmetry of a detection (index as result.symmetries; the
+/// identity's is 0): A_k(v) = ½ [ℓ_k(v) − ℓ_k⁻¹(g_k(v))], ℓ the log_area_ratio and k⁻¹ the
+/// inverse from the group (GroupStructure::inverse; k itself where there is none). The true log-Jacobian
+/// of an isometry's inverse at g(v) is minus that at v; the bias of a snapped map is the same
+/// on both sides, so the difference keeps the one and cancels the other. A > 0: the part
+/// around v is the larger of the pair; A(g(v)) = −A(v) for a reflection. Uses the result's
+/// sample maps when they fit the mesh (128 farthest-point samples otherwise).
+std::vector<Eigen::VectorXd> area_asymmetries(const GeodesicSolver& solver, const SymmetryResult& result,
+                                              const AreaAsymmetryOptions& options = {});
+
 /// Vertices where a dense self-map turns the wrong way: most of their faces' image triangles
 /// keep the orientation (reversing = true, a reflection) or reverse it (reversing = false).
 /// Faces whose corners share an image do not vote. \param[out] wrong_faces  may be null

@@ -310,6 +310,17 @@ ReportResult write_report(const std::string& dir_string, const ReportOptions& op
           for (float x : a) asym_max = std::max(asym_max, double(x));
           data["asymmetry"] = float_array(a);
         }
+        // The signed area asymmetry (detect writes it from this version on).
+        if (s.contains("area_asymmetry") && s["area_asymmetry"].contains("file")) {
+          const fs::path area_file = dir / s["area_asymmetry"]["file"].get<std::string>();
+          if (fs::is_regular_file(area_file, ec)) {
+            const std::vector<float> area = read_float_file(area_file);
+            if (int(area.size()) != n)
+              throw InvalidInput(area_file.string() + ": " + std::to_string(area.size()) + " values for a mesh of " +
+                                 std::to_string(n) + " vertices");
+            data["area"] = float_array(area);
+          }
+        }
         // A reflection's fixed curve, as segment end points for the viewer.
         if (s.contains("fixed_curve") && s["fixed_curve"].contains("file")) {
           const fs::path curve_file = dir / s["fixed_curve"]["file"].get<std::string>();
@@ -459,6 +470,7 @@ PngResult write_report_pngs(const std::string& dir_string, const PngOptions& opt
       shots.push_back({"symmetry_" + std::to_string(k) + ".png",
                        "shot=viewer&mode=correspondence&symmetry=" + std::to_string(k)});
     if (syms > 1) shots.push_back({"asymmetry_1.png", "shot=viewer&mode=asymmetry&symmetry=1"});
+    if (syms > 1) shots.push_back({"area_1.png", "shot=viewer&mode=area&symmetry=1"});
     if (syms > 1 && meta_doc.contains("regions"))
       shots.push_back({"regions_1.png", "shot=viewer&mode=regions&symmetry=1"});
     if (meta_doc.contains("partial") && !meta_doc["partial"]["points"].empty())

@@ -221,6 +221,14 @@ try {
       check(third.hash !== second.hash, 'the asymmetry heat map differs from the correspondence colours');
       check(await page.$('#colorbar .ramp') !== null, 'the heat map has a colour bar');
       await page.screenshot({ path: join(out, 'screenshots', `${rep.name}-asymmetry.png`) });
+      // The signed area asymmetry: a mode of its own, drawn with a colour bar running through 0.
+      await page.selectOption('#mode-select', 'area');
+      await page.waitForFunction(() => document.body.dataset.state === 'ready' && document.body.dataset.mode === 'area');
+      const fourth = await page.evaluate(() => window.isosymViewer.pixels());
+      check(fourth.fraction > 0.03 && fourth.hash !== third.hash, 'the signed area asymmetry is drawn, unlike the local asymmetry');
+      const ticks = await page.$$eval('#colorbar .ticks span', (t) => t.map((e) => Number(e.textContent)));
+      check(ticks.length === 3 && ticks[0] === -ticks[2] && ticks[1] === 0, `the area colour bar is centred on 0 (${ticks})`);
+      await page.screenshot({ path: join(out, 'screenshots', `${rep.name}-area.png`) });
     }
     check(await page.$('#cayley-table') !== null, 'Cayley table shown');
     const groupName = await page.$eval('#group-name', (e) => e.textContent).catch(() => '');

@@ -40,6 +40,15 @@ for s in r["symmetries"]:
     # the share of vertices that land exactly on some exact symmetry's image, best match
     best = max(np.mean(m == np.asarray(e)) for e in exact)
     check(best > 0.5, "%s agrees with an exact symmetry on %.0f%% of vertices" % (s["kind"], 100 * best))
+# The signed area asymmetry: one value per vertex, zero for the identity, small on the symmetric pentapus.
+area_max = max(np.abs(s["area_asymmetry"]).max() for s in r["symmetries"])
+check(all(s["area_asymmetry"].shape == (n,) for s in r["symmetries"]) and not r["symmetries"][0]["area_asymmetry"].any()
+      and area_max < 0.05, "area asymmetry per vertex, at most %.4f on the pentapus" % area_max)
+try:
+    isosym.detect(V, F, area_radius=0)
+    check(False, "area_radius=0 rejected")
+except ValueError as e:
+    check("area_radius" in str(e), "area_radius=0 rejected: %s" % e)
 kinds = sorted(s["kind"] for s in r["symmetries"])
 check(kinds.count("reflection") == 5 and kinds.count("rotation") == 4, "5 reflections, 4 rotations: %s" % kinds)
 

@@ -72,8 +72,11 @@ app.append(layout);
 // Controls.
 const modes = [];
 if (symmetries.length) modes.push(['correspondence', 'Correspondence'], ['asymmetry', 'Local asymmetry']);
+if (symmetries.some((s) => s.area_asymmetry)) modes.push(['area', 'Area asymmetry (signed)']);
 if (symmetries.length && meta.regions) modes.push(['regions', 'Paired regions']);
 if (parts.length) modes.push(['membership', 'Part membership'], ['partmap', 'Partial correspondence']);
+// The modes that show one symmetry (the symmetry selector applies to them).
+const SYMMETRY_MODES = new Set(['correspondence', 'asymmetry', 'area', 'regions']);
 const modeSelect = h('select', { id: 'mode-select' },
   ...modes.map(([v, label]) => h('option', { value: v, text: label })));
 const symSelect = h('select', { id: 'symmetry-select' },
@@ -291,7 +294,7 @@ async function update() {
   document.body.dataset.state = 'loading';
   const symCtl = document.getElementById('symmetry-control');
   const partCtl = document.getElementById('part-control');
-  const usesSym = state.mode === 'correspondence' || state.mode === 'asymmetry' || state.mode === 'regions';
+  const usesSym = SYMMETRY_MODES.has(state.mode);
   if (symCtl) symCtl.style.display = usesSym ? '' : 'none';
   if (partCtl) partCtl.style.display = usesSym ? 'none' : '';
   highlightRows();
@@ -354,6 +357,20 @@ async function update() {
         colorbar.replaceChildren(h('div', { class: 'note',
           text: `Mean distortion ${fmt(s.distortion_mean)}, max ${fmt(s.distortion_max)} (fractions of the diameter). ` +
             'Points of matching colour correspond under the selected symmetry.' + halvesNote(s.fixed_curve) }));
+      } else if (state.mode === 'area') {
+        // Signed: red where the part is larger than its image, blue where smaller, light at 0.
+        const a = data.area ? decode(data.area) : new Float32Array(view.n);
+        // Full scale at least ±0.05 (5% of area): a near-symmetric shape stays near neutral
+        // instead of its noise being stretched over the whole ramp.
+        let hi = 0.05;
+        for (let v = 0; v < a.length; ++v) hi = Math.max(hi, Math.abs(a[v]));
+        setColors((v, rgb) => {
+          const c = ramp(HEAT_STOPS, 0.5 + 0.5 * a[v] / hi);
+          rgb[0] = c[0]; rgb[1] = c[1]; rgb[2] = c[2];
+        });
+        caption.textContent = `${symmetryName(k)}: signed area asymmetry (red: larger than its image)`;
+        showColorbar('log(area / image area), made odd under the symmetry (scale of this symmetry, at least ±0.05)', -hi, hi,
+          '0.26 ≈ 30% more area than the mirror part; a part and its image read opposite values.');
       } else {
         const a = data.asymmetry ? decode(data.asymmetry) : new Float32Array(view.n);
         let hi = 0;
@@ -429,7 +446,7 @@ function highlightRows() {
 function selectSymmetry(k) {
   state.symmetry = k;
   symSelect.value = String(k);
-  if (state.mode !== 'correspondence' && state.mode !== 'asymmetry' && state.mode !== 'regions') {
+  if (!SYMMETRY_MODES.has(state.mode)) {
     state.mode = 'correspondence';
     modeSelect.value = state.mode;
   }
