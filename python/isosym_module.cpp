@@ -143,10 +143,16 @@ PYBIND11_MODULE(isosym, m) {
     }
   });
 
-  m.def("read_mesh", [](const std::string& path) {
-    const TriMesh mesh = read_mesh(path);
+  m.def("read_mesh", [](const std::string& path, bool weld, bool triangulate, bool largest_component) {
+    ReadMeshOptions o;
+    o.weld = weld;
+    o.triangulate = triangulate;
+    o.validation.largest_component = largest_component;
+    const TriMesh mesh = read_mesh(path, o);
     return py::make_tuple(mesh.V(), mesh.F());
-  }, py::arg("path"), "Reads and validates an OFF, PLY or OBJ mesh: returns (V, F).");
+  }, py::arg("path"), py::arg("weld") = false, py::arg("triangulate") = false, py::arg("largest_component") = false,
+        "Reads and validates an OFF, PLY, OBJ or STL mesh (as the CLI's --weld, --triangulate, "
+        "--largest-component): returns (V, F).");
 
   m.def("write_mesh", [](const std::string& path, const MatrixV& V, const MatrixF& F) { write_mesh(path, V, F); },
         py::arg("path"), py::arg("V"), py::arg("F"), "Writes a mesh (format from the extension).");

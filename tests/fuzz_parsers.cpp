@@ -11,7 +11,9 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <iostream>
@@ -119,6 +121,18 @@ std::string mutate(std::string s, std::mt19937& rng, const std::string& ext) {
           const std::string key = rng() % 2 ? "element vertex" : "element face";
           const size_t b = s.find(key);
           if (b != std::string::npos) s.replace(b, s.find('\n', b) - b, lines[pick(rng, 6)]);
+        } else if (ext == ".stl") {
+          // a binary triangle count, or an ascii facet of odd corners or values
+          static const std::uint32_t counts[] = {0, 1, 7, 9, 0xffffffffu, 0x7fffffffu};
+          static const char* facets[] = {"facet normal 0 0 0\nouter loop\nvertex nan 0 0\n",
+                                         "facet\nvertex 1 2\nendfacet\n", "endfacet\n",
+                                         "facet\nvertex 1e999 0 0\nvertex 0 0 0\nvertex 0 1 0\nendfacet\n"};
+          if (s.size() >= 84 && s.compare(0, 5, "solid") == 0 && s.find("facet") == std::string::npos) {
+            const std::uint32_t n = counts[pick(rng, 6)];
+            std::memcpy(&s[80], &n, 4);
+          } else {
+            s.insert(pick(rng, s.size() + 1), facets[pick(rng, 4)]);
+          }
         } else {
           s.insert(pick(rng, s.size() + 1), "\nf 99999999999 1 2\n");
         }
@@ -149,6 +163,13 @@ std::string base_file(const TempDir& dir, const std::string& name, bool ascii) {
     return "<svg xmlns=\"http://www.w3.org/2000/svg\">\n<!-- outline -->\n"
            "<path d=\"M 0,0 L 2 0 l 0 1.5 H 1 v 0.5 L 0 2 z\"/>\n"
            "<polygon points=\"0,0 1,0 1,1\"/>\n</svg>\n";
+  if (name == "ascii.stl" || name == "binary.stl") {
+    MatrixV V(6, 3);
+    V << 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1;
+    MatrixF F(8, 3);
+    F << 0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5;
+    return name == "ascii.stl" ? iotest::stl_ascii(V, F) : iotest::stl_binary(V, F);
+  }
   if (name == "normals.obj") {
     std::string s = "# MeshLab-style\n";
     const char* v[] = {"1 0 0", "-1 0 0", "0 1 0", "0 -1 0", "0 0 1", "0 0 -1"};
@@ -240,6 +261,7 @@ void fuzz_format(const std::string& name, bool ascii, unsigned seed) {
     options.triangulate = rng() % 2;
     options.validation.remove_degenerate = rng() % 2;
     options.validation.largest_component = rng() % 2;
+    options.weld = rng() % 2;
     const auto start = std::chrono::steady_clock::now();
     try {
       const TriMesh m = read(path, options);
@@ -283,6 +305,8 @@ TEST(FuzzParsers, PlyBinary) { fuzz_format("m.ply", false, 3); }
 TEST(FuzzParsers, Obj) { fuzz_format("m.obj", true, 4); }
 TEST(FuzzParsers, ObjWithNormals) { fuzz_format("normals.obj", true, 5); }
 TEST(FuzzParsers, ColouredOff) { fuzz_format("coff.off", true, 6); }
+TEST(FuzzParsers, StlAscii) { fuzz_format("ascii.stl", true, 10); }
+TEST(FuzzParsers, StlBinary) { fuzz_format("binary.stl", false, 11); }
 TEST(FuzzParsers, OutlineText) { fuzz_format("square.txt", true, 7); }
 TEST(FuzzParsers, OutlineSvg) { fuzz_format("square.svg", true, 8); }
 

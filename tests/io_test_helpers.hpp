@@ -10,9 +10,11 @@
 #include <unistd.h>
 
 #include <cctype>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 namespace isosym::iotest {
@@ -78,6 +80,42 @@ void expect_error(Fn&& fn, std::initializer_list<std::string> needles) {
   } catch (const std::exception& e) {
     ADD_FAILURE() << "wrong exception type: " << e.what();
   }
+}
+
+/// The triangles of (V, F) as an ascii STL (each corner written out, as STL does).
+inline std::string stl_ascii(const MatrixV& V, const MatrixF& F) {
+  std::ostringstream s;
+  s.precision(9);
+  s << "solid test\n";
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    s << " facet normal 0 0 0\n  outer loop\n";
+    for (int k = 0; k < 3; ++k)
+      s << "   vertex " << V(F(f, k), 0) << ' ' << V(F(f, k), 1) << ' ' << V(F(f, k), 2) << '\n';
+    s << "  endloop\n endfacet\n";
+  }
+  s << "endsolid test\n";
+  return s.str();
+}
+
+/// The same as a binary STL (float32, little endian) under an 80-byte `header`, which many
+/// exporters begin with "solid".
+inline std::string stl_binary(const MatrixV& V, const MatrixF& F, const std::string& header = "solid binary") {
+  std::string s = header;
+  s.resize(80, ' ');
+  const auto put = [&](const void* p, size_t n) { s.append(static_cast<const char*>(p), n); };
+  const std::uint32_t n = static_cast<std::uint32_t>(F.rows());
+  put(&n, 4);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const float normal[3] = {0, 0, 0};
+    put(normal, sizeof normal);
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 3; ++c) {
+        const float x = static_cast<float>(V(F(f, k), c));
+        put(&x, 4);
+      }
+    s.append(2, '\0');
+  }
+  return s;
 }
 
 /// Exit code, stdout and stderr of one run of the CLI (ISOSYM_CLI_PATH) with `args`; stderr

@@ -187,3 +187,37 @@ TEST(DetectCli, RequireSymmetryAndBadInput) {
   EXPECT_NE(bad.err.find("error: " + dir.file("bad.off")), std::string::npos) << bad.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("d3/report.json")));
 }
+
+// Meshes as CAD and scanning tools export them: a binary STL (its header starting "solid"), and
+// an OBJ of separate triangles, which needs --weld and says so.
+TEST(DetectCli, ReadsStlAndWeldsSeparateTriangles) {
+  if (std::string(ISOSYM_CLI_PATH).empty()) GTEST_SKIP() << "CLI not built";
+  TempDir dir;
+  const GeneratedShape h = make_humanoid();
+  const std::string stl = iotest::write_raw(dir.file("humanoid.stl"), iotest::stl_binary(h.V, h.F));
+  const CliRun from_stl = run_cli("detect " + stl + " --out " + dir.file("s") + " -q", dir);
+  ASSERT_EQ(from_stl.code, 0) << from_stl.err;
+  const nlohmann::json s = nlohmann::json::parse(from_stl.out);
+  EXPECT_EQ(s["group"], "C2") << from_stl.out;
+  const nlohmann::json report = nlohmann::json::parse(iotest::read_raw(dir.file("s/report.json")));
+  EXPECT_EQ(report["mesh"]["vertices"].get<int>(), h.V.rows());
+
+  MatrixV V(3 * h.F.rows(), 3);
+  MatrixF F(h.F.rows(), 3);
+  for (Eigen::Index f = 0; f < h.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      V.row(3 * f + k) = h.V.row(h.F(f, k));
+      F(f, k) = static_cast<int>(3 * f + k);
+    }
+  const std::string obj = dir.file("triangles.obj");
+  write_mesh(obj, V, F);
+  const CliRun unwelded = run_cli("detect " + obj + " --out " + dir.file("u") + " -q", dir);
+  EXPECT_EQ(unwelded.code, 2);
+  EXPECT_NE(unwelded.err.find("pass --weld"), std::string::npos) << unwelded.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("u/report.json")));
+  const CliRun welded = run_cli("detect " + obj + " --weld --out " + dir.file("w") + " -q", dir);
+  ASSERT_EQ(welded.code, 0) << welded.err;
+  EXPECT_EQ(nlohmann::json::parse(welded.out)["group"], "C2") << welded.out;
+  const nlohmann::json welded_report = nlohmann::json::parse(iotest::read_raw(dir.file("w/report.json")));
+  EXPECT_EQ(welded_report["mesh"]["vertices"].get<int>(), h.V.rows());
+}

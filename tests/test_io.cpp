@@ -78,9 +78,9 @@ TEST(IoReject, MissingFileIsIOError) {
 
 TEST(IoReject, UnknownExtension) {
   TempDir dir;
-  const std::string p = write_raw(dir.file("mesh.stl"), kSquareOff);
-  expect_error<InvalidInput>([&] { read_mesh(p); }, {"mesh.stl", "unknown mesh format"});
-  expect_error<InvalidInput>([&] { read_polygon_soup(p); }, {"mesh.stl", "unknown"});
+  const std::string p = write_raw(dir.file("mesh.gltf"), kSquareOff);
+  expect_error<InvalidInput>([&] { read_mesh(p); }, {"mesh.gltf", "unknown mesh format"});
+  expect_error<InvalidInput>([&] { read_polygon_soup(p); }, {"mesh.gltf", "unknown"});
 }
 
 TEST(IoReject, TruncatedBinaryPly) {
@@ -625,4 +625,95 @@ TEST(IoRealData, EveryOffAndTheConeReadWithDocumentedCounts) {
     ++checked;
   }
   EXPECT_EQ(checked, static_cast<int>(expected.size()));
+}
+
+// ---------------------------------------------------------------------------------------------
+// STL and unwelded meshes.
+
+// STL stores each triangle's corners; CGAL merges them by position, so both encodings read as
+// the welded octahedron (float32 coordinates), a binary file headed "solid" included.
+TEST(IoStl, AsciiAndBinaryReadAsTheWeldedMesh) {
+  TempDir dir;
+  MatrixV V;
+  MatrixF F;
+  octahedron(V, F);
+  const std::vector<std::string> files = {
+      write_raw(dir.file("a.stl"), iotest::stl_ascii(V, F)),
+      write_raw(dir.file("b.stl"), iotest::stl_binary(V, F)),
+      write_raw(dir.file("c.stl"), iotest::stl_binary(V, F, "exported"))};
+  for (const std::string& path : files) {
+    const TriMesh m = read_mesh(path);
+    ASSERT_EQ(m.num_vertices(), 6) << path;
+    ASSERT_EQ(m.num_faces(), 8) << path;
+    // Vertices in order of first appearance: face 0's corners first.
+    for (int k = 0; k < 3; ++k) EXPECT_LT((m.V().row(m.F()(0, k)) - V.row(F(0, k))).norm(), 1e-6) << path;
+    EXPECT_NEAR(m.total_area(), TriMesh(V, F).total_area(), 1e-6) << path;
+  }
+}
+
+TEST(IoStl, MalformedFilesAreRefused) {
+  TempDir dir;
+  MatrixV V;
+  MatrixF F;
+  octahedron(V, F);
+  std::string binary = iotest::stl_binary(V, F, "exported");
+  expect_error<InvalidInput>([&] { read_mesh(write_raw(dir.file("t.stl"), binary.substr(0, 200))); },
+                             {"t.stl", "truncated binary STL", "8 triangles"});
+  std::string nan = binary;
+  const float bad = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(&nan[84 + 50 * 3 + 12 + 4], &bad, 4);  // triangle 3, first corner's y
+  expect_error<InvalidInput>([&] { read_mesh(write_raw(dir.file("n.stl"), nan)); }, {"n.stl", "non-finite", "triangle 3"});
+  std::string zero = binary.substr(0, 84);
+  std::memset(&zero[80], 0, 4);
+  expect_error<InvalidInput>([&] { read_mesh(write_raw(dir.file("z.stl"), zero)); }, {"z.stl", "no faces"});
+  std::string ascii = iotest::stl_ascii(V, F);
+  const size_t at = ascii.find("endloop");
+  std::string quad = ascii;
+  quad.insert(at, "   vertex 0 0 0\n");
+  expect_error<InvalidInput>([&] { read_mesh(write_raw(dir.file("q.stl"), quad)); }, {"q.stl", "facet 0 has 4 vertices"});
+  std::string inf = ascii;
+  inf.replace(inf.find("vertex ") + 7, 1, "inf ");
+  expect_error<InvalidInput>([&] { read_mesh(write_raw(dir.file("i.stl"), inf)); }, {"i.stl", "non-finite", "line 4"});
+  expect_error<InvalidInput>([&] { read_mesh(write_raw(dir.file("s.stl"), "solid x\nendsolid x\n")); },
+                             {"s.stl", "no faces"});
+  expect_error<InvalidInput>([&] { read_mesh(write_raw(dir.file("w.stl"), "hello")); }, {"w.stl", "not an STL"});
+  expect_error<InvalidInput>([&] { read_mesh(write_raw(dir.file("u.stl"), ascii.substr(0, ascii.size() / 2))); },
+                             {"u.stl", "truncated"});
+}
+
+// A mesh written as separate triangles (three fresh vertices each) is no surface until its
+// coincident vertices merge: refused with a hint, read as the mesh itself with weld.
+TEST(IoWeld, SeparateTrianglesNeedWeld) {
+  TempDir dir;
+  MatrixV V;
+  MatrixF F;
+  octahedron(V, F);
+  MatrixV Vs(3 * F.rows(), 3);
+  MatrixF Fs(F.rows(), 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      Vs.row(3 * f + k) = V.row(F(f, k));
+      Fs(f, k) = static_cast<int>(3 * f + k);
+    }
+  // One more triangle that collapses to an edge once merged: dropped.
+  MatrixV Vx(Vs.rows() + 3, 3);
+  Vx << Vs, V.row(0), V.row(0), V.row(1);
+  MatrixF Fx(Fs.rows() + 1, 3);
+  Fx << Fs, static_cast<int>(Vs.rows()), static_cast<int>(Vs.rows()) + 1, static_cast<int>(Vs.rows()) + 2;
+  const std::string path = dir.file("soup.obj");
+  write_mesh(path, Vx, Fx);
+  expect_error<InvalidInput>([&] { read_mesh(path); }, {"soup.obj", "repeat another's position", "--weld"});
+  ReadMeshOptions weld;
+  weld.weld = true;
+  const TriMesh m = read_mesh(path, weld);
+  ASSERT_EQ(m.num_vertices(), 6);
+  ASSERT_EQ(m.num_faces(), 8);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(m.V().row(m.F()(f, k)), V.row(F(f, k)));
+  // A welded mesh is unchanged by weld.
+  const std::string whole = dir.file("whole.off");
+  write_mesh(whole, V, F);
+  const TriMesh same = read_mesh(whole, weld);
+  EXPECT_EQ(same.V(), V);
+  EXPECT_EQ(same.F(), F);
 }

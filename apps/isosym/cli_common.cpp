@@ -9,16 +9,19 @@
 namespace isosym::cli {
 
 void MeshInputOptions::add_to(CLI::App& app, bool mesh_positional) {
-  if (mesh_positional) app.add_option("mesh", path, "Input mesh (OFF, PLY, OBJ; .txt/.svg outline)")->required();
+  if (mesh_positional) app.add_option("mesh", path, "Input mesh (OFF, PLY, OBJ, STL; .txt/.svg outline)")->required();
   app.add_flag("--triangulate", triangulate, "Fan-triangulate polygons with more than 3 corners");
   app.add_flag("--largest-component", largest_component,
                "Keep only the largest connected component");
+  app.add_flag("--weld", weld,
+               "Merge vertices at the same position (a mesh exported as separate triangles); STL always is");
   app.add_flag("-q,--quiet", quiet, "No progress output on stderr");
 }
 
 TriMesh load_mesh(const MeshInputOptions& options, bool allow_components) {
   ReadMeshOptions read;
   read.triangulate = options.triangulate;
+  read.weld = options.weld;
   read.validation.largest_component = options.largest_component;
   read.validation.allow_components = allow_components;
   try {

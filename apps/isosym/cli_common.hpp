@@ -29,6 +29,7 @@ struct MeshInputOptions {
   std::string path;
   bool triangulate = false;
   bool largest_component = false;
+  bool weld = false;
   bool quiet = false;
   void add_to(CLI::App& app, bool mesh_positional = true);
 };

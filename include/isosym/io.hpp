@@ -20,13 +20,17 @@ struct PolygonSoup {
   std::vector<std::vector<int>> polygons;
 };
 
-/// Reads OFF, PLY (ascii, binary little/big endian) or OBJ by extension.
+/// Reads OFF, PLY (ascii, binary little/big endian), OBJ or STL (ascii, binary) by extension.
 /// \throws IOError when the file cannot be opened; InvalidInput when it is empty, truncated,
 ///   of an unknown format or unparsable (message starts with the path).
 PolygonSoup read_polygon_soup(const std::string& path);
 
 struct ReadMeshOptions {
   bool triangulate = false;  ///< fan-triangulate polygons with more than 3 corners
+  /// Merge vertices at exactly the same position (a mesh exported as separate triangles, as
+  /// STL and some OBJ writers do) and drop the faces this leaves with a repeated corner. The
+  /// vertices keep the order of their first appearance. STL files are always merged (CGAL's reader).
+  bool weld = false;
   ValidationOptions validation;
 };
 

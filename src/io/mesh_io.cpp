@@ -16,16 +16,19 @@
 #include <CGAL/IO/OFF.h>
 #include <CGAL/IO/OFF/File_header_OFF.h>
 #include <CGAL/IO/PLY.h>
+#include <CGAL/IO/STL.h>
 #include <CGAL/Simple_cartesian.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
+#include <cstring>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <limits>
+#include <numeric>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -553,6 +556,77 @@ bool known_obj_statement(const std::string& s) {
   return false;
 }
 
+// ---------------------------------------------------------------------------------------------
+// STL. CGAL merges corners by exact position in a std::map, which a NaN coordinate breaks (its
+// ordering is no strict weak order), and it picks ascii by a leading "solid", which many binary
+// exporters also write; after a failed ascii parse it appends a binary parse to what it read.
+// So the format is decided here (binary when the size is 84 + 50 N for the N in the header),
+// every coordinate is checked finite, and a binary header's "solid" is overwritten so CGAL
+// reads the file the one way it is.
+
+float little_endian_float(const std::string& data, size_t at) {
+  float x;
+  std::memcpy(&x, data.data() + at, sizeof x);  // STL is little endian, as this machine
+  return x;
+}
+
+void pre_read_stl(std::string& data, const std::string& path) {
+  const size_t start = data.find_first_not_of(" \t\r\n");
+  const bool says_solid = start != std::string::npos && data.compare(start, 5, "solid") == 0;
+  // Binary when the size fits the count, or when nothing reads as ascii ("solid" without a facet).
+  const bool has_facet = data.find("facet") != std::string::npos;
+  if (data.size() >= 84) {
+    std::uint32_t n = 0;
+    std::memcpy(&n, data.data() + 80, sizeof n);
+    const std::uint64_t expected = 84 + 50 * std::uint64_t(n);
+    if (expected == data.size() || !says_solid || !has_facet) {
+      if (expected > data.size())
+        throw invalid(path, "truncated binary STL: header declares " + std::to_string(n) + " triangles (" +
+                                std::to_string(expected) + " bytes), file holds " + std::to_string(data.size()) +
+                                " bytes");
+      if (n == 0) throw invalid(path, "no faces (binary STL of 0 triangles)");
+      for (std::uint32_t t = 0; t < n; ++t)
+        for (int c = 0; c < 9; ++c)
+          if (!std::isfinite(little_endian_float(data, 84 + 50 * size_t(t) + 12 + 4 * c)))
+            throw invalid(path, "non-finite coordinate (triangle " + std::to_string(t) + ")");
+      data.resize(expected);  // CGAL ignores trailing bytes; so do we, explicitly
+      if (says_solid) data.replace(start, 5, "SOLID");
+      return;
+    }
+  } else if (!says_solid) {
+    throw invalid(path, "not an STL file (no 'solid' keyword and shorter than a binary STL header)");
+  }
+  // ascii: facets of exactly three finite vertices.
+  std::istringstream in(data);
+  std::string line;
+  long line_no = 0, facets = 0, corners = -1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    std::istringstream iss(line);
+    std::string kw;
+    if (!(iss >> kw)) continue;
+    const std::string where = " (line " + std::to_string(line_no) + ")";
+    if (kw == "facet") {
+      if (corners >= 0) throw invalid(path, "facet without endfacet" + where);
+      corners = 0;
+    } else if (kw == "vertex") {
+      if (corners < 0) throw invalid(path, "vertex outside a facet" + where);
+      std::vector<std::string> tokens;
+      for (std::string t; iss >> t;) tokens.push_back(t);
+      if (auto why = check_coordinates(tokens, 0, where)) throw invalid(path, *why);
+      ++corners;
+    } else if (kw == "endfacet") {
+      if (corners != 3)
+        throw invalid(path, "facet " + std::to_string(facets) + " has " + std::to_string(std::max(corners, 0L)) +
+                                " vertices, STL facets have 3" + where);
+      corners = -1;
+      ++facets;
+    }
+  }
+  if (corners >= 0) throw invalid(path, "truncated: facet " + std::to_string(facets) + " has no endfacet");
+  if (facets == 0) throw invalid(path, "no faces (ascii STL without facets)");
+}
+
 std::optional<std::string> diagnose_text(const std::string& data, const std::string& ext,
                                          const Declared* declared) {
   const std::uint64_t offset =
@@ -643,8 +717,8 @@ std::optional<std::string> diagnose_text(const std::string& data, const std::str
 
 PolygonSoup read_polygon_soup(const std::string& path) {
   const std::string ext = io_detail::lower_extension(path);
-  if (ext != ".off" && ext != ".ply" && ext != ".obj")
-    throw invalid(path, "unknown mesh format '" + ext + "' (supported: .off, .ply, .obj)");
+  if (ext != ".off" && ext != ".ply" && ext != ".obj" && ext != ".stl")
+    throw invalid(path, "unknown mesh format '" + ext + "' (supported: .off, .ply, .obj, .stl)");
   const std::uintmax_t file_size = io_detail::checked_file_size(path);
   if (file_size == 0) throw invalid(path, "empty file");
   // The whole file in memory: the OFF keyword may need a rewrite, and diagnostics re-scan it.
@@ -658,7 +732,7 @@ PolygonSoup read_polygon_soup(const std::string& path) {
     data = buffer.str();
   }
 
-  const std::string format = ext == ".off" ? "OFF" : ext == ".ply" ? "PLY" : "OBJ";
+  const std::string format = ext == ".off" ? "OFF" : ext == ".ply" ? "PLY" : ext == ".stl" ? "STL" : "OBJ";
   std::vector<Point> points;
   std::vector<CappedPolygon> polygons;
   std::optional<Declared> declared;
@@ -683,6 +757,10 @@ PolygonSoup read_polygon_soup(const std::string& path) {
       declared = pre_read_ply(data, path);
       std::istringstream in(data);
       ok = CGAL::IO::read_PLY(in, points, polygons, CGAL::parameters::verbose(false));
+    } else if (ext == ".stl") {
+      pre_read_stl(data, path);
+      std::istringstream in(data, std::ios::in | std::ios::binary);
+      ok = CGAL::IO::read_STL(in, points, polygons, CGAL::parameters::verbose(false));
     } else {
       std::istringstream in(data);
       ok = CGAL::IO::read_OBJ(in, points, polygons, CGAL::parameters::verbose(false));
@@ -700,6 +778,7 @@ PolygonSoup read_polygon_soup(const std::string& path) {
   }
 
   if (!ok) {
+    if (ext == ".stl") throw invalid(path, "could not parse STL (malformed or truncated file)");
     if (ext == ".obj" || !declared->binary) {
       const auto why = diagnose_text(data, ext, declared ? &*declared : nullptr);
       if (why) throw invalid(path, *why);
@@ -743,13 +822,60 @@ PolygonSoup read_polygon_soup(const std::string& path) {
   return soup;
 }
 
+namespace {
+
+// For each vertex, the first vertex at exactly its position (itself when none comes before).
+std::vector<int> first_at_same_position(const MatrixV& V) {
+  std::vector<int> order(V.rows());
+  std::iota(order.begin(), order.end(), 0);
+  const auto less = [&](int a, int b) {
+    for (int c = 0; c < 3; ++c)
+      if (V(a, c) != V(b, c)) return V(a, c) < V(b, c);
+    return a < b;
+  };
+  std::sort(order.begin(), order.end(), less);
+  std::vector<int> first(V.rows());
+  for (size_t i = 0; i < order.size(); ++i)
+    first[order[i]] = i > 0 && V.row(order[i]) == V.row(order[i - 1]) ? first[order[i - 1]] : order[i];
+  return first;
+}
+
+// Merges coincident vertices (ReadMeshOptions::weld): new indices in order of first appearance,
+// faces left with a repeated corner dropped.
+void weld_soup(PolygonSoup& soup) {
+  const std::vector<int> first = first_at_same_position(soup.V);
+  std::vector<int> index(first.size(), -1);
+  int kept = 0;
+  for (size_t v = 0; v < first.size(); ++v)
+    if (first[v] == static_cast<int>(v)) index[v] = kept++;
+  MatrixV V(kept, 3);
+  for (size_t v = 0; v < first.size(); ++v)
+    if (index[v] >= 0) V.row(index[v]) = soup.V.row(v);
+  std::vector<std::vector<int>> polygons;
+  polygons.reserve(soup.polygons.size());
+  for (auto p : soup.polygons) {
+    for (int& i : p) i = index[first[i]];
+    std::vector<int> sorted = p;
+    std::sort(sorted.begin(), sorted.end());
+    if (std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end()) polygons.push_back(std::move(p));
+  }
+  soup.V = std::move(V);
+  soup.polygons = std::move(polygons);
+}
+
+}  // namespace
+
 TriMesh read_mesh(const std::string& path, const ReadMeshOptions& options) {
   const std::string ext = io_detail::lower_extension(path);
   if (ext == ".txt" || ext == ".svg") return triangulate_outline(read_outline(path), path);
-  if (ext != ".off" && ext != ".ply" && ext != ".obj")
+  if (ext != ".off" && ext != ".ply" && ext != ".obj" && ext != ".stl")
     throw invalid(path, "unknown mesh format '" + ext +
-                            "' (supported: .off, .ply, .obj, .txt and .svg outlines)");
-  const PolygonSoup soup = read_polygon_soup(path);
+                            "' (supported: .off, .ply, .obj, .stl, .txt and .svg outlines)");
+  PolygonSoup soup = read_polygon_soup(path);
+  if (options.weld) {
+    weld_soup(soup);
+    if (soup.polygons.empty()) throw invalid(path, "no faces left after merging coincident vertices");
+  }
   size_t triangles = 0;
   for (size_t f = 0; f < soup.polygons.size(); ++f) {
     const size_t corners = soup.polygons[f].size();
@@ -774,7 +900,19 @@ TriMesh read_mesh(const std::string& path, const ReadMeshOptions& options) {
       F(r, 1) = p[k];
       F(r, 2) = p[k + 1];
     }
-  return validate_mesh(soup.V, F, path, options.validation);
+  try {
+    return validate_mesh(soup.V, F, path, options.validation);
+  } catch (const InvalidInput& e) {
+    // Separate triangles (an unwelded export) fail as thousands of components or a repeated
+    // corner: say so and how to read them.
+    if (options.weld) throw;
+    const std::vector<int> first = first_at_same_position(soup.V);
+    size_t repeated = 0;
+    for (size_t v = 0; v < first.size(); ++v) repeated += first[v] != static_cast<int>(v);
+    if (repeated == 0) throw;
+    throw InvalidInput(std::string(e.what()) + "; " + std::to_string(repeated) +
+                       " vertices repeat another's position: pass --weld to merge them");
+  }
 }
 
 }  // namespace isosym

@@ -113,6 +113,19 @@ with tempfile.TemporaryDirectory() as tmp:
     isosym.write_mesh(path, V, F)
     V2, F2 = isosym.read_mesh(path)
     check(np.allclose(V, V2, atol=1e-6) and np.array_equal(F, F2), "write_mesh / read_mesh round trip")
+    # Separate triangles (as an STL-style export writes them) read only with weld=True.
+    soup = os.path.join(tmp, "soup.obj")
+    isosym.write_mesh(soup, V[F.reshape(-1)], np.arange(3 * len(F), dtype=np.int32).reshape(-1, 3))
+    try:
+        isosym.read_mesh(soup)
+        check(False, "separate triangles refused without weld")
+    except ValueError as err:
+        check("--weld" in str(err), "separate triangles refused, with the hint: %s" % str(err)[-60:])
+    Vw, Fw = isosym.read_mesh(soup, weld=True)
+    check(len(Vw) == len(V) and len(Fw) == len(F) and abs(np.linalg.norm(np.cross(
+        Vw[Fw[:, 1]] - Vw[Fw[:, 0]], Vw[Fw[:, 2]] - Vw[Fw[:, 0]]), axis=1).sum() - np.linalg.norm(np.cross(
+        V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1).sum()) < 1e-9,
+        "read_mesh(weld=True): %d vertices, %d faces" % (len(Vw), len(Fw)))
     bad = os.path.join(tmp, "bad.off")
     with open(bad, "w") as f:
         f.write("OFF\n3 1 0\n0 0 0\n1 0 0\n")
