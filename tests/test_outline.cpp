@@ -126,7 +126,27 @@ TEST(OutlineMesh, RejectsBadPolygons) {
         triangulate_outline(polygon({{0, 0}, {2, 0}, {2, 1.5}, {1, 4.3e10}, {0, 2}}), "spike",
                             coarse);
       },
-      {"spike", "needs more than"});
+      {"spike", "too thin"});
+  // Slivers that crashed CGAL's mesher (2 x 10^8) or stalled it for minutes (2 x 10^10; a fuzz
+  // mutant), and ones that run into the vertex budget instead (10^5, 5 x 10^6).
+  for (double length : {1e8, 1.1e10})
+    expect_error<InvalidInput>([&] { triangulate_outline(polygon({{0, 0}, {2, 0}, {2, length}}), "sliver"); },
+                               {"sliver", "too thin"});
+  for (double length : {1e5, 5e6})
+    expect_error<InvalidInput>([&] { triangulate_outline(polygon({{0, 0}, {2, 0}, {2, length}}), "strip"); },
+                               {"strip", "needs more than"});
+  // Points closer than double precision can split: an edge of 2e-319 (a fuzz mutant that
+  // stalled the mesher) and a corner 1e-12 from another edge.
+  expect_error<InvalidInput>(
+      [&] { triangulate_outline(polygon({{0, 0}, {2.1e-319, 0}, {2, 1.5}, {1, 1}, {0, 2}}), "short"); },
+      {"short", "points 0 and 1 are closer than 1e-9"});
+  expect_error<InvalidInput>(
+      [&] { triangulate_outline(polygon({{0, 0}, {2, 0}, {2, 2}, {1, 1e-12}, {0, 2}}), "pinch"); },
+      {"pinch", "point 3 lies closer than 1e-9 of its size to edge 0-1"});
+  // A thin spike on a body is no sliver: the budget stops it.
+  expect_error<InvalidInput>(
+      [&] { triangulate_outline(polygon({{0, 0}, {1, 0}, {1, 0.5 - 1e-8}, {2, 0.5}, {1, 0.5 + 1e-8}, {1, 1}, {0, 1}}), "thorn"); },
+      {"thorn", "needs more than"});
   OutlineMeshOptions tiny;
   tiny.size_bound = 1e-6;
   expect_error<InvalidInput>(

@@ -17,6 +17,7 @@
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -140,6 +141,36 @@ TriMesh triangulate_outline(const std::vector<Eigen::Vector2d>& outline, const s
   }
   // Simple and not collinear, but possibly a sliver far below double precision.
   if (!(std::abs(area) > 1e-12 * diameter * diameter)) throw invalid(name, "outline has zero area");
+  // A sliver: its mean width area / diameter is below 1e-7 of its length, so triangles within
+  // the angle bound number over 10^7 (past kMaxOutlineVertices), and CGAL's inexact
+  // constructions crash or stall on it (a 2 x 10^8 triangle segfaulted, 2 x 10^10 ran for
+  // minutes between two vertex-count checks).
+  if (std::abs(area) < 1e-7 * diameter * diameter) {
+    char ratio[32];
+    std::snprintf(ratio, sizeof ratio, "%.2g", std::abs(area) / (diameter * diameter));
+    throw invalid(name, std::string("outline is too thin to mesh (area ") + ratio +
+                            " of its diameter squared, below 1e-7: a sliver far thinner than it is long)");
+  }
+
+  // Points closer than 1e-9 of the outline's size (an edge, or a corner by another edge) make
+  // CGAL's inexact constructions split an edge into itself without end: a fuzz mutant with a
+  // 2e-319 edge stalled one refinement step for minutes. The clearance test is O(n^2), so it
+  // runs for outlines of up to 5000 points; the edge test always.
+  {
+    const double tiny = 1e-9 * diameter, tiny2 = tiny * tiny;
+    const size_t n = P.size();
+    for (size_t i = 0; i < n; ++i)
+      if (CGAL::squared_distance(P[i], P[(i + 1) % n]) < tiny2)
+        throw invalid(name, "outline points " + std::to_string(i) + " and " + std::to_string((i + 1) % n) +
+                                " are closer than 1e-9 of its size (remove the near-duplicate point)");
+    for (size_t i = 0; i < n && n <= 5000; ++i)
+      for (size_t j = 0; j < n; ++j) {
+        if (j == i || (j + 1) % n == i) continue;  // the edges at point i
+        if (CGAL::squared_distance(P[i], K::Segment_2(P[j], P[(j + 1) % n])) < tiny2)
+          throw invalid(name, "outline point " + std::to_string(i) + " lies closer than 1e-9 of its size to edge " +
+                                  std::to_string(j) + "-" + std::to_string((j + 1) % n));
+      }
+  }
 
   const double size = options.size_bound * diameter;
   // Each equilateral triangle of edge `size` covers sqrt(3)/4 size^2.
