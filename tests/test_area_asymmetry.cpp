@@ -138,4 +138,6 @@ TEST(AreaAsymmetry, RejectsBadInput) {
   AreaAsymmetryOptions bad;
   bad.radius_factor = -1;
   EXPECT_THROW(area_asymmetries(solver, r, bad), InvalidInput);
+  EXPECT_THROW(summarize_asymmetry(solver, r, 3, Eigen::VectorXd::Zero(mesh.num_vertices())), InvalidInput);
+  EXPECT_THROW(summarize_asymmetry(solver, r, 0, Eigen::VectorXd::Zero(4)), InvalidInput);
 }

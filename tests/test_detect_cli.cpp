@@ -2,6 +2,7 @@
 // `isosym detect`: report.json and the files it names, the parameters actually used, exit codes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -220,4 +221,50 @@ TEST(DetectCli, ReadsStlAndWeldsSeparateTriangles) {
   EXPECT_EQ(nlohmann::json::parse(welded.out)["group"], "C2") << welded.out;
   const nlohmann::json welded_report = nlohmann::json::parse(iotest::read_raw(dir.file("w/report.json")));
   EXPECT_EQ(welded_report["mesh"]["vertices"].get<int>(), h.V.rows());
+}
+
+// `isosym asymmetry`: one row per mesh. The humanoid with a stretched arm reads more asymmetric
+// than the exact one by every figure, and is named the most asymmetric; a bad mesh anywhere in
+// the list stops the run before any work, with nothing written.
+TEST(AsymmetryCli, TablesTheStretchedArmAgainstTheSymmetricHumanoid) {
+  if (std::string(ISOSYM_CLI_PATH).empty()) GTEST_SKIP() << "CLI not built";
+  TempDir dir;
+  const GeneratedShape plain = make_humanoid();
+  HumanoidOptions options;
+  options.stretch_left_arm = 1.3;
+  const GeneratedShape arm = make_humanoid(options);
+  const std::string a = dir.file("plain.off"), b = dir.file("arm.ply");
+  write_mesh(a, plain.V, plain.F);
+  write_mesh(b, arm.V, arm.F);
+  const CliRun run = run_cli("asymmetry " + a + " " + b + " --csv " + dir.file("t.csv") + " -q", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_TRUE(run.err.empty()) << run.err;  // -q: no progress
+  const nlohmann::json out = nlohmann::json::parse(run.out);
+  ASSERT_EQ(out["shapes"].size(), 2u);
+  const nlohmann::json &p = out["shapes"][0], &s = out["shapes"][1];
+  for (const nlohmann::json* row : {&p, &s}) {
+    EXPECT_EQ((*row)["found"], true) << row->dump();
+    EXPECT_EQ((*row)["kind"], "reflection") << row->dump();
+  }
+  std::printf("plain: area %.4f, global %.4f, halves %.5f; stretched: area %.4f, global %.4f, halves %.5f\n",
+              p["area_asymmetry_mean_abs"].get<double>(), p["global_asymmetry"].get<double>(),
+              p["halves_imbalance"].get<double>(), s["area_asymmetry_mean_abs"].get<double>(),
+              s["global_asymmetry"].get<double>(), s["halves_imbalance"].get<double>());
+  EXPECT_GT(s["area_asymmetry_mean_abs"].get<double>(), 5 * p["area_asymmetry_mean_abs"].get<double>());
+  EXPECT_GT(s["local_asymmetry_mean"].get<double>(), 2 * p["local_asymmetry_mean"].get<double>());
+  EXPECT_GT(s["halves_imbalance"].get<double>(), 10 * p["halves_imbalance"].get<double>());
+  EXPECT_LT(s["area_asymmetry_max_position"][0].get<double>(), -0.3);  // on the stretched arm (-x)
+  EXPECT_EQ(out["summary"]["most_asymmetric"], b);
+  EXPECT_EQ(out["summary"]["found"], 2);
+  const std::string table = iotest::read_raw(dir.file("t.csv"));
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 3) << table;
+  EXPECT_EQ(table.rfind("mesh,vertices,group,found,symmetry,kind,", 0), 0u) << table;
+  EXPECT_NE(table.find(b + ","), std::string::npos) << table;
+
+  iotest::write_raw(dir.file("bad.off"), "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
+  const CliRun bad = run_cli("asymmetry " + a + " " + dir.file("bad.off") + " --csv " + dir.file("u.csv") + " -q", dir);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("bad.off"), std::string::npos) << bad.err;
+  EXPECT_TRUE(bad.out.empty()) << bad.out;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("u.csv")));
 }

@@ -345,6 +345,18 @@ TEST(RegionAsymmetry, StretchedArmIsTheLargerOfItsPair) {
   EXPECT_NEAR(rest.area + left.area + right.area, 1.0, 1e-9);
   EXPECT_GT(left.asymmetry_mean, 2 * rest.asymmetry_mean);
   EXPECT_GT(right.asymmetry_mean, 2 * rest.asymmetry_mean);
+  // The signed area asymmetry over each region: the stretched arm larger than its image, its
+  // partner smaller, the rest balanced.
+  const GeodesicSolver solver(mesh);
+  const std::vector<RegionPair> signed_pairs =
+      region_asymmetry(mesh, s.map, h.labels, s.local_asymmetry, area_asymmetries(solver, r)[1]);
+  std::printf("area asymmetry: rest %.4f, stretched arm %.3f, its partner %.3f\n", signed_pairs[0].area_asymmetry_mean,
+              signed_pairs[1].area_asymmetry_mean, signed_pairs[2].area_asymmetry_mean);
+  EXPECT_GT(signed_pairs[1].area_asymmetry_mean, 0.1);
+  EXPECT_LT(signed_pairs[2].area_asymmetry_mean, 0.0);
+  EXPECT_LT(std::abs(signed_pairs[0].area_asymmetry_mean), 0.02);
+  EXPECT_EQ(pairs[1].area_asymmetry_mean, 0.0);  // not given: 0
+  EXPECT_THROW(region_asymmetry(mesh, s.map, h.labels, s.local_asymmetry, Eigen::VectorXd::Zero(3)), InvalidInput);
   // The exact mirror pairs every vertex: overlap 1. Unlabelled vertices count for no region,
   // and an image that is unlabelled for no partner.
   std::vector<int> partial_labels = h.labels;

@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 
 namespace isosym::cli {
 
@@ -16,6 +17,13 @@ void MeshInputOptions::add_to(CLI::App& app, bool mesh_positional) {
   app.add_flag("--weld", weld,
                "Merge vertices at the same position (a mesh exported as separate triangles); STL always is");
   app.add_flag("-q,--quiet", quiet, "No progress output on stderr");
+}
+
+std::string format_number(double x) {
+  std::ostringstream s;
+  s.precision(9);
+  s << x;
+  return s.str();
 }
 
 TriMesh load_mesh(const MeshInputOptions& options, bool allow_components) {

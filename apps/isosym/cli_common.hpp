@@ -59,6 +59,9 @@ using Colours = Eigen::Matrix<unsigned char, Eigen::Dynamic, 3, Eigen::RowMajor>
 /// as R, G, B), so a symmetry's picture colours vertex v like its image g(v).
 Colours base_colours(const GeodesicSolver& solver, const std::vector<int>& samples);
 
+/// A number with 9 significant digits, for CSV columns.
+std::string format_number(double x);
+
 /// Prints JSON to stdout (2-space indent).
 void print_json(const nlohmann::json& j);
 
@@ -88,6 +91,8 @@ void add_report_command(CLI::App& app);
 void add_space_command(CLI::App& app);
 /// Registers `demo` (pentapus and posed humanoid: detect, space, report).
 void add_demo_command(CLI::App& app);
+/// `isosym asymmetry`: one row of asymmetry figures per mesh (cmd_asymmetry.cpp).
+void add_asymmetry_command(CLI::App& app);
 /// Writes the report of `dir` (and its PNG pictures with `png`); returns a JSON summary.
 nlohmann::json make_report(const std::string& dir, bool png, const std::string& viewer_dir = "");
 

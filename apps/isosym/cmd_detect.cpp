@@ -132,6 +132,7 @@ void add_detect_commands(CLI::App& app) {
     const GeodesicSolver solver(mesh);
     const auto base = base_colours(solver, r.samples);
     const double sqrt_area = std::sqrt(mesh.total_area());
+    const std::vector<Eigen::VectorXd> area = area_asymmetries(solver, r, *area_options);
     const size_t given_seeds = seeds.size();
     PairedRegions paired;
     if (!labels.empty() || !seeds.empty()) {
@@ -139,7 +140,7 @@ void add_detect_commands(CLI::App& app) {
       po.labels = labels;
       po.seeds = seeds;
       po.pair_seeds = *pair_seeds;
-      paired = paired_regions(solver, r, po);
+      paired = paired_regions(solver, r, po, area);
       seeds = paired.seeds;
       labels = paired.labels;
       if (*pair_seeds) write_index_file((fs::path(*out) / "region_seeds.txt").string(), seeds);
@@ -235,7 +236,6 @@ void add_detect_commands(CLI::App& app) {
       curve_maps = solver.distance_matrix(curve_samples);
     // The samples' covering radius (a baseline's result may not carry it).
     const double curve_radius = r.covering_radius > 0 ? r.covering_radius : curve_maps.colwise().minCoeff().maxCoeff();
-    const std::vector<Eigen::VectorXd> area = area_asymmetries(solver, r, *area_options);
     nlohmann::json list = nlohmann::json::array();
     for (size_t k = 0; k < r.symmetries.size(); ++k) {
       const Symmetry& s = r.symmetries[k];
@@ -278,7 +278,8 @@ void add_detect_commands(CLI::App& app) {
                            {"partner_area", p.partner_area},
                            {"area_ratio", p.area_ratio},
                            {"asymmetry_mean", p.asymmetry_mean / r.diameter},
-                           {"asymmetry_mean_raw", p.asymmetry_mean}});
+                           {"asymmetry_mean_raw", p.asymmetry_mean},
+                           {"area_asymmetry_mean", p.area_asymmetry_mean}});
         list.back()["regions"] = pairs;
       }
       if (s.kind == "rotation") {

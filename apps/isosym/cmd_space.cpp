@@ -16,13 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string format_number(double x) {
-  std::ostringstream s;
-  s.precision(9);
-  s << x;
-  return s.str();
-}
-
 // Known symmetries from a detect report in `dir` for this mesh (empty if none fits).
 bool load_detected(const fs::path& dir, int n, std::vector<std::vector<int>>& maps,
                    std::vector<std::string>& names) {

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("isosym 0.1.0"));
   add_mesh_commands(app);
   add_detect_commands(app);
+  add_asymmetry_command(app);
   add_eval_commands(app);
   add_eval_dataset_command(app);
   add_report_command(app);

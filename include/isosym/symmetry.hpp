@@ -243,15 +243,20 @@ struct RegionPair {
   double partner_area = 0;    ///< the partner region's area, fraction of the total
   double area_ratio = 0;      ///< area / partner_area (> 1: this region is the larger)
   double asymmetry_mean = 0;  ///< area-weighted mean of the local asymmetry over the region
+  /// Area-weighted mean of the signed area asymmetry (area_asymmetries) over the region:
+  /// > 0 when the region is larger than its image; 0 without.
+  double area_asymmetry_mean = 0;
 };
 /// Every region (vertices sharing a non-negative label) paired with the region its image falls
 /// in, by vertex areas. A vertex whose image is unlabelled counts for no partner.
 /// \param labels  one per vertex, negative = unlabelled
 /// \param local_asymmetry  per vertex (Symmetry::local_asymmetry), or empty (means reported 0)
+/// \param area_asymmetry   per vertex (area_asymmetries), or empty (means reported 0)
 /// \throws InvalidInput when the sizes disagree or an image is out of range.
 std::vector<RegionPair> region_asymmetry(const TriMesh& mesh, const std::vector<int>& map,
                                          const std::vector<int>& labels,
-                                         const Eigen::VectorXd& local_asymmetry = {});
+                                         const Eigen::VectorXd& local_asymmetry = {},
+                                         const Eigen::VectorXd& area_asymmetry = {});
 
 /// Seeds closed under self-maps, for regions that pair: each seed's image under each map joins
 /// the list (after the given seeds, which keep their order and so their labels) unless it lies
@@ -282,8 +287,10 @@ struct PairedRegions {
 /// region paired with the region its image falls in.
 /// 	hrows InvalidInput when both or neither of labels and seeds are given, on pair_seeds without
 ///         seeds, or when labels, seeds or maps do not fit the mesh.
+/// \param area_asymmetry  per symmetry, as area_asymmetries returns it, or empty (means reported 0)
 PairedRegions paired_regions(const GeodesicSolver& solver, const SymmetryResult& result,
-                             const PairedRegionsOptions& options);
+                             const PairedRegionsOptions& options,
+                             const std::vector<Eigen::VectorXd>& area_asymmetry = {});
 
 /// Signed local area asymmetry (which side is the larger), the log-Jacobian of a left-right
 /// map that morphometry uses: per vertex, the log of the area of a Gaussian neighbourhood over
@@ -316,6 +323,26 @@ Eigen::VectorXd log_area_ratio(const TriMesh& mesh, const MatrixXfR& sample_maps
 /// sample maps when they fit the mesh (128 farthest-point samples otherwise).
 std::vector<Eigen::VectorXd> area_asymmetries(const GeodesicSolver& solver, const SymmetryResult& result,
                                               const AreaAsymmetryOptions& options = {});
+
+/// One symmetry's asymmetry in a few numbers, for a table over many shapes (`isosym asymmetry`):
+/// lengths over the diameter, areas as fractions of the total.
+struct AsymmetrySummary {
+  int symmetry = -1;                  ///< index in SymmetryResult::symmetries
+  std::string kind;
+  double distortion_mean = 0;         ///< Eq. 8 over sample pairs, mean form
+  double global_asymmetry = 0;        ///< Sec. 2.5, the paper's max form
+  double local_asymmetry_mean = 0;    ///< area-weighted mean of Symmetry::local_asymmetry
+  double area_asymmetry_mean_abs = 0; ///< area-weighted mean of |A| (area_asymmetries)
+  double area_asymmetry_p95 = 0;      ///< 95th percentile of |A| over the vertices
+  double area_asymmetry_max = 0;      ///< max of A (the part most larger than its image)
+  int area_asymmetry_max_vertex = -1;
+  /// Reflections: |a+ − a−| / (a+ + a−) of the fixed curve's two halves (0 for a mirror); -1 otherwise.
+  double halves_imbalance = -1;
+};
+/// The summary of symmetry k of a detection; area_asymmetry is its area_asymmetries entry.
+/// \throws InvalidInput when k is out of range or the sizes disagree.
+AsymmetrySummary summarize_asymmetry(const GeodesicSolver& solver, const SymmetryResult& result, int k,
+                                     const Eigen::VectorXd& area_asymmetry);
 
 /// Vertices where a dense self-map turns the wrong way: most of their faces' image triangles
 /// keep the orientation (reversing = true, a reflection) or reverse it (reversing = false).

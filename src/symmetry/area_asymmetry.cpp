@@ -89,7 +89,7 @@ Eigen::VectorXd log_area_ratio_with(const TriMesh& mesh, const NeighbourhoodWeig
   Eigen::VectorXd per_sample(w.area.size());
   // An image that folds onto itself may have next to no signed area: capped at e^6.9 = 1000×.
   for (Eigen::Index i = 0; i < per_sample.size(); ++i)
-    per_sample[i] = std::log(w.area[i] / std::max(image[i], 1e-3 * w.area[i]));
+    per_sample[i] = w.area[i] > 0 ? std::log(w.area[i] / std::max(image[i], 1e-3 * w.area[i])) : 0.0;
   return w.vertices * per_sample;
 }
 
@@ -106,14 +106,16 @@ std::vector<Eigen::VectorXd> area_asymmetries(const GeodesicSolver& solver, cons
   const TriMesh& mesh = solver.mesh();
   const int n = mesh.num_vertices();
   if (!(options.radius_factor > 0)) throw InvalidInput("area_asymmetries: radius_factor must be > 0");
-  MatrixXfR sample_maps = result.sample_maps;
+  // The result's sample maps when they fit this mesh (no copy: M × #V floats), else our own.
+  const MatrixXfR* maps = &result.sample_maps;
   double R = result.covering_radius;
-  if (sample_maps.cols() != n || sample_maps.rows() == 0 ||
-      sample_maps.rows() != static_cast<Eigen::Index>(result.samples.size())) {
-    const FarthestPointSamples fps = farthest_point_samples(solver, std::min(128, n));
-    sample_maps = fps.maps;
-    R = fps.covering_radius;
+  FarthestPointSamples own;
+  if (maps->cols() != n || maps->rows() == 0 || maps->rows() != static_cast<Eigen::Index>(result.samples.size())) {
+    own = farthest_point_samples(solver, std::min(128, n));
+    maps = &own.maps;
+    R = own.covering_radius;
   }
+  const MatrixXfR& sample_maps = *maps;
   if (!(R > 0)) R = sample_maps.colwise().minCoeff().maxCoeff();
   const NeighbourhoodWeights w = neighbourhood_weights(mesh, sample_maps, options.radius_factor * R);
   const Eigen::MatrixXd normals = area_weighted_vertex_normals(mesh);

@@ -8,7 +8,8 @@
 namespace isosym {
 
 std::vector<RegionPair> region_asymmetry(const TriMesh& mesh, const std::vector<int>& map,
-                                         const std::vector<int>& labels, const Eigen::VectorXd& local_asymmetry) {
+                                         const std::vector<int>& labels, const Eigen::VectorXd& local_asymmetry,
+                                         const Eigen::VectorXd& area_asymmetry) {
   const int n = mesh.num_vertices();
   if (static_cast<int>(map.size()) != n || static_cast<int>(labels.size()) != n)
     throw InvalidInput("region_asymmetry: " + std::to_string(map.size()) + " map entries and " +
@@ -16,13 +17,16 @@ std::vector<RegionPair> region_asymmetry(const TriMesh& mesh, const std::vector<
   if (local_asymmetry.size() != 0 && local_asymmetry.size() != n)
     throw InvalidInput("region_asymmetry: " + std::to_string(local_asymmetry.size()) +
                        " local asymmetry values for " + std::to_string(n) + " vertices");
+  if (area_asymmetry.size() != 0 && area_asymmetry.size() != n)
+    throw InvalidInput("region_asymmetry: " + std::to_string(area_asymmetry.size()) +
+                       " area asymmetry values for " + std::to_string(n) + " vertices");
   for (int w : map)
     if (w < 0 || w >= n) throw InvalidInput("region_asymmetry: map index out of range");
   const double total = mesh.total_area();
   const Eigen::VectorXd& a = mesh.vertex_areas();
   struct Sums {
     int vertices = 0;
-    double area = 0, asymmetry = 0;
+    double area = 0, asymmetry = 0, area_asymmetry = 0;
     std::map<int, double> image_area;  // by the image's label
   };
   std::map<int, Sums> regions;  // ordered by label
@@ -32,6 +36,7 @@ std::vector<RegionPair> region_asymmetry(const TriMesh& mesh, const std::vector<
     ++r.vertices;
     r.area += a[v];
     if (local_asymmetry.size() == n) r.asymmetry += a[v] * local_asymmetry[v];
+    if (area_asymmetry.size() == n) r.area_asymmetry += a[v] * area_asymmetry[v];
     if (labels[map[v]] >= 0) r.image_area[labels[map[v]]] += a[v];
   }
   std::vector<RegionPair> out;
@@ -41,6 +46,7 @@ std::vector<RegionPair> region_asymmetry(const TriMesh& mesh, const std::vector<
     p.vertices = r.vertices;
     p.area = r.area / total;
     p.asymmetry_mean = r.area > 0 ? r.asymmetry / r.area : 0;
+    p.area_asymmetry_mean = r.area > 0 ? r.area_asymmetry / r.area : 0;
     for (const auto& [image_label, area] : r.image_area)
       if (area > p.overlap) {
         p.overlap = area;
@@ -79,11 +85,14 @@ std::vector<int> seeds_closed_under(const GeodesicSolver& solver, const std::vec
 }
 
 PairedRegions paired_regions(const GeodesicSolver& solver, const SymmetryResult& result,
-                             const PairedRegionsOptions& options) {
+                             const PairedRegionsOptions& options, const std::vector<Eigen::VectorXd>& area_asymmetry) {
   const int n = solver.mesh().num_vertices();
   if (options.labels.empty() == options.seeds.empty())
     throw InvalidInput("paired_regions: give either labels or seeds");
   if (options.pair_seeds && options.seeds.empty()) throw InvalidInput("paired_regions: pair_seeds needs seeds");
+  if (!area_asymmetry.empty() && area_asymmetry.size() != result.symmetries.size())
+    throw InvalidInput("paired_regions: " + std::to_string(area_asymmetry.size()) + " area asymmetries for " +
+                       std::to_string(result.symmetries.size()) + " symmetries");
   PairedRegions out;
   if (!options.labels.empty()) {
     if (static_cast<int>(options.labels.size()) != n)
@@ -102,7 +111,8 @@ PairedRegions paired_regions(const GeodesicSolver& solver, const SymmetryResult&
   out.pairs.resize(result.symmetries.size());
   for (size_t k = 1; k < result.symmetries.size(); ++k) {
     const Symmetry& s = result.symmetries[k];
-    out.pairs[k] = region_asymmetry(solver.mesh(), s.map, out.labels, s.local_asymmetry);
+    out.pairs[k] = region_asymmetry(solver.mesh(), s.map, out.labels, s.local_asymmetry,
+                                    area_asymmetry.empty() ? Eigen::VectorXd() : area_asymmetry[k]);
   }
   return out;
 }

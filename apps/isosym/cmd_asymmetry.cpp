@@ -1,0 +1,171 @@
+// SPDX-License-Identifier: MPL-2.0
+// `isosym asymmetry MESH...`: detect each shape's symmetry and report its asymmetry as one row
+// per mesh (JSON on stdout, optionally CSV), for studies over many shapes (faces, organs, scans).
+#include "cli_common.hpp"
+#include "isosym/baselines.hpp"
+#include "isosym/symmetry.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+
+namespace isosym::cli {
+
+namespace {
+
+// The least distorted non-identity symmetry of the kind asked for ("any": every kind), or -1.
+int chosen_symmetry(const SymmetryResult& r, const std::string& kind) {
+  int best = -1;
+  for (size_t k = 1; k < r.symmetries.size(); ++k) {
+    const Symmetry& s = r.symmetries[k];
+    if (kind != "any" && s.kind != kind) continue;
+    if (best < 0 || s.distortion_mean < r.symmetries[best].distortion_mean) best = static_cast<int>(k);
+  }
+  return best;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+const char* const kColumns[] = {"mesh",
+                                "vertices",
+                                "group",
+                                "found",
+                                "symmetry",
+                                "kind",
+                                "distortion_mean",
+                                "global_asymmetry",
+                                "local_asymmetry_mean",
+                                "area_asymmetry_mean_abs",
+                                "area_asymmetry_p95",
+                                "area_asymmetry_max",
+                                "halves_imbalance",
+                                "seconds"};
+
+std::string csv_cell(const nlohmann::json& v) {
+  if (v.is_null()) return "";
+  if (v.is_string()) {
+    std::string s = v.get<std::string>();
+    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    std::string q = "\"";
+    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+  }
+  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
+  if (v.is_number_integer()) return std::to_string(v.get<long long>());
+  return format_number(v.get<double>());
+}
+
+}  // namespace
+
+void add_asymmetry_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "asymmetry", "Detect each mesh's symmetry and tabulate its asymmetry, one row per mesh (JSON; --csv)");
+  auto meshes = std::make_shared<std::vector<std::string>>();
+  auto in = std::make_shared<MeshInputOptions>();
+  auto csv = std::make_shared<std::string>();
+  auto kind = std::make_shared<std::string>("reflection");
+  auto method = std::make_shared<std::string>("isosym");
+  auto opts = std::make_shared<SymmetryOptions>();
+  auto mo = std::make_shared<MethodOptions>();
+  auto area_options = std::make_shared<AreaAsymmetryOptions>();
+  cmd->add_option("meshes", *meshes, "Input meshes (OFF, PLY, OBJ, STL)")->required();
+  in->add_to(*cmd, false);
+  cmd->add_option("--csv", *csv, "Also write the rows as CSV here");
+  cmd->add_option("--kind", *kind,
+                  "Which symmetry a row reports: the least distorted reflection, rotation, or any")
+      ->check(CLI::IsMember({"reflection", "rotation", "any"}))
+      ->capture_default_str();
+  cmd->add_option("--method", *method, "Detection method (as detect --method)")
+      ->check(CLI::IsMember(method_names()))
+      ->capture_default_str();
+  cmd->add_option("--area-radius", area_options->radius_factor,
+                  "Scale of the signed area asymmetry, in units of the covering radius R (as detect)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  add_symmetry_options(*cmd, *opts);
+  add_simplify_options(*cmd, mo->simplify_above, mo->simplified_vertices);
+  cmd->callback([meshes, in, csv, kind, method, opts, mo, area_options] {
+    // Every mesh is read and checked before any work, so a bad file stops the run at once and
+    // nothing is written.
+    std::vector<TriMesh> loaded;
+    for (const std::string& path : *meshes) {
+      MeshInputOptions one = *in;
+      one.path = path;
+      loaded.push_back(load_mesh(one));
+    }
+    mo->isosym = *opts;
+    mo->zoomout.max_fixed_patch = opts->max_fixed_patch;
+    nlohmann::json rows = nlohmann::json::array();
+    std::vector<double> global, area_mean;
+    std::string most_asymmetric;
+    double most = -1;
+    for (size_t i = 0; i < loaded.size(); ++i) {
+      const std::string& path = (*meshes)[i];
+      if (!in->quiet) std::fprintf(stderr, "[%zu/%zu] %s\n", i + 1, loaded.size(), path.c_str());
+      const auto start = std::chrono::steady_clock::now();
+      const TriMesh& mesh = loaded[i];
+      const SymmetryResult r = detect_symmetries_with(*method, mesh, *mo);
+      nlohmann::json row = {{"mesh", path},
+                            {"vertices", mesh.num_vertices()},
+                            {"group", r.group.name},
+                            {"symmetries", r.symmetries.size()}};
+      const int k = chosen_symmetry(r, *kind);
+      row["found"] = k > 0;
+      if (k > 0) {
+        const GeodesicSolver solver(mesh);
+        const std::vector<Eigen::VectorXd> area = area_asymmetries(solver, r, *area_options);
+        const AsymmetrySummary s = summarize_asymmetry(solver, r, k, area[k]);
+        const auto& p = mesh.V().row(s.area_asymmetry_max_vertex);
+        row["symmetry"] = k;
+        row["kind"] = s.kind;
+        row["distortion_mean"] = s.distortion_mean;
+        row["global_asymmetry"] = s.global_asymmetry;
+        row["local_asymmetry_mean"] = s.local_asymmetry_mean;
+        row["area_asymmetry_mean_abs"] = s.area_asymmetry_mean_abs;
+        row["area_asymmetry_p95"] = s.area_asymmetry_p95;
+        row["area_asymmetry_max"] = s.area_asymmetry_max;
+        row["area_asymmetry_max_vertex"] = s.area_asymmetry_max_vertex;
+        row["area_asymmetry_max_position"] = {p(0), p(1), p(2)};
+        row["halves_imbalance"] = s.halves_imbalance >= 0 ? nlohmann::json(s.halves_imbalance) : nlohmann::json();
+        global.push_back(s.global_asymmetry);
+        area_mean.push_back(s.area_asymmetry_mean_abs);
+        if (s.area_asymmetry_mean_abs > most) {
+          most = s.area_asymmetry_mean_abs;
+          most_asymmetric = path;
+        }
+      }
+      row["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      rows.push_back(row);
+    }
+    nlohmann::json out;
+    out["parameters"] = {{"kind", *kind},
+                         {"method", *method},
+                         {"samples", opts->samples},
+                         {"area_radius_over_R", area_options->radius_factor}};
+    out["shapes"] = rows;
+    out["summary"] = {{"shapes", rows.size()},
+                      {"found", global.size()},
+                      {"median_global_asymmetry", median(global)},
+                      {"median_area_asymmetry_mean_abs", median(area_mean)},
+                      {"most_asymmetric", most_asymmetric.empty() ? nlohmann::json() : nlohmann::json(most_asymmetric)}};
+    if (!csv->empty()) {
+      std::ostringstream text;
+      for (size_t c = 0; c < std::size(kColumns); ++c) text << (c ? "," : "") << kColumns[c];
+      text << '\n';
+      for (const nlohmann::json& row : rows) {
+        for (size_t c = 0; c < std::size(kColumns); ++c)
+          text << (c ? "," : "") << csv_cell(row.value(kColumns[c], nlohmann::json()));
+        text << '\n';
+      }
+      write_text_file(*csv, text.str());
+    }
+    print_json(out);
+  });
+}
+
+}  // namespace isosym::cli

@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: MPL-2.0
+// One symmetry's asymmetry figures, for tables over many shapes.
+#include "isosym/sampling.hpp"
+#include "isosym/symmetry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace isosym {
+
+AsymmetrySummary summarize_asymmetry(const GeodesicSolver& solver, const SymmetryResult& result, int k,
+                                     const Eigen::VectorXd& area_asymmetry) {
+  const TriMesh& mesh = solver.mesh();
+  const int n = mesh.num_vertices();
+  if (k < 0 || k >= static_cast<int>(result.symmetries.size()))
+    throw InvalidInput("summarize_asymmetry: no symmetry " + std::to_string(k));
+  const Symmetry& s = result.symmetries[k];
+  if (area_asymmetry.size() != n || s.local_asymmetry.size() != n || static_cast<int>(s.map.size()) != n)
+    throw InvalidInput("summarize_asymmetry: per-vertex values do not fit the mesh of " + std::to_string(n) +
+                       " vertices");
+  const double D = result.diameter > 0 ? result.diameter : 1.0;
+  const Eigen::VectorXd a = mesh.vertex_areas() / mesh.total_area();
+  AsymmetrySummary out;
+  out.symmetry = k;
+  out.kind = s.kind;
+  out.distortion_mean = s.distortion_mean / D;
+  out.global_asymmetry = s.global_asymmetry / D;
+  out.local_asymmetry_mean = a.dot(s.local_asymmetry) / D;
+  out.area_asymmetry_mean_abs = a.dot(area_asymmetry.cwiseAbs());
+  Eigen::Index top = 0;
+  out.area_asymmetry_max = area_asymmetry.maxCoeff(&top);
+  out.area_asymmetry_max_vertex = static_cast<int>(top);
+  std::vector<double> magnitude(area_asymmetry.data(), area_asymmetry.data() + n);
+  for (double& x : magnitude) x = std::abs(x);
+  const size_t at = static_cast<size_t>(0.95 * (n - 1));
+  std::nth_element(magnitude.begin(), magnitude.begin() + at, magnitude.end());
+  out.area_asymmetry_p95 = magnitude[at];
+  if (s.kind == "reflection") {
+    std::vector<int> samples = result.samples;
+    MatrixXfR maps = result.sample_maps;
+    if (samples.empty() || maps.rows() != static_cast<Eigen::Index>(samples.size()) || maps.cols() != n) {
+      const FarthestPointSamples fps = farthest_point_samples(solver, std::min(128, n));
+      samples = fps.samples;
+      maps = fps.maps;
+    }
+    const FixedCurve curve = reflection_fixed_curve(mesh, samples, maps, s.map);
+    const double both = curve.area_positive + curve.area_negative;
+    if (both > 0) out.halves_imbalance = std::abs(curve.area_positive - curve.area_negative) / both;
+  }
+  return out;
+}
+
+}  // namespace isosym
