@@ -229,13 +229,7 @@ PYBIND11_MODULE(isosym, m) {
     po.pair_seeds = pair_seeds;
     const bool with_regions = !regions.empty() || !region_seeds.empty() || pair_seeds;
     // Refused before the detection, as the CLI refuses bad flags before it starts.
-    if (!regions.empty() && !region_seeds.empty()) throw InvalidInput("detect: give regions or region_seeds, not both");
-    if (pair_seeds && region_seeds.empty()) throw InvalidInput("detect: pair_seeds needs region_seeds");
-    if (!regions.empty() && static_cast<int>(regions.size()) != mesh.num_vertices())
-      throw InvalidInput("detect: " + std::to_string(regions.size()) + " region labels for " +
-                         std::to_string(mesh.num_vertices()) + " vertices");
-    for (int s : region_seeds)
-      if (s < 0 || s >= mesh.num_vertices()) throw InvalidInput("detect: region seed " + std::to_string(s) + " out of range");
+    if (with_regions) check_paired_regions_options(po, mesh.num_vertices());
     if (!(area_radius > 0)) throw InvalidInput("detect: area_radius must be > 0");
     AreaAsymmetryOptions ao;
     ao.radius_factor = area_radius;

@@ -3,6 +3,7 @@
 // per mesh (JSON on stdout, optionally CSV), for studies over many shapes (faces, organs, scans).
 #include "cli_common.hpp"
 #include "isosym/baselines.hpp"
+#include "isosym/partial.hpp"
 #include "isosym/symmetry.hpp"
 
 #include <algorithm>
@@ -13,17 +14,6 @@
 namespace isosym::cli {
 
 namespace {
-
-// The least distorted non-identity symmetry of the kind asked for ("any": every kind), or -1.
-int chosen_symmetry(const SymmetryResult& r, const std::string& kind) {
-  int best = -1;
-  for (size_t k = 1; k < r.symmetries.size(); ++k) {
-    const Symmetry& s = r.symmetries[k];
-    if (kind != "any" && s.kind != kind) continue;
-    if (best < 0 || s.distortion_mean < r.symmetries[best].distortion_mean) best = static_cast<int>(k);
-  }
-  return best;
-}
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
@@ -114,28 +104,28 @@ void add_asymmetry_command(CLI::App& app) {
                             {"vertices", mesh.num_vertices()},
                             {"group", r.group.name},
                             {"symmetries", r.symmetries.size()}};
-      const int k = chosen_symmetry(r, *kind);
+      const int k = least_distorted_symmetry(r, *kind == "any" ? "" : *kind);
       row["found"] = k > 0;
       if (k > 0) {
         const GeodesicSolver solver(mesh);
         const std::vector<Eigen::VectorXd> area = area_asymmetries(solver, r, *area_options);
         const AsymmetrySummary s = summarize_asymmetry(solver, r, k, area[k]);
-        const auto& p = mesh.V().row(s.area_asymmetry_max_vertex);
+        const auto& p = mesh.V().row(s.area.max_vertex);
         row["symmetry"] = k;
         row["kind"] = s.kind;
         row["distortion_mean"] = s.distortion_mean;
         row["global_asymmetry"] = s.global_asymmetry;
         row["local_asymmetry_mean"] = s.local_asymmetry_mean;
-        row["area_asymmetry_mean_abs"] = s.area_asymmetry_mean_abs;
-        row["area_asymmetry_p95"] = s.area_asymmetry_p95;
-        row["area_asymmetry_max"] = s.area_asymmetry_max;
-        row["area_asymmetry_max_vertex"] = s.area_asymmetry_max_vertex;
+        row["area_asymmetry_mean_abs"] = s.area.mean_abs;
+        row["area_asymmetry_p95"] = s.area.abs_p95;
+        row["area_asymmetry_max"] = s.area.max;
+        row["area_asymmetry_max_vertex"] = s.area.max_vertex;
         row["area_asymmetry_max_position"] = {p(0), p(1), p(2)};
         row["halves_imbalance"] = s.halves_imbalance >= 0 ? nlohmann::json(s.halves_imbalance) : nlohmann::json();
         global.push_back(s.global_asymmetry);
-        area_mean.push_back(s.area_asymmetry_mean_abs);
-        if (s.area_asymmetry_mean_abs > most) {
-          most = s.area_asymmetry_mean_abs;
+        area_mean.push_back(s.area.mean_abs);
+        if (s.area.mean_abs > most) {
+          most = s.area.mean_abs;
           most_asymmetric = path;
         }
       }

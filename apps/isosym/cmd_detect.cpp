@@ -31,24 +31,17 @@ nlohmann::json group_json(const GroupStructure& g) {
 
 // Where a symmetry's signed area asymmetry peaks either way, and how large it runs.
 nlohmann::json area_asymmetry_json(const TriMesh& mesh, const Eigen::VectorXd& a, const std::string& file) {
-  Eigen::Index hi = 0, lo = 0;
-  a.maxCoeff(&hi);
-  a.minCoeff(&lo);
-  std::vector<double> abs(a.data(), a.data() + a.size());
-  for (double& x : abs) x = std::abs(x);
-  const size_t at = static_cast<size_t>(0.95 * (abs.size() - 1));
-  std::nth_element(abs.begin(), abs.begin() + at, abs.end());
-  const auto position = [&](Eigen::Index v) {
-    return std::vector<double>{mesh.V()(v, 0), mesh.V()(v, 1), mesh.V()(v, 2)};
-  };
+  const AreaAsymmetryFigures f = area_asymmetry_figures(mesh, a);
+  const auto position = [&](int v) { return std::vector<double>{mesh.V()(v, 0), mesh.V()(v, 1), mesh.V()(v, 2)}; };
   return {{"file", file},
-          {"max", a[hi]},
-          {"max_vertex", hi},
-          {"max_position", position(hi)},
-          {"min", a[lo]},
-          {"min_vertex", lo},
-          {"min_position", position(lo)},
-          {"abs_p95", abs[at]}};
+          {"max", f.max},
+          {"max_vertex", f.max_vertex},
+          {"max_position", position(f.max_vertex)},
+          {"min", f.min},
+          {"min_vertex", f.min_vertex},
+          {"min_position", position(f.min_vertex)},
+          {"abs_p95", f.abs_p95},
+          {"mean_abs", f.mean_abs}};
 }
 
 }  // namespace

@@ -152,8 +152,9 @@ class PartialSymmetrySolver {
 /// PartialOptions::partiality, 0.3: the partnerless part may map onto itself, but a map keeping
 /// more in place is no λ0-partial symmetry; SHREC'07 human 9's leg swap keeps 0.32-0.37).
 SymmetryOptions partial_start_options();
-/// The non-identity symmetry with the least mean distortion (the default start), or -1.
-int least_distorted_symmetry(const SymmetryResult& result);
+/// The non-identity symmetry with the least mean distortion (the default start), or -1; with
+/// `kind` ("reflection", "rotation", ...), the least distorted of that kind.
+int least_distorted_symmetry(const SymmetryResult& result, const std::string& kind = "");
 
 /// What `isosym partial` starts from: the full-symmetry detection and a solver on it, both on
 /// a simplified copy (simplified_copy) when the mesh has more than `simplify_above` vertices.

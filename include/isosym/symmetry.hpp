@@ -287,6 +287,10 @@ struct PairedRegions {
 /// region paired with the region its image falls in.
 /// 	hrows InvalidInput when both or neither of labels and seeds are given, on pair_seeds without
 ///         seeds, or when labels, seeds or maps do not fit the mesh.
+/// Checks options against a mesh of `num_vertices` as paired_regions does (callers check before
+/// a detection, so that bad input fails fast).
+/// \throws InvalidInput as paired_regions.
+void check_paired_regions_options(const PairedRegionsOptions& options, int num_vertices);
 /// \param area_asymmetry  per symmetry, as area_asymmetries returns it, or empty (means reported 0)
 PairedRegions paired_regions(const GeodesicSolver& solver, const SymmetryResult& result,
                              const PairedRegionsOptions& options,
@@ -324,6 +328,16 @@ Eigen::VectorXd log_area_ratio(const TriMesh& mesh, const MatrixXfR& sample_maps
 std::vector<Eigen::VectorXd> area_asymmetries(const GeodesicSolver& solver, const SymmetryResult& result,
                                               const AreaAsymmetryOptions& options = {});
 
+/// How a per-vertex signed area asymmetry runs: its extremes and typical size.
+struct AreaAsymmetryFigures {
+  double mean_abs = 0;  ///< area-weighted mean of |A|
+  double abs_p95 = 0;   ///< 95th percentile of |A| over the vertices
+  double max = 0, min = 0;
+  int max_vertex = -1, min_vertex = -1;
+};
+/// \throws InvalidInput when there is not one value per vertex.
+AreaAsymmetryFigures area_asymmetry_figures(const TriMesh& mesh, const Eigen::VectorXd& area_asymmetry);
+
 /// One symmetry's asymmetry in a few numbers, for a table over many shapes (`isosym asymmetry`):
 /// lengths over the diameter, areas as fractions of the total.
 struct AsymmetrySummary {
@@ -332,10 +346,7 @@ struct AsymmetrySummary {
   double distortion_mean = 0;         ///< Eq. 8 over sample pairs, mean form
   double global_asymmetry = 0;        ///< Sec. 2.5, the paper's max form
   double local_asymmetry_mean = 0;    ///< area-weighted mean of Symmetry::local_asymmetry
-  double area_asymmetry_mean_abs = 0; ///< area-weighted mean of |A| (area_asymmetries)
-  double area_asymmetry_p95 = 0;      ///< 95th percentile of |A| over the vertices
-  double area_asymmetry_max = 0;      ///< max of A (the part most larger than its image)
-  int area_asymmetry_max_vertex = -1;
+  AreaAsymmetryFigures area;         ///< of its area_asymmetries entry
   /// Reflections: |a+ − a−| / (a+ + a−) of the fixed curve's two halves (0 for a mirror); -1 otherwise.
   double halves_imbalance = -1;
 };

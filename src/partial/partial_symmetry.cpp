@@ -605,11 +605,13 @@ PartialStart start_partial_symmetry(const TriMesh& mesh, const PartialStartOptio
   return start;
 }
 
-int least_distorted_symmetry(const SymmetryResult& result) {
+int least_distorted_symmetry(const SymmetryResult& result, const std::string& kind) {
   int best = -1;
-  for (size_t k = 1; k < result.symmetries.size(); ++k)
+  for (size_t k = 1; k < result.symmetries.size(); ++k) {
+    if (!kind.empty() && result.symmetries[k].kind != kind) continue;
     if (best < 0 || result.symmetries[k].distortion_mean < result.symmetries[best].distortion_mean)
       best = static_cast<int>(k);
+  }
   return best;
 }
 

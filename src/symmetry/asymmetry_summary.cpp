@@ -10,6 +10,26 @@
 
 namespace isosym {
 
+AreaAsymmetryFigures area_asymmetry_figures(const TriMesh& mesh, const Eigen::VectorXd& area_asymmetry) {
+  const int n = mesh.num_vertices();
+  if (area_asymmetry.size() != n)
+    throw InvalidInput("area_asymmetry_figures: " + std::to_string(area_asymmetry.size()) + " values for " +
+                       std::to_string(n) + " vertices");
+  AreaAsymmetryFigures f;
+  f.mean_abs = mesh.vertex_areas().dot(area_asymmetry.cwiseAbs()) / mesh.total_area();
+  Eigen::Index hi = 0, lo = 0;
+  f.max = area_asymmetry.maxCoeff(&hi);
+  f.min = area_asymmetry.minCoeff(&lo);
+  f.max_vertex = static_cast<int>(hi);
+  f.min_vertex = static_cast<int>(lo);
+  std::vector<double> magnitude(area_asymmetry.data(), area_asymmetry.data() + n);
+  for (double& x : magnitude) x = std::abs(x);
+  const size_t at = static_cast<size_t>(0.95 * (n - 1));
+  std::nth_element(magnitude.begin(), magnitude.begin() + at, magnitude.end());
+  f.abs_p95 = magnitude[at];
+  return f;
+}
+
 AsymmetrySummary summarize_asymmetry(const GeodesicSolver& solver, const SymmetryResult& result, int k,
                                      const Eigen::VectorXd& area_asymmetry) {
   const TriMesh& mesh = solver.mesh();
@@ -28,15 +48,7 @@ AsymmetrySummary summarize_asymmetry(const GeodesicSolver& solver, const Symmetr
   out.distortion_mean = s.distortion_mean / D;
   out.global_asymmetry = s.global_asymmetry / D;
   out.local_asymmetry_mean = a.dot(s.local_asymmetry) / D;
-  out.area_asymmetry_mean_abs = a.dot(area_asymmetry.cwiseAbs());
-  Eigen::Index top = 0;
-  out.area_asymmetry_max = area_asymmetry.maxCoeff(&top);
-  out.area_asymmetry_max_vertex = static_cast<int>(top);
-  std::vector<double> magnitude(area_asymmetry.data(), area_asymmetry.data() + n);
-  for (double& x : magnitude) x = std::abs(x);
-  const size_t at = static_cast<size_t>(0.95 * (n - 1));
-  std::nth_element(magnitude.begin(), magnitude.begin() + at, magnitude.end());
-  out.area_asymmetry_p95 = magnitude[at];
+  out.area = area_asymmetry_figures(mesh, area_asymmetry);
   if (s.kind == "reflection") {
     std::vector<int> samples = result.samples;
     MatrixXfR maps = result.sample_maps;

@@ -84,20 +84,25 @@ std::vector<int> seeds_closed_under(const GeodesicSolver& solver, const std::vec
   return out;
 }
 
+void check_paired_regions_options(const PairedRegionsOptions& options, int num_vertices) {
+  if (options.pair_seeds && options.seeds.empty()) throw InvalidInput("paired_regions: pair_seeds needs seeds");
+  if (options.labels.empty() == options.seeds.empty())
+    throw InvalidInput("paired_regions: give either labels or seeds (one, not both)");
+  if (!options.labels.empty() && static_cast<int>(options.labels.size()) != num_vertices)
+    throw InvalidInput("paired_regions: " + std::to_string(options.labels.size()) + " labels for " +
+                       std::to_string(num_vertices) + " vertices");
+  for (int s : options.seeds)
+    if (s < 0 || s >= num_vertices) throw InvalidInput("paired_regions: seed " + std::to_string(s) + " out of range");
+}
+
 PairedRegions paired_regions(const GeodesicSolver& solver, const SymmetryResult& result,
                              const PairedRegionsOptions& options, const std::vector<Eigen::VectorXd>& area_asymmetry) {
-  const int n = solver.mesh().num_vertices();
-  if (options.labels.empty() == options.seeds.empty())
-    throw InvalidInput("paired_regions: give either labels or seeds");
-  if (options.pair_seeds && options.seeds.empty()) throw InvalidInput("paired_regions: pair_seeds needs seeds");
+  check_paired_regions_options(options, solver.mesh().num_vertices());
   if (!area_asymmetry.empty() && area_asymmetry.size() != result.symmetries.size())
     throw InvalidInput("paired_regions: " + std::to_string(area_asymmetry.size()) + " area asymmetries for " +
                        std::to_string(result.symmetries.size()) + " symmetries");
   PairedRegions out;
   if (!options.labels.empty()) {
-    if (static_cast<int>(options.labels.size()) != n)
-      throw InvalidInput("paired_regions: " + std::to_string(options.labels.size()) + " labels for " +
-                         std::to_string(n) + " vertices");
     out.labels = options.labels;
   } else {
     out.seeds = options.seeds;
