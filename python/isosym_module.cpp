@@ -128,6 +128,25 @@ py::dict partial_dict(const PartialResult& r, const PartialRun& run) {
   return d;
 }
 
+py::dict rigid_fit_dict(const RigidSymmetryFit& f, double diameter) {
+  py::dict d;
+  d["linear"] = Eigen::Matrix3d(f.linear);
+  d["translation"] = Eigen::Vector3d(f.translation);
+  if (f.plane) {
+    d["plane_normal"] = Eigen::Vector3d(f.plane_normal);
+    d["plane_offset"] = f.plane_offset;
+  }
+  d["mirror_distance"] = f.mirror_distance;
+  d["rms"] = f.rms;
+  d["max"] = f.max;
+  d["max_vertex"] = f.max_vertex;
+  if (diameter > 0) {  // the geodesic diameter, when the caller has it
+    d["rms_over_diameter"] = f.rms / diameter;
+    d["max_over_diameter"] = f.max / diameter;
+  }
+  return d;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(isosym, m) {
@@ -208,7 +227,8 @@ PYBIND11_MODULE(isosym, m) {
                      int candidates, double accept_cap, double accept_relative, unsigned seed,
                      int simplify_above, int simplified_vertices, double accept_fallback_cap,
                      int gmds_settle_iterations, int larger_copy_vertices, const std::vector<int>& regions,
-                     const std::vector<int>& region_seeds, bool pair_seeds, double area_radius) {
+                     const std::vector<int>& region_seeds, bool pair_seeds, double area_radius, int rigid_steps,
+                     bool symmetrize) {
     const TriMesh mesh = mesh_of(V, F);
     MethodOptions mo;
     mo.simplify_above = simplify_above;
@@ -233,14 +253,19 @@ PYBIND11_MODULE(isosym, m) {
     if (!(area_radius > 0)) throw InvalidInput("detect: area_radius must be > 0");
     AreaAsymmetryOptions ao;
     ao.radius_factor = area_radius;
+    if (rigid_steps < 0) throw InvalidInput("detect: rigid_steps must be >= 0");
+    RigidSymmetryOptions ro;
+    ro.surface_steps = rigid_steps;
     SymmetryResult r;
     PairedRegions paired;
     std::vector<Eigen::VectorXd> area;
+    std::vector<RigidSymmetryFit> rigid;
     {
       py::gil_scoped_release release;
       r = detect_symmetries_with(method, mesh, mo);
       const GeodesicSolver solver(mesh);
       area = area_asymmetries(solver, r, ao);
+      rigid = fit_rigid_symmetries(mesh, r, ro);
       if (with_regions) paired = paired_regions(solver, r, po, area);
     }
     py::dict out = result_dict(r);
@@ -249,8 +274,10 @@ PYBIND11_MODULE(isosym, m) {
       for (size_t k = 0; k < area.size(); ++k) {
         py::dict d = syms[k];
         d["area_asymmetry"] = area[k];
+        if (k > 0) d["rigid"] = rigid_fit_dict(rigid[k], r.diameter);
       }
     }
+    if (symmetrize) out["symmetrized"] = Eigen::MatrixXd(symmetrized_positions(mesh, rigid));
     if (with_regions) {
       out["region_labels"] = int_array(paired.labels);
       if (!region_seeds.empty()) out["region_seeds"] = int_array(paired.seeds);
@@ -273,10 +300,13 @@ PYBIND11_MODULE(isosym, m) {
         py::arg("larger_copy_vertices") = MethodOptions{}.larger_copy_vertices,
         py::arg("regions") = std::vector<int>{}, py::arg("region_seeds") = std::vector<int>{},
         py::arg("pair_seeds") = false, py::arg("area_radius") = AreaAsymmetryOptions{}.radius_factor,
+        py::arg("rigid_steps") = RigidSymmetryOptions{}.surface_steps, py::arg("symmetrize") = false,
         "Finds the intrinsic symmetries and their group, as `isosym detect`: a dict with "
         "'symmetries' (identity first; kind, order, distortions / diameter, dense 'map', "
         "'local_asymmetry', the signed 'area_asymmetry' at area_radius × R: > 0 where the part is the "
-        "larger of its pair), 'group' (name, order, generators, cayley), 'diameter', 'timings_s', "
+        "larger of its pair), 'rigid' (non-identity: the rigid motion that best realises it, 'linear' 3×3 "
+        "and 'translation', 'plane_normal' and 'plane_offset' for a mirror, per-vertex 'mirror_distance' "
+        "and its 'rms' and 'max', also / diameter; rigid_steps point-to-surface steps), 'group' (name, order, generators, cayley), 'diameter', 'timings_s', "
         "'detected_on_vertices' (a mesh above simplify_above vertices is detected on a simplified "
         "copy of simplified_vertices and the maps carried back, on one of larger_copy_vertices when the "
         "copies show nothing but the identity; 0: detected on the mesh itself), "
@@ -285,7 +315,28 @@ PYBIND11_MODULE(isosym, m) {
         "their geodesic Voronoi cells; pair_seeds=True first adds their images, as --pair-seeds), each "
         "non-identity symmetry gets 'regions' (per region: partner, overlap, areas, area_ratio, "
         "asymmetry_mean / diameter and _raw, as report.json) and the dict 'region_labels' (and "
-        "'region_seeds', the seeds used).");
+        "'region_seeds', the seeds used). symmetrize=True adds 'symmetrized': the vertex positions of the "
+        "shape's symmetric part under the group (detect --symmetrize).");
+
+  m.def("rigid_symmetry", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& map, bool orientation_reversing,
+                             bool mirror_plane, int surface_steps) {
+    const TriMesh mesh = mesh_of(V, F);
+    if (surface_steps < 0) throw InvalidInput("rigid_symmetry: surface_steps must be >= 0");
+    RigidSymmetryOptions ro;
+    ro.surface_steps = surface_steps;
+    RigidSymmetryFit f;
+    {
+      py::gil_scoped_release release;
+      f = fit_rigid_symmetry(mesh, map, orientation_reversing, mirror_plane, ro);
+    }
+    py::dict d = rigid_fit_dict(f, 0);
+    d["partners"] = f.partners;
+    return d;
+  }, py::arg("V"), py::arg("F"), py::arg("map"), py::arg("orientation_reversing") = true,
+        py::arg("mirror_plane") = true, py::arg("surface_steps") = RigidSymmetryOptions{}.surface_steps,
+        "The rigid motion that best realises a self-map (a mirror plane, or Kabsch's rotation), as detect's "
+        "'rigid' in absolute units: how far each vertex's partner lies from where the motion puts it, "
+        "with the 'partners' used (#V×3).");
 
   m.def("symmetry_space", [](const MatrixV& V, const MatrixF& F, std::optional<std::vector<std::vector<int>>> known,
                              int samples, double epsilon_factor, int max_candidates, const std::string& metric, int dim,

@@ -45,11 +45,10 @@ double mean_where(const TriMesh& mesh, const Eigen::VectorXd& a, Keep keep) {
 // arm onto the other, so the stretched arm reads positive (the larger of the pair), its partner
 // negative, the trunk about zero, and the peak lies on the stretched arm.
 TEST(AreaAsymmetry, StretchedArmIsTheLargerSide) {
-  HumanoidOptions options;
-  options.stretch_left_arm = 1.3;
-  const GeneratedShape shape = make_humanoid(options);
-  const TriMesh mesh(shape.V, shape.F);
-  const SymmetryResult r = detect_symmetries_with("isosym", mesh);
+  const isosym::test::DetectedShape d = isosym::test::detected_stretched_arm_humanoid();
+  const GeneratedShape& shape = d.shape;
+  const TriMesh& mesh = d.mesh;
+  const SymmetryResult& r = d.result;
   ASSERT_EQ(r.group.name, "C2");
   const GeodesicSolver solver(mesh);
   const std::vector<Eigen::VectorXd> area = area_asymmetries(solver, r);

@@ -21,6 +21,14 @@ using iotest::TempDir;
 
 namespace {
 
+// One number per line, as detect writes per-vertex values.
+std::vector<double> read_value_file(const std::string& path) {
+  std::istringstream in(iotest::read_raw(path));
+  std::vector<double> out;
+  for (double x; in >> x;) out.push_back(x);
+  return out;
+}
+
 // A sphere with seven bumps of different sizes in no symmetric arrangement.
 void bumpy_sphere(MatrixV& V, MatrixF& F) {
   icosphere(3, V, F);
@@ -103,6 +111,16 @@ TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
   const std::string asym = iotest::read_raw(dir.file("d/" + syms[1]["asymmetry"].get<std::string>()));
   EXPECT_EQ(std::count(asym.begin(), asym.end(), '\n'), n);
   EXPECT_EQ(read_mesh(dir.file("d/symmetry_1.ply")).num_vertices(), n);
+  // The rigid fit: the mirror through x = 0, every partner where it puts its vertex.
+  EXPECT_FALSE(syms[0].contains("rigid"));
+  const nlohmann::json& rigid = syms[1]["rigid"];
+  EXPECT_GT(std::abs(rigid["plane"]["normal"][0].get<double>()), 1 - 1e-6) << rigid.dump();
+  EXPECT_LT(std::abs(rigid["plane"]["offset"].get<double>()), 1e-6 * diameter);
+  EXPECT_LT(rigid["rms_over_diameter"].get<double>(), 1e-3);
+  EXPECT_EQ(read_value_file(dir.file("d/" + rigid["file"].get<std::string>())).size(), static_cast<size_t>(n));
+  EXPECT_EQ(p["rigid_steps"].get<int>(), 3);
+  EXPECT_FALSE(r.contains("symmetrized"));  // only with --symmetrize
+  EXPECT_FALSE(std::filesystem::exists(dir.file("d/symmetrized.ply")));
   // The reflection's fixed curve: a closed midline on the plane x = 0, written as an OBJ polyline.
   EXPECT_FALSE(syms[0].contains("fixed_curve"));
   const nlohmann::json& curve = syms[1]["fixed_curve"];
@@ -226,6 +244,47 @@ TEST(DetectCli, ReadsStlAndWeldsSeparateTriangles) {
 // `isosym asymmetry`: one row per mesh. The humanoid with a stretched arm reads more asymmetric
 // than the exact one by every figure, and is named the most asymmetric; a bad mesh anywhere in
 // the list stops the run before any work, with nothing written.
+// --symmetrize: the symmetric part of a humanoid with one arm 1.3 times the other's length;
+// the partners farthest from their mirror positions are on the arms, the trunk stays put.
+TEST(DetectCli, SymmetrizeWritesTheSymmetricPart) {
+  if (std::string(ISOSYM_CLI_PATH).empty()) GTEST_SKIP() << "CLI not built";
+  TempDir dir;
+  HumanoidOptions options;
+  options.stretch_left_arm = 1.3;
+  const GeneratedShape shape = make_humanoid(options);
+  const std::string off = dir.file("arm.off");
+  write_mesh(off, shape.V, shape.F);
+  const int n = static_cast<int>(shape.V.rows());
+  const CliRun run = run_cli("detect " + off + " --out " + dir.file("d") + " -q --symmetrize --rigid-steps 2", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  const nlohmann::json r = nlohmann::json::parse(iotest::read_raw(dir.file("d/report.json")));
+  EXPECT_EQ(r["parameters"]["rigid_steps"].get<int>(), 2);
+  ASSERT_EQ(r["symmetries"].size(), 2u);
+  const nlohmann::json& rigid = r["symmetries"][1]["rigid"];
+  const double reach = shape.V.col(0).maxCoeff();
+  EXPECT_GT(std::abs(rigid["max_position"][0].get<double>()), 0.5 * reach) << rigid.dump();
+  EXPECT_GT(rigid["rms_over_diameter"].get<double>(), 1e-3);
+  const std::vector<double> distance = read_value_file(dir.file("d/" + rigid["file"].get<std::string>()));
+  ASSERT_EQ(distance.size(), static_cast<size_t>(n));
+  const nlohmann::json& sym = r["symmetrized"];
+  EXPECT_EQ(sym["file"], "symmetrized.ply");
+  EXPECT_EQ(sym["elements"].get<int>(), 2);
+  const TriMesh S = read_mesh(dir.file("d/symmetrized.ply"));
+  ASSERT_EQ(S.num_vertices(), n);
+  ASSERT_EQ(S.num_faces(), static_cast<int>(shape.F.rows()));
+  double trunk = 0, most = 0;
+  for (int v = 0; v < n; ++v) {
+    const double moved = (S.V().row(v) - shape.V.row(v)).norm();
+    most = std::max(most, moved);
+    if (std::abs(shape.V(v, 0)) < 0.2 * reach) trunk = std::max(trunk, moved);
+  }
+  EXPECT_NEAR(most, sym["moved_max_raw"].get<double>(), 1e-5 * reach);
+  EXPECT_GT(most, 0.02 * reach);
+  EXPECT_LT(trunk, 0.25 * most);
+  const CliRun bad = run_cli("detect " + off + " --out " + dir.file("e") + " -q --rigid-steps -1", dir);
+  EXPECT_NE(bad.code, 0);
+}
+
 TEST(AsymmetryCli, TablesTheStretchedArmAgainstTheSymmetricHumanoid) {
   if (std::string(ISOSYM_CLI_PATH).empty()) GTEST_SKIP() << "CLI not built";
   TempDir dir;
@@ -254,11 +313,15 @@ TEST(AsymmetryCli, TablesTheStretchedArmAgainstTheSymmetricHumanoid) {
   EXPECT_GT(s["local_asymmetry_mean"].get<double>(), 2 * p["local_asymmetry_mean"].get<double>());
   EXPECT_GT(s["halves_imbalance"].get<double>(), 10 * p["halves_imbalance"].get<double>());
   EXPECT_LT(s["area_asymmetry_max_position"][0].get<double>(), -0.3);  // on the stretched arm (-x)
+  EXPECT_GT(s["rigid_rms"].get<double>(), 10 * p["rigid_rms"].get<double>());
+  EXPECT_GT(s["rigid_max"].get<double>(), s["rigid_rms"].get<double>());
+  EXPECT_GT(out["summary"]["median_rigid_rms"].get<double>(), 0);
   EXPECT_EQ(out["summary"]["most_asymmetric"], b);
   EXPECT_EQ(out["summary"]["found"], 2);
   const std::string table = iotest::read_raw(dir.file("t.csv"));
   EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 3) << table;
   EXPECT_EQ(table.rfind("mesh,vertices,group,found,symmetry,kind,", 0), 0u) << table;
+  EXPECT_NE(table.find(",halves_imbalance,rigid_rms,rigid_max,seconds\n"), std::string::npos) << table;
   EXPECT_NE(table.find(b + ","), std::string::npos) << table;
 
   iotest::write_raw(dir.file("bad.off"), "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MPL-2.0
 #include "test_support.hpp"
 
+#include "isosym/baselines.hpp"
 #include "isosym/io.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -22,6 +23,15 @@ SubdividedShape loop_subdivided(const std::string& mesh_path, const std::string&
   return s;
 }
 }  // namespace
+
+DetectedShape detected_stretched_arm_humanoid() {
+  HumanoidOptions options;
+  options.stretch_left_arm = 1.3;
+  GeneratedShape shape = make_humanoid(options);
+  TriMesh mesh(shape.V, shape.F);
+  SymmetryResult result = detect_symmetries_with("isosym", mesh);
+  return {std::move(shape), std::move(mesh), std::move(result)};
+}
 
 SubdividedShape loop_subdivided_tosca(const std::string& name) {
   return loop_subdivided(tosca(name), shared_data("tosca_r_bcicp/Dataset/TOSCA_Isometric/vtx_5k/corres/"), name);

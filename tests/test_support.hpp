@@ -4,6 +4,8 @@
 
 #include "isosym/eval.hpp"
 #include "isosym/mesh.hpp"
+#include "isosym/shapes.hpp"
+#include "isosym/symmetry.hpp"
 
 #include <filesystem>
 #include <string>
@@ -49,6 +51,15 @@ SubdividedShape loop_subdivided_tosca(const std::string& name);
 SubdividedShape loop_subdivided_faust(const std::string& name);
 /// The same for a gorilla; call after ISOSYM_REQUIRE_SHARED(tosca_gorilla(name)).
 SubdividedShape loop_subdivided_gorilla(const std::string& name);
+
+/// The generated humanoid with its left arm (-x) 1.3 times as long, as the default pipeline
+/// detects it: the shape of the asymmetry tests.
+struct DetectedShape {
+  GeneratedShape shape;
+  TriMesh mesh;
+  SymmetryResult result;
+};
+DetectedShape detected_stretched_arm_humanoid();
 
 /// Flat grid on [0,w]x[0,h] with n x k cells, diagonals alternating (no preferred direction).
 MatrixV grid_vertices(int nx, int ny, double w, double h);

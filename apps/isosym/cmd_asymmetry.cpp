@@ -34,6 +34,8 @@ const char* const kColumns[] = {"mesh",
                                 "area_asymmetry_p95",
                                 "area_asymmetry_max",
                                 "halves_imbalance",
+                                "rigid_rms",
+                                "rigid_max",
                                 "seconds"};
 
 std::string csv_cell(const nlohmann::json& v) {
@@ -91,7 +93,7 @@ void add_asymmetry_command(CLI::App& app) {
     mo->isosym = *opts;
     mo->zoomout.max_fixed_patch = opts->max_fixed_patch;
     nlohmann::json rows = nlohmann::json::array();
-    std::vector<double> global, area_mean;
+    std::vector<double> global, area_mean, rigid_rms;
     std::string most_asymmetric;
     double most = -1;
     for (size_t i = 0; i < loaded.size(); ++i) {
@@ -122,8 +124,11 @@ void add_asymmetry_command(CLI::App& app) {
         row["area_asymmetry_max_vertex"] = s.area.max_vertex;
         row["area_asymmetry_max_position"] = {p(0), p(1), p(2)};
         row["halves_imbalance"] = s.halves_imbalance >= 0 ? nlohmann::json(s.halves_imbalance) : nlohmann::json();
+        row["rigid_rms"] = s.rigid_rms;
+        row["rigid_max"] = s.rigid_max;
         global.push_back(s.global_asymmetry);
         area_mean.push_back(s.area.mean_abs);
+        rigid_rms.push_back(s.rigid_rms);
         if (s.area.mean_abs > most) {
           most = s.area.mean_abs;
           most_asymmetric = path;
@@ -142,6 +147,7 @@ void add_asymmetry_command(CLI::App& app) {
                       {"found", global.size()},
                       {"median_global_asymmetry", median(global)},
                       {"median_area_asymmetry_mean_abs", median(area_mean)},
+                      {"median_rigid_rms", median(rigid_rms)},
                       {"most_asymmetric", most_asymmetric.empty() ? nlohmann::json() : nlohmann::json(most_asymmetric)}};
     if (!csv->empty()) {
       std::ostringstream text;

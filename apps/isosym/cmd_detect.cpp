@@ -44,6 +44,25 @@ nlohmann::json area_asymmetry_json(const TriMesh& mesh, const Eigen::VectorXd& a
           {"mean_abs", f.mean_abs}};
 }
 
+std::vector<double> row_of(const Eigen::Vector3d& x) { return {x[0], x[1], x[2]}; }
+
+// The rigid motion that best realises a symmetry, and how far the partners lie from it.
+nlohmann::json rigid_json(const TriMesh& mesh, const RigidSymmetryFit& f, double diameter, const std::string& file) {
+  nlohmann::json linear = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) linear.push_back(row_of(f.linear.row(i).transpose()));
+  nlohmann::json j = {{"file", file},
+                      {"linear", linear},
+                      {"translation", row_of(f.translation)},
+                      {"rms_raw", f.rms},
+                      {"rms_over_diameter", f.rms / diameter},
+                      {"max_raw", f.max},
+                      {"max_over_diameter", f.max / diameter},
+                      {"max_vertex", f.max_vertex},
+                      {"max_position", row_of(mesh.V().row(f.max_vertex).transpose())}};
+  if (f.plane) j["plane"] = {{"normal", row_of(f.plane_normal)}, {"offset", f.plane_offset}};
+  return j;
+}
+
 }  // namespace
 
 void add_detect_commands(CLI::App& app) {
@@ -59,6 +78,8 @@ void add_detect_commands(CLI::App& app) {
   auto region_seeds_base = std::make_shared<int>(0);
   auto pair_seeds = std::make_shared<bool>(false);
   auto area_options = std::make_shared<AreaAsymmetryOptions>();
+  auto rigid_options = std::make_shared<RigidSymmetryOptions>();
+  auto symmetrize = std::make_shared<bool>(false);
   in->add_to(*cmd);
   cmd->add_option("--method", *method,
                   "isosym (this paper's detection, then each reflection polished by involutive "
@@ -82,6 +103,14 @@ void add_detect_commands(CLI::App& app) {
                   "radius R")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_option("--rigid-steps", rigid_options->surface_steps,
+                  "Point-to-surface steps of the rigid fit (DIR/mirror_distance_K.txt): partners moved off "
+                  "their vertices to the surface nearest the fitted motion (0: partners at the vertices)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_flag("--symmetrize", *symmetrize,
+                "Also write DIR/symmetrized.ply: the shape's symmetric part under the group found (each vertex "
+                "at the mean of where the rigid motions of the elements put it), the distance moved as quality");
   auto* regions_opt = cmd->add_option("--regions", *regions,
                   "Per-vertex region labels (one integer per line, negative = unlabelled): each symmetry's "
                   "report pairs every region with the region its image falls in (areas, overlap, asymmetry)");
@@ -100,7 +129,7 @@ void add_detect_commands(CLI::App& app) {
     opts->log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   }, "Log each stage's sizes and decisions on stderr");
   cmd->callback([in, out, opts, require, method, html, mo, regions, region_seeds, region_seeds_base, pair_seeds,
-                 area_options] {
+                 area_options, rigid_options, symmetrize] {
     const TriMesh mesh = load_mesh(*in);
     std::vector<int> labels;
     if (!regions->empty()) {
@@ -126,6 +155,7 @@ void add_detect_commands(CLI::App& app) {
     const auto base = base_colours(solver, r.samples);
     const double sqrt_area = std::sqrt(mesh.total_area());
     const std::vector<Eigen::VectorXd> area = area_asymmetries(solver, r, *area_options);
+    const std::vector<RigidSymmetryFit> rigid = fit_rigid_symmetries(mesh, r, *rigid_options);
     const size_t given_seeds = seeds.size();
     PairedRegions paired;
     if (!labels.empty() || !seeds.empty()) {
@@ -199,7 +229,8 @@ void add_detect_commands(CLI::App& app) {
         {"even_copy_retry", mo->even_copy_retry},
         {"larger_copy_vertices", mo->larger_copy_vertices},
         {"detected_on_vertices", r.detected_on_vertices > 0 ? r.detected_on_vertices : mesh.num_vertices()},
-        {"area_radius_over_R", area_options->radius_factor}};
+        {"area_radius_over_R", area_options->radius_factor},
+        {"rigid_steps", rigid_options->surface_steps}};
     if (*method == "isosym" || *method == "zoomout") {
       const ZoomOutOptions& z = mo->zoomout;
       report["parameters"]["zoomout"] = {{"k_final", z.k_final},
@@ -260,6 +291,11 @@ void add_detect_commands(CLI::App& app) {
                       {"asymmetry", asym_file},
                       {"ply", ply_file},
                       {"area_asymmetry", area_asymmetry_json(mesh, area[k], area_file)}});
+      if (k > 0) {
+        const std::string rigid_file = "mirror_distance_" + std::to_string(k) + ".txt";
+        write_value_file((fs::path(*out) / rigid_file).string(), rigid[k].mirror_distance);
+        list.back()["rigid"] = rigid_json(mesh, rigid[k], r.diameter, rigid_file);
+      }
       if (!labels.empty() && k > 0) {
         nlohmann::json pairs = nlohmann::json::array();
         for (const RegionPair& p : paired.pairs[k])
@@ -303,6 +339,19 @@ void add_detect_commands(CLI::App& app) {
       }
     }
     report["symmetries"] = list;
+    if (*symmetrize) {
+      const Eigen::MatrixXd S = symmetrized_positions(mesh, rigid);
+      MeshAttributes attr;
+      attr.quality = (S - mesh.V()).rowwise().norm();
+      write_mesh((fs::path(*out) / "symmetrized.ply").string(), S, mesh.F(), attr);
+      const double moved_rms = std::sqrt(mesh.vertex_areas().dot(attr.quality.cwiseAbs2()) / mesh.total_area());
+      report["symmetrized"] = {{"file", "symmetrized.ply"},
+                               {"elements", rigid.size()},
+                               {"moved_rms_raw", moved_rms},
+                               {"moved_rms_over_diameter", moved_rms / r.diameter},
+                               {"moved_max_raw", attr.quality.maxCoeff()},
+                               {"moved_max_over_diameter", attr.quality.maxCoeff() / r.diameter}};
+    }
     report["group"] = group_json(r.group);
     report["coarse_candidates"] = r.coarse_candidates;
     report["refined_candidates"] = r.refined_candidates;

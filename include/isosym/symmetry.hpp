@@ -285,7 +285,7 @@ struct PairedRegions {
 /// The paired-region report of a detection, as `isosym detect --regions / --region-seeds` writes
 /// it: the labels (given or the seeds' Voronoi cells) and, per non-identity symmetry, every
 /// region paired with the region its image falls in.
-/// 	hrows InvalidInput when both or neither of labels and seeds are given, on pair_seeds without
+/// \throws InvalidInput when both or neither of labels and seeds are given, on pair_seeds without
 ///         seeds, or when labels, seeds or maps do not fit the mesh.
 /// Checks options against a mesh of `num_vertices` as paired_regions does (callers check before
 /// a detection, so that bad input fails fast).
@@ -315,7 +315,7 @@ struct AreaAsymmetryOptions {
 /// A vertex map snaps images to vertices and folds some triangles, so this has a bias shared
 /// by a part and its image; area_asymmetries removes it.
 /// \param sample_maps  M by #V, row i = d(x_i, ·)
-/// 	hrows InvalidInput when the sizes disagree, an image is out of range or sigma <= 0.
+/// \throws InvalidInput when the sizes disagree, an image is out of range or sigma <= 0.
 Eigen::VectorXd log_area_ratio(const TriMesh& mesh, const MatrixXfR& sample_maps, const std::vector<int>& map,
                                bool orientation_reversing, double sigma);
 /// The area asymmetry of every symmetry of a detection (index as result.symmetries; the
@@ -338,6 +338,54 @@ struct AreaAsymmetryFigures {
 /// \throws InvalidInput when there is not one value per vertex.
 AreaAsymmetryFigures area_asymmetry_figures(const TriMesh& mesh, const Eigen::VectorXd& area_asymmetry);
 
+/// Extrinsic (rigid) asymmetry, the classical measure of faces and organs (Procrustes
+/// analysis of object symmetry, Mardia et al. 2000): the motion T of space that best carries
+/// each vertex onto its partner under an intrinsic symmetry, and how far each partner lies from
+/// where T puts the vertex. The intrinsic map supplies the correspondence, so no landmarks are
+/// needed. On a posed body no rigid motion realises the symmetry and the distances measure the
+/// pose (TOSCA michael1: RMS 0.019 of the diameter, david1 0.13; michael0 and david0, standing,
+/// 0.0021 and 0.0006); the intrinsic measures above do not.
+struct RigidSymmetryOptions {
+  /// Point-to-surface steps after the first fit: each partner is moved to the closest point,
+  /// within two rings of its vertex, to where T puts the vertex, and T fitted again. A vertex
+  /// map rounds partners to vertices; without the steps the rounding reads as asymmetry
+  /// (SHREC'07 cone 3's mirrors: 0.011 of the diameter at 0 steps, on a surface that is
+  /// mirror-symmetric to 1e-6).
+  int surface_steps = 3;
+};
+struct RigidSymmetryFit {
+  Eigen::Matrix3d linear = Eigen::Matrix3d::Identity();  ///< orthogonal; det −1 reverses orientation
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();  ///< T(x) = linear x + translation
+  bool plane = false;                                     ///< T is the mirror through a plane
+  Eigen::Vector3d plane_normal = Eigen::Vector3d::Zero(); ///< unit; largest component positive
+  double plane_offset = 0;                                ///< the plane is plane_normal · x = offset
+  Eigen::MatrixXd partners;  ///< #V by 3: each vertex's partner (x_{g(v)}, moved by the surface steps)
+  /// Per vertex |T(x_v) − partner_v|, absolute units: 0 where the shape is mirror-symmetric.
+  Eigen::VectorXd mirror_distance;
+  double rms = 0;  ///< area-weighted RMS of mirror_distance (the Procrustes residual)
+  double max = 0;
+  int max_vertex = -1;
+};
+/// Least squares over the vertices, weighted by their areas: a mirror through a plane when
+/// `mirror_plane` (closed form: the plane normal is the least eigenvector of a 3×3 matrix),
+/// otherwise the rotation (orientation_reversing: rotation-reflection) and translation of
+/// Kabsch's method.
+/// \throws InvalidInput when the map does not fit the mesh or surface_steps < 0.
+RigidSymmetryFit fit_rigid_symmetry(const TriMesh& mesh, const std::vector<int>& map, bool orientation_reversing,
+                                    bool mirror_plane, const RigidSymmetryOptions& options = {});
+/// One fit per symmetry of a detection (index as result.symmetries): a plane for each
+/// orientation-reversing element of order 2, a rigid motion for the others.
+std::vector<RigidSymmetryFit> fit_rigid_symmetries(const TriMesh& mesh, const SymmetryResult& result,
+                                                   const RigidSymmetryOptions& options = {});
+/// The shape's symmetric part under a group: each vertex at the mean over the elements k of
+/// T_k⁻¹(partner_k(v)), where element k says the vertex belongs (pass the identity's fit too,
+/// as fit_rigid_symmetries does). For a mirror pair, the midpoint of a vertex and its partner's
+/// mirror image. Noise the elements do not share is evened out (the pentapus's D5 keeps a third
+/// of it). Exactly symmetric only for a bijective map that composes as the group: a map that
+/// folds a long arm onto a short one leaves it short.
+/// \throws InvalidInput when a fit has no partners for the mesh's vertices, or there is none.
+Eigen::MatrixXd symmetrized_positions(const TriMesh& mesh, const std::vector<RigidSymmetryFit>& fits);
+
 /// One symmetry's asymmetry in a few numbers, for a table over many shapes (`isosym asymmetry`):
 /// lengths over the diameter, areas as fractions of the total.
 struct AsymmetrySummary {
@@ -349,6 +397,8 @@ struct AsymmetrySummary {
   AreaAsymmetryFigures area;         ///< of its area_asymmetries entry
   /// Reflections: |a+ − a−| / (a+ + a−) of the fixed curve's two halves (0 for a mirror); -1 otherwise.
   double halves_imbalance = -1;
+  /// fit_rigid_symmetry's RMS and largest mirror distance (the extrinsic asymmetry).
+  double rigid_rms = 0, rigid_max = 0;
 };
 /// The summary of symmetry k of a detection; area_asymmetry is its area_asymmetries entry.
 /// \throws InvalidInput when k is out of range or the sizes disagree.

@@ -49,6 +49,10 @@ AsymmetrySummary summarize_asymmetry(const GeodesicSolver& solver, const Symmetr
   out.global_asymmetry = s.global_asymmetry / D;
   out.local_asymmetry_mean = a.dot(s.local_asymmetry) / D;
   out.area = area_asymmetry_figures(mesh, area_asymmetry);
+  const RigidSymmetryFit rigid =
+      fit_rigid_symmetry(mesh, s.map, s.orientation_reversing, s.orientation_reversing && s.order == 2);
+  out.rigid_rms = rigid.rms / D;
+  out.rigid_max = rigid.max / D;
   if (s.kind == "reflection") {
     std::vector<int> samples = result.samples;
     MatrixXfR maps = result.sample_maps;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MPL-2.0
 // Fixed sets: a reflection's curve (its intrinsic symmetry curve: a body's midline), as the
 // zero level of a function the reflection negates; a rotation's isolated fixed points (poles).
+#include "../detail/check_self_map.hpp"
 #include "../detail/vertex_regions.hpp"
 #include "isosym/symmetry.hpp"
 
@@ -25,11 +26,7 @@ int find_root(std::vector<int>& parent, int a) {
 void check_map_input(const char* what, const TriMesh& mesh, const MatrixXfR& sample_maps, const std::vector<int>& map,
                      int expected_rows) {
   const int n = mesh.num_vertices();
-  if (static_cast<int>(map.size()) != n)
-    throw InvalidInput(std::string(what) + ": the map has " + std::to_string(map.size()) + " entries, the mesh " +
-                       std::to_string(n) + " vertices");
-  for (int g : map)
-    if (g < 0 || g >= n) throw InvalidInput(std::string(what) + ": image " + std::to_string(g) + " out of range");
+  detail::check_self_map(what, n, map);
   if (sample_maps.rows() == 0 || (expected_rows >= 0 && sample_maps.rows() != expected_rows) ||
       sample_maps.cols() != n)
     throw InvalidInput(std::string(what) + ": " + (expected_rows >= 0 ? std::to_string(expected_rows) + " samples, " : "") +

@@ -49,6 +49,32 @@ try:
     check(False, "area_radius=0 rejected")
 except ValueError as e:
     check("area_radius" in str(e), "area_radius=0 rejected: %s" % e)
+# The rigid fit: the pentapus's D5 is extrinsic too, so every partner lies where a rigid motion
+# puts it (but for a vertex or two that a map sends astray: 0.08 of the diameter off, its
+# neighbours exact); mirrors through planes containing the body's axis (z).
+far = max(np.sum(s["rigid"]["mirror_distance"] > 1e-3 * r["diameter"]) for s in r["symmetries"][1:])
+rigid_rms = max(s["rigid"]["rms_over_diameter"] for s in r["symmetries"][1:])
+check("rigid" not in r["symmetries"][0] and rigid_rms < 5e-3 and far <= 4,
+      "rigid mirror distance: rms at most %.2e of the diameter, at most %d vertices beyond 1e-3" % (rigid_rms, far))
+planes = [s["rigid"]["plane_normal"] for s in r["symmetries"] if s["kind"] == "reflection"]
+check(len(planes) == 5 and all(abs(p[2]) < 1e-3 for p in planes), "five mirror planes through the z axis")
+check(all(s["rigid"]["mirror_distance"].shape == (n,) and np.allclose(s["rigid"]["linear"] @ s["rigid"]["linear"].T, np.eye(3))
+          for s in r["symmetries"][1:]), "orthogonal linear parts, a distance per vertex")
+# Its symmetric part moves a noisy copy back towards the clean shape (the same maps, noise
+# the ten elements do not share).
+rng = np.random.default_rng(3)
+noisy = V + rng.normal(0, 0.02, V.shape)
+fits = [isosym.rigid_symmetry(noisy, F, s["map"], s["orientation_reversing"], s["kind"] == "reflection", 0)
+        for s in r["symmetries"]]
+check(all(f["partners"].shape == (n, 3) for f in fits) and all(f["rms"] > 0.01 for f in fits[1:]),
+      "rigid_symmetry on a noisy copy: residuals %.3f-%.3f" % (min(f["rms"] for f in fits[1:]), max(f["rms"] for f in fits[1:])))
+sym = isosym.detect(V, F, symmetrize=True)["symmetrized"]
+check(sym.shape == V.shape and np.abs(sym - V).max() < 0.1, "symmetrized pentapus stays put (moved at most %.4f)" % np.abs(sym - V).max())
+try:
+    isosym.rigid_symmetry(V, F, r["symmetries"][1]["map"][:-1])
+    check(False, "short map rejected")
+except ValueError as e:
+    check("map" in str(e), "short map rejected: %s" % e)
 kinds = sorted(s["kind"] for s in r["symmetries"])
 check(kinds.count("reflection") == 5 and kinds.count("rotation") == 4, "5 reflections, 4 rotations: %s" % kinds)
 

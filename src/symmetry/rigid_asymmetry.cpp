@@ -1,0 +1,141 @@
+// SPDX-License-Identifier: MPL-2.0
+// Extrinsic asymmetry: the motion of space that best realises an intrinsic symmetry, how far
+// each vertex's partner lies from where that motion puts it, and the shape's symmetric part.
+#include "../detail/check_self_map.hpp"
+#include "../detail/closest_point.hpp"
+#include "isosym/symmetry.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace isosym {
+
+namespace {
+
+// The motion T minimising Σ a_v |T(x_v) − y_v|²: a mirror through a plane, or (Kabsch) a
+// rotation, or a rotation-reflection when `reversing`.
+void fit_motion(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y, const Eigen::VectorXd& a, bool reversing,
+                bool mirror_plane, RigidSymmetryFit& fit) {
+  const double W = a.sum();
+  const Eigen::Vector3d cx = (X.transpose() * a) / W, cy = (Y.transpose() * a) / W;
+  // Σ a (x − cx)(y − cy)ᵀ
+  const Eigen::Matrix3d cross = (X.rowwise() - cx.transpose()).transpose() * a.asDiagonal() *
+                                (Y.rowwise() - cy.transpose());
+  if (reversing && mirror_plane) {
+    // T(x) = x − 2(n·x − c) n. Σ a |T x − y|² = const + 4 nᵀ [sym(Σ a x yᵀ) − W s sᵀ] n with
+    // s the mean of the midpoints (x + y)/2 and c = n·s at the optimum: n is the eigenvector
+    // of the least eigenvalue of that 3×3 matrix.
+    const Eigen::Vector3d s = 0.5 * (cx + cy);
+    const Eigen::Matrix3d xy = cross + W * cx * cy.transpose();  // Σ a x yᵀ
+    const Eigen::Matrix3d Q = 0.5 * (xy + xy.transpose()) - W * s * s.transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Q);
+    Eigen::Vector3d normal = eig.eigenvectors().col(0);
+    // A stable sign: the largest component positive, so the same plane reads the same.
+    Eigen::Index big;
+    normal.cwiseAbs().maxCoeff(&big);
+    if (normal[big] < 0) normal = -normal;
+    fit.plane = true;
+    fit.plane_normal = normal;
+    fit.plane_offset = normal.dot(s);
+    fit.linear = Eigen::Matrix3d::Identity() - 2 * normal * normal.transpose();
+    fit.translation = 2 * fit.plane_offset * normal;
+  } else {
+    // R = U diag(1, 1, ±1) Vᵀ from the SVD of Σ a (y − cy)(x − cx)ᵀ, det R = −1 when reversing.
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cross.transpose(), Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+    const double want = reversing ? -1.0 : 1.0;
+    if ((svd.matrixU() * svd.matrixV().transpose()).determinant() * want < 0) D(2, 2) = -1;
+    fit.plane = false;
+    fit.linear = svd.matrixU() * D * svd.matrixV().transpose();
+    fit.translation = cy - fit.linear * cx;
+  }
+}
+
+// The closest point to p on the faces within two rings of vertex g.
+Eigen::Vector3d closest_near(const TriMesh& mesh, int g, const Eigen::Vector3d& p) {
+  const auto& V = mesh.V();
+  const auto& F = mesh.F();
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d out = V.row(g).transpose();
+  for (int i = mesh.vf_offsets()[g]; i < mesh.vf_offsets()[g + 1]; ++i)
+    for (int c = 0; c < 3; ++c) {
+      const int w = F(mesh.vertex_faces()[i], c);
+      for (int j = mesh.vf_offsets()[w]; j < mesh.vf_offsets()[w + 1]; ++j) {
+        const int f = mesh.vertex_faces()[j];
+        const Eigen::Vector3d a = V.row(F(f, 0)).transpose(), b = V.row(F(f, 1)).transpose(),
+                              cc = V.row(F(f, 2)).transpose();
+        const Eigen::Vector3d w3 = detail::closest_barycentric(p, a, b, cc);
+        const Eigen::Vector3d q = w3[0] * a + w3[1] * b + w3[2] * cc;
+        const double d = (q - p).squaredNorm();
+        if (d < best) {
+          best = d;
+          out = q;
+        }
+      }
+    }
+  return out;
+}
+
+}  // namespace
+
+RigidSymmetryFit fit_rigid_symmetry(const TriMesh& mesh, const std::vector<int>& map, bool orientation_reversing,
+                                    bool mirror_plane, const RigidSymmetryOptions& options) {
+  detail::check_self_map("fit_rigid_symmetry", mesh.num_vertices(), map);
+  if (options.surface_steps < 0) throw InvalidInput("fit_rigid_symmetry: surface_steps must be >= 0");
+  const int n = mesh.num_vertices();
+  const Eigen::MatrixXd X = mesh.V();
+  const Eigen::VectorXd& a = mesh.vertex_areas();
+  if (!(a.sum() > 0)) throw InvalidInput("fit_rigid_symmetry: the mesh has no area");
+  Eigen::MatrixXd Y(n, 3);
+  for (int v = 0; v < n; ++v) Y.row(v) = X.row(map[v]);
+  RigidSymmetryFit fit;
+  fit_motion(X, Y, a, orientation_reversing, mirror_plane, fit);
+  // A vertex map rounds each partner to a vertex, a fraction of an edge off (cone3's mirrors:
+  // 0.011 of the diameter, on a surface mirror-symmetric to 1e-6). So the partners are then
+  // taken on the surface near them, nearest to where T puts each vertex, and T fitted again
+  // (point-to-surface ICP steps, the correspondence held by the map).
+  const auto moved = [&](int v) { return Eigen::Vector3d(fit.linear * X.row(v).transpose() + fit.translation); };
+  for (int step = 0; step <= options.surface_steps; ++step) {
+    if (step > 0) fit_motion(X, Y, a, orientation_reversing, mirror_plane, fit);
+#pragma omp parallel for schedule(static)
+    for (int v = 0; v < n; ++v)
+      if (options.surface_steps > 0) Y.row(v) = closest_near(mesh, map[v], moved(v)).transpose();
+  }
+  fit.partners = std::move(Y);
+  fit.mirror_distance.resize(n);
+  for (int v = 0; v < n; ++v) fit.mirror_distance[v] = (moved(v) - fit.partners.row(v).transpose()).norm();
+  fit.rms = std::sqrt(a.dot(fit.mirror_distance.cwiseAbs2()) / a.sum());
+  Eigen::Index at = 0;
+  fit.max = n > 0 ? fit.mirror_distance.maxCoeff(&at) : 0.0;
+  fit.max_vertex = static_cast<int>(at);
+  return fit;
+}
+
+std::vector<RigidSymmetryFit> fit_rigid_symmetries(const TriMesh& mesh, const SymmetryResult& result,
+                                                   const RigidSymmetryOptions& options) {
+  std::vector<RigidSymmetryFit> fits;
+  for (const Symmetry& s : result.symmetries)
+    fits.push_back(fit_rigid_symmetry(mesh, s.map, s.orientation_reversing,
+                                      s.orientation_reversing && s.order == 2, options));
+  return fits;
+}
+
+Eigen::MatrixXd symmetrized_positions(const TriMesh& mesh, const std::vector<RigidSymmetryFit>& fits) {
+  const int n = mesh.num_vertices();
+  if (fits.empty()) throw InvalidInput("symmetrized_positions: no fits");
+  for (const RigidSymmetryFit& f : fits)
+    if (f.partners.rows() != n || f.partners.cols() != 3)
+      throw InvalidInput("symmetrized_positions: a fit of " + std::to_string(f.partners.rows()) +
+                         " partners for " + std::to_string(n) + " vertices");
+  // Element k says vertex v belongs where T_k⁻¹ puts its partner.
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(n, 3);
+  for (const RigidSymmetryFit& f : fits)
+    S += (f.partners.rowwise() - f.translation.transpose()) * f.linear;  // rows: (T⁻¹ p)ᵀ = (p − t)ᵀ R
+  return S / static_cast<double>(fits.size());
+}
+
+}  // namespace isosym
