@@ -300,27 +300,28 @@ ReportResult write_report(const std::string& dir_string, const ReportOptions& op
             throw InvalidInput((dir / s["map"].get<std::string>()).string() +
                                ": vertex index out of range: " + std::to_string(v));
         json data = {{"map", index_array(map, n)}};
-        std::vector<float> a;
-        if (s.contains("asymmetry") && fs::is_regular_file(dir / s["asymmetry"].get<std::string>(), ec)) {
-          a = read_float_file(dir / s["asymmetry"].get<std::string>());
-          if (int(a.size()) != n)
-            throw InvalidInput((dir / s["asymmetry"].get<std::string>()).string() + ": " +
-                               std::to_string(a.size()) + " values for a mesh of " +
+        // A per-vertex value file detect wrote (relative to DIR), checked against the mesh.
+        const auto values_of = [&](const std::string& rel) {
+          const fs::path file = dir / rel;
+          std::vector<float> values = read_float_file(file);
+          if (int(values.size()) != n)
+            throw InvalidInput(file.string() + ": " + std::to_string(values.size()) + " values for a mesh of " +
                                std::to_string(n) + " vertices");
+          return values;
+        };
+        const auto file_of = [&](const json& j) {
+          return j.is_object() && j.contains("file") && fs::is_regular_file(dir / j["file"].get<std::string>(), ec);
+        };
+        if (s.contains("asymmetry") && fs::is_regular_file(dir / s["asymmetry"].get<std::string>(), ec)) {
+          const std::vector<float> a = values_of(s["asymmetry"].get<std::string>());
           for (float x : a) asym_max = std::max(asym_max, double(x));
           data["asymmetry"] = float_array(a);
         }
-        // The signed area asymmetry (detect writes it from this version on).
-        if (s.contains("area_asymmetry") && s["area_asymmetry"].contains("file")) {
-          const fs::path area_file = dir / s["area_asymmetry"]["file"].get<std::string>();
-          if (fs::is_regular_file(area_file, ec)) {
-            const std::vector<float> area = read_float_file(area_file);
-            if (int(area.size()) != n)
-              throw InvalidInput(area_file.string() + ": " + std::to_string(area.size()) + " values for a mesh of " +
-                                 std::to_string(n) + " vertices");
-            data["area"] = float_array(area);
-          }
-        }
+        // The signed area asymmetry and the rigid fit's mirror distance (when detect wrote them).
+        if (s.contains("area_asymmetry") && file_of(s["area_asymmetry"]))
+          data["area"] = float_array(values_of(s["area_asymmetry"]["file"].get<std::string>()));
+        if (s.contains("rigid") && file_of(s["rigid"]))
+          data["mirror"] = float_array(values_of(s["rigid"]["file"].get<std::string>()));
         // A reflection's fixed curve, as segment end points for the viewer.
         if (s.contains("fixed_curve") && s["fixed_curve"].contains("file")) {
           const fs::path curve_file = dir / s["fixed_curve"]["file"].get<std::string>();
@@ -471,6 +472,8 @@ PngResult write_report_pngs(const std::string& dir_string, const PngOptions& opt
                        "shot=viewer&mode=correspondence&symmetry=" + std::to_string(k)});
     if (syms > 1) shots.push_back({"asymmetry_1.png", "shot=viewer&mode=asymmetry&symmetry=1"});
     if (syms > 1) shots.push_back({"area_1.png", "shot=viewer&mode=area&symmetry=1"});
+    if (syms > 1 && meta_doc["symmetries"][1].contains("rigid"))
+      shots.push_back({"mirror_1.png", "shot=viewer&mode=mirror&symmetry=1"});
     if (syms > 1 && meta_doc.contains("regions"))
       shots.push_back({"regions_1.png", "shot=viewer&mode=regions&symmetry=1"});
     if (meta_doc.contains("partial") && !meta_doc["partial"]["points"].empty())

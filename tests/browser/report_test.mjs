@@ -229,6 +229,17 @@ try {
       const ticks = await page.$$eval('#colorbar .ticks span', (t) => t.map((e) => Number(e.textContent)));
       check(ticks.length === 3 && ticks[0] === -ticks[2] && ticks[1] === 0, `the area colour bar is centred on 0 (${ticks})`);
       await page.screenshot({ path: join(out, 'screenshots', `${rep.name}-area.png`) });
+      // The rigid fit's mirror distance: unsigned, its colour bar from 0.
+      await page.selectOption('#mode-select', 'mirror');
+      await page.waitForFunction(() => document.body.dataset.state === 'ready' && document.body.dataset.mode === 'mirror');
+      const fifth = await page.evaluate(() => window.isosymViewer.pixels());
+      check(fifth.fraction > 0.03 && fifth.hash !== fourth.hash, 'the mirror distance is drawn, unlike the area asymmetry');
+      const mirrorTicks = await page.$$eval('#colorbar .ticks span', (t) => t.map((e) => Number(e.textContent)));
+      check(mirrorTicks.length === 3 && mirrorTicks[0] === 0 && mirrorTicks[2] >= 0.01,
+        `the mirror colour bar runs from 0 to at least 0.01 of the diameter (${mirrorTicks})`);
+      const mirrorCaption = await page.$eval('#viewer .caption', (e) => e.textContent);
+      check(mirrorCaption.includes('rigid'), `the caption names the rigid fit (${mirrorCaption})`);
+      await page.screenshot({ path: join(out, 'screenshots', `${rep.name}-mirror.png`) });
     }
     check(await page.$('#cayley-table') !== null, 'Cayley table shown');
     const groupName = await page.$eval('#group-name', (e) => e.textContent).catch(() => '');
@@ -294,6 +305,8 @@ try {
   console.log(`  ${pngs.length} pictures in ${r.seconds.toFixed(1)} s`);
   check(pngs.length >= 2 && pngs.every((f) => existsSync(join(rep.dir, f)) && statSync(join(rep.dir, f)).size > 10000),
     `--png wrote ${pngs.join(', ')}`);
+  for (const view of ['area_1.png', 'mirror_1.png'])
+    check(pngs.some((f) => f.endsWith(view)), `--png draws ${view}`);
 }
 
 console.log(`screenshots in ${join(out, 'screenshots')}`);

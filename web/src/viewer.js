@@ -73,10 +73,11 @@ app.append(layout);
 const modes = [];
 if (symmetries.length) modes.push(['correspondence', 'Correspondence'], ['asymmetry', 'Local asymmetry']);
 if (symmetries.some((s) => s.area_asymmetry)) modes.push(['area', 'Area asymmetry (signed)']);
+if (symmetries.some((s) => s.rigid)) modes.push(['mirror', 'Mirror distance (rigid)']);
 if (symmetries.length && meta.regions) modes.push(['regions', 'Paired regions']);
 if (parts.length) modes.push(['membership', 'Part membership'], ['partmap', 'Partial correspondence']);
 // The modes that show one symmetry (the symmetry selector applies to them).
-const SYMMETRY_MODES = new Set(['correspondence', 'asymmetry', 'area', 'regions']);
+const SYMMETRY_MODES = new Set(['correspondence', 'asymmetry', 'area', 'mirror', 'regions']);
 const modeSelect = h('select', { id: 'mode-select' },
   ...modes.map(([v, label]) => h('option', { value: v, text: label })));
 const symSelect = h('select', { id: 'symmetry-select' },
@@ -371,6 +372,24 @@ async function update() {
         caption.textContent = `${symmetryName(k)}: signed area asymmetry (red: larger than its image)`;
         showColorbar('log(area / image area), made odd under the symmetry (scale of this symmetry, at least ±0.05)', -hi, hi,
           '0.26 ≈ 30% more area than the mirror part; a part and its image read opposite values.');
+      } else if (state.mode === 'mirror') {
+        // How far each vertex's partner lies from where the best rigid motion puts it.
+        const a = data.mirror ? decode(data.mirror) : new Float32Array(view.n);
+        const D = (meta.detect_mesh && meta.detect_mesh.diameter) || 1;
+        // Full scale at least 1% of the diameter: a rigidly symmetric shape stays blue instead of
+        // its rounding noise being stretched over the whole ramp.
+        let hi = 0.01 * D;
+        for (let v = 0; v < a.length; ++v) hi = Math.max(hi, a[v]);
+        setColors((v, rgb) => {
+          const c = ramp(HEAT_STOPS, a[v] / hi);
+          rgb[0] = c[0]; rgb[1] = c[1]; rgb[2] = c[2];
+        });
+        const fit = s.rigid || {};
+        const plane = fit.plane ? ` Mirror plane: normal (${fit.plane.normal.map((x) => fmt(x, 3)).join(', ')}), ` +
+          `offset ${fmt(fit.plane.offset, 4)}.` : '';
+        caption.textContent = `${symmetryName(k)}: distance of each partner from its rigid ${fit.plane ? 'mirror' : 'motion'} position`;
+        showColorbar('mirror distance (fraction of the diameter; at least 0.01 full scale)', 0, hi / D,
+          `RMS ${fmt(fit.rms_over_diameter, 4)} of the diameter.${plane} On a posed body this measures the pose.`);
       } else {
         const a = data.asymmetry ? decode(data.asymmetry) : new Float32Array(view.n);
         let hi = 0;
