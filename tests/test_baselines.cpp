@@ -400,6 +400,48 @@ TEST(PolishGuard, RevertsAPatchSentAwayAndKeepsSmallMoves) {
   EXPECT_THROW(revert_local_departures(fps.maps, I.topRows(5), mirror, guarded, 8, 1.0), InvalidInput);
 }
 
+// Strays: a vertex whose image jumps away from its ring's images (a dense or spectral map's
+// one-off) goes back next to them; a seam, where a ring's images part in two, stays.
+TEST(MapSeams, MendsStrayImagesAndLeavesSeams) {
+  const GeneratedShape shape = make_humanoid({});
+  const TriMesh mesh(shape.V, shape.F);
+  const int n = mesh.num_vertices();
+  const std::vector<int>& mirror = shape.symmetries[1];
+  std::vector<int> exact = mirror;
+  EXPECT_EQ(mend_isolated_images(mesh, exact), 0);
+  EXPECT_EQ(exact, mirror);
+  // Every 97th vertex sent to the image of a vertex 1000 places on: far from its ring's images.
+  std::vector<int> strays = mirror;
+  std::vector<int> moved;
+  for (int v = 0; v < n; v += 97) {
+    const int far = mirror[(v + 1000) % n];
+    if ((mesh.V().row(far) - mesh.V().row(mirror[v])).norm() < 10 * mesh.edge_lengths().mean()) continue;
+    strays[v] = far;
+    moved.push_back(v);
+  }
+  ASSERT_GT(moved.size(), 20u);
+  std::vector<int> mended = strays;
+  EXPECT_EQ(mend_isolated_images(mesh, mended), static_cast<int>(moved.size()));
+  double worst = 0;
+  for (int v : moved) worst = std::max(worst, (mesh.V().row(mended[v]) - mesh.V().row(mirror[v])).norm());
+  EXPECT_LT(worst, 1.5 * mesh.edge_lengths().maxCoeff());  // back within about an edge of the mirror image
+  int changed = 0;
+  for (int v = 0; v < n; ++v) changed += mended[v] != strays[v];
+  EXPECT_EQ(changed, static_cast<int>(moved.size()));  // nothing else touched
+  EXPECT_EQ(mend_isolated_images(mesh, strays, 0.0), 0);  // <= 0: never
+  // The upper body mirrored, the lower kept: the seam's rings part in two, and stay so.
+  const double cut = 0.5 * (mesh.V().col(1).minCoeff() + mesh.V().col(1).maxCoeff());
+  std::vector<int> torn(n);
+  for (int v = 0; v < n; ++v) torn[v] = mesh.V()(v, 1) > cut ? mirror[v] : v;
+  const int seams = map_seam_edges(mesh, torn);
+  std::vector<int> seamed = torn;
+  const int touched = mend_isolated_images(mesh, seamed);
+  EXPECT_LE(touched, n / 200) << touched;
+  EXPECT_GE(map_seam_edges(mesh, seamed), seams - touched);
+  std::vector<int> short_map(10, 0);
+  EXPECT_THROW(mend_isolated_images(mesh, short_map), InvalidInput);
+}
+
 TEST(MapSeams, CountsTheEdgesATornMapPullsApart) {
   const GeneratedShape shape = make_humanoid({});
   const TriMesh mesh(shape.V, shape.F);
@@ -629,9 +671,15 @@ TEST(BaselineMethods, OnlyIsosymRecoversAllTenPentapusSymmetries) {
                 r.symmetries.size(), r.group.name.c_str(), recovered);
     for (double e : errors) std::printf(" %.4f", e);
     std::printf("\n");
-    if (method == "isosym")
+    if (method == "isosym") {
       EXPECT_EQ(recovered, 10);
-    else
+      // No vertex's image strays from its ring's (mend_isolated_images finds nothing left; the
+      // polished maps had 3 and 1 such vertices before the polish mended them).
+      for (size_t k = 1; k < r.symmetries.size(); ++k) {
+        std::vector<int> map = r.symmetries[k].map;
+        EXPECT_EQ(mend_isolated_images(mesh, map), 0) << k;
+      }
+    } else
       EXPECT_LT(recovered, 10) << method;
   }
 }

@@ -95,6 +95,7 @@ TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
   EXPECT_EQ(p["zoomout"]["mend_detected_seam_fraction"].get<double>(), 0.25);
   EXPECT_EQ(p["accept_fallback_cap_over_diameter"].get<double>(), 0.016);
   EXPECT_EQ(p["max_fixed_patch"].get<double>(), 0.25);
+  EXPECT_EQ(p["isolated_image_jump"].get<double>(), 3.0);
   // Identity first, then the reflection, each with its map, asymmetry and coloured mesh.
   const nlohmann::json& syms = r["symmetries"];
   ASSERT_EQ(syms.size(), 2u);

@@ -161,6 +161,13 @@ void add_copy_retry_options(CLI::App& cmd, bool& even_copy_retry, int& larger_co
       ->capture_default_str();
 }
 
+void use_detection_options(MethodOptions& mo, const SymmetryOptions& options) {
+  mo.isosym = options;
+  mo.zoomout.max_fixed_patch = options.max_fixed_patch;  // the detection's and the polish's
+  mo.zoomout.isolated_image_jump = options.isolated_image_jump;
+  mo.ovsjanikov.log = mo.canonical.log = mo.zoomout.log = options.log;
+}
+
 void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
   cmd.add_option("-m,--samples", options.samples, "Farthest-point samples M")->capture_default_str();
   cmd.add_option("--epsilon", options.epsilon_relative,
@@ -200,6 +207,10 @@ void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
                  "Reject a refined or polished map that keeps more than this fraction of the area in place (the "
                  "identity with limbs swapped: piecewise, no isometry; > 1: never)")
       ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd.add_option("--isolated-jump", options.isolated_image_jump,
+                 "Mend a dense or polished map's vertices whose image lies more than this many mean edges from "
+                 "the images of all but one of their neighbours (<= 0: never)")
       ->capture_default_str();
   cmd.add_option("--copy-agreement", options.copy_agreement,
                   "A coarse map whose sample images lie within R of a kept or refined map's at this "

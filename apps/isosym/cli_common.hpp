@@ -72,6 +72,9 @@ void add_mesh_commands(CLI::App& app);
 void add_zoomout_options(CLI::App& cmd, isosym::ZoomOutOptions& options);
 /// The detection options of `detect` and `eval-dataset` (samples, ε, acceptance, ...).
 void add_symmetry_options(CLI::App& cmd, isosym::SymmetryOptions& options);
+/// The detection's options into a method's, with the ones the polish shares
+/// (--max-fixed-patch, --isolated-jump) and the log.
+void use_detection_options(isosym::MethodOptions& mo, const isosym::SymmetryOptions& options);
 /// --simplify-above, --simplified-vertices (as MethodOptions' fields of those names).
 void add_simplify_options(CLI::App& cmd, int& simplify_above, int& simplified_vertices);
 /// --no-even-copy, --larger-copy-vertices (MethodOptions::even_copy_retry, larger_copy_vertices).

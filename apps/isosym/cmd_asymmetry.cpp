@@ -90,8 +90,7 @@ void add_asymmetry_command(CLI::App& app) {
       one.path = path;
       loaded.push_back(load_mesh(one));
     }
-    mo->isosym = *opts;
-    mo->zoomout.max_fixed_patch = opts->max_fixed_patch;
+    use_detection_options(*mo, *opts);
     nlohmann::json rows = nlohmann::json::array();
     std::vector<double> global, area_mean, rigid_rms;
     std::string most_asymmetric;

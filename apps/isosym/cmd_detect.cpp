@@ -142,9 +142,7 @@ void add_detect_commands(CLI::App& app) {
     if (!region_seeds->empty()) seeds = read_landmark_vertices(*region_seeds, mesh.num_vertices(), *region_seeds_base);
     if (*pair_seeds && seeds.empty()) throw InvalidInput("--pair-seeds needs --region-seeds");
     ProgressBar bar(in->quiet);
-    mo->isosym = *opts;
-    mo->zoomout.max_fixed_patch = opts->max_fixed_patch;  // --max-fixed-patch: the detection's and the polish's
-    mo->ovsjanikov.log = mo->canonical.log = mo->zoomout.log = opts->log;
+    use_detection_options(*mo, *opts);
     const SymmetryResult r = detect_symmetries_with(*method, mesh, *mo, bar.callback());
     bar.finish();
 
@@ -207,6 +205,7 @@ void add_detect_commands(CLI::App& app) {
         {"accept_distortion_used", r.accept_distortion},
         {"accept_distortion_used_over_diameter", r.accept_distortion / r.diameter},
         {"max_fixed_patch", opts->max_fixed_patch},
+        {"isolated_image_jump", opts->isolated_image_jump},
         {"copy_agreement", opts->copy_agreement},
         {"max_symmetries", opts->max_symmetries},
         {"max_refined", opts->max_refined},

@@ -361,10 +361,8 @@ void add_eval_dataset_command(CLI::App& app) {
     const std::vector<Shape> shapes = dataset_shapes(*data);
     if (shapes.empty()) throw InvalidInput(*data + ": no shapes with ground truth found");
     MethodOptions mo = *simplify;
-    mo.isosym = *opts;
     mo.zoomout = *zoomout;
-    mo.zoomout.max_fixed_patch = opts->max_fixed_patch;  // --max-fixed-patch: the detection's and the polish's
-    mo.ovsjanikov.log = mo.canonical.log = mo.zoomout.log = opts->log;
+    use_detection_options(mo, *opts);
     // One table for one method or several: without --methods, the default pipeline alone.
     std::vector<std::string> list{"isosym"};
     if (*methods == "all") {

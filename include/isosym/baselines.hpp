@@ -136,6 +136,9 @@ struct ZoomOutOptions {
   /// SymmetryOptions::max_fixed_patch rejects it in the detection (> 1: never). The CLI's
   /// --max-fixed-patch sets both.
   double max_fixed_patch = 0.25;
+  /// Each polished map's strays are mended (mend_isolated_images) at this many mean edges
+  /// (<= 0: never), as SymmetryOptions::isolated_image_jump does the detection's.
+  double isolated_image_jump = 3.0;
   int k_init = 20;   ///< size of the initial diagonal ±1 functional map
   /// ZoomOut upsamples to this many eigenfunctions. Median d_C over the 23 TOSCA and FAUST
   /// shapes (isosym / zoomout): 0.0073 / 0.0076 at 100 in steps of 4 without the involutive

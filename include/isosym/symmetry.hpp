@@ -88,6 +88,9 @@ struct SymmetryOptions {
   /// (cat2); the generated humanoid without a foot 0.10-0.11 (its reflection keeps the
   /// partnerless leg in place); the identity with SHREC'07 human 9's legs swapped 0.32-0.37.
   double max_fixed_patch = 0.25;
+  /// A dense map's vertices whose image strays from their ring's images by more than this many
+  /// mean edges are mended (mend_isolated_images; <= 0: never).
+  double isolated_image_jump = 3.0;
   /// A candidate whose mean distortion is above probe_factor × accept_cap after
   /// gmds_probe_iterations is dropped without full refinement.
   double probe_factor = 1.5;
@@ -487,6 +490,16 @@ int map_seam_edges(const TriMesh& mesh, const std::vector<int>& map, double jump
 /// \throws InvalidInput as map_seam_edges.
 std::vector<int> map_seam_vertices(const TriMesh& mesh, const std::vector<int>& map,
                                    double jump_edge_lengths = 8.0);
+
+/// Mends vertices whose image strays from the rest of their ring: v's image lies more than
+/// `jump_edge_lengths` mean edges from the images of all its neighbours but at most one, so
+/// it is moved to the vertex among the neighbours' images and their rings nearest to all of
+/// them (least summed distance), when that joins it to all but at most one. A seam, where a
+/// ring's images part into two groups, is left alone. Spectral and dense maps leave such
+/// strays one at a time (the generated pentapus's maps: 1-3 vertices, 5 mean edges off).
+/// Returns the number mended; <= 0 jump: none.
+/// \throws InvalidInput as map_seam_edges.
+int mend_isolated_images(const TriMesh& mesh, std::vector<int>& map, double jump_edge_lengths = 3.0);
 
 struct FixedCurveOptions {
   /// The side is read from the samples at least this fraction of the largest sample-to-image

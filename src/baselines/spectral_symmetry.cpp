@@ -774,6 +774,8 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
            seams, seam_limit);
       continue;
     }
+    const int mended = mend_isolated_images(mesh, final_map, options.isolated_image_jump);
+    if (mended > 0) logf(options.log, "spectral refinement: symmetry %zu: %d stray images mended", k, mended);
     maps.push_back(std::move(final_map));
     detected_distortions.push_back(d.distortion_mean);
     second_choice.push_back(second_choice_taken);

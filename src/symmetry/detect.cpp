@@ -197,6 +197,7 @@ void measure_refined(Context& c, const std::vector<SurfacePoint>& images, Symmet
   s.sample_images = images;
   const int K = c.options.dense_neighbors > 0 ? c.options.dense_neighbors : static_cast<int>(images.size());
   s.map = dense_map(c.fps.maps, I, K, 0.5 * c.R);
+  mend_isolated_images(c.mesh, s.map, c.options.isolated_image_jump);
   sample_distortion(c.mesh, c.fps.D, I, images, s.distortion_max, s.distortion_mean);
   s.local_asymmetry = local_asymmetry(c.fps.maps, I, s.map, &s.global_asymmetry);
   s.orientation_reversing = reverses_orientation(c, images);

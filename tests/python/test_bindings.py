@@ -50,12 +50,10 @@ try:
 except ValueError as e:
     check("area_radius" in str(e), "area_radius=0 rejected: %s" % e)
 # The rigid fit: the pentapus's D5 is extrinsic too, so every partner lies where a rigid motion
-# puts it (but for a vertex or two that a map sends astray: 0.08 of the diameter off, its
-# neighbours exact); mirrors through planes containing the body's axis (z).
-far = max(np.sum(s["rigid"]["mirror_distance"] > 1e-3 * r["diameter"]) for s in r["symmetries"][1:])
-rigid_rms = max(s["rigid"]["rms_over_diameter"] for s in r["symmetries"][1:])
-check("rigid" not in r["symmetries"][0] and rigid_rms < 5e-3 and far <= 4,
-      "rigid mirror distance: rms at most %.2e of the diameter, at most %d vertices beyond 1e-3" % (rigid_rms, far))
+# puts it, every vertex (before stray images were mended, two maps had a vertex 0.08 of the
+# diameter off); mirrors through planes containing the body's axis (z).
+rigid_max = max(s["rigid"]["max_over_diameter"] for s in r["symmetries"][1:])
+check("rigid" not in r["symmetries"][0] and rigid_max < 1e-4, "rigid mirror distance at most %.2e of the diameter" % rigid_max)
 planes = [s["rigid"]["plane_normal"] for s in r["symmetries"] if s["kind"] == "reflection"]
 check(len(planes) == 5 and all(abs(p[2]) < 1e-3 for p in planes), "five mirror planes through the z axis")
 check(all(s["rigid"]["mirror_distance"].shape == (n,) and np.allclose(s["rigid"]["linear"] @ s["rigid"]["linear"].T, np.eye(3))
