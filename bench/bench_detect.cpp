@@ -7,13 +7,18 @@
 // Loop-subdivided (20k vertices; the ground-truth pairs still apply, as the first vertices are
 // the original ones, smoothed) on a simplified copy (the default) and at full resolution
 // (--simplify-above 0), and twice subdivided (80k) on the copy.
+// `asymmetry/*` times the measures detect adds after the detection (the signed area asymmetry,
+// the rigid fits with their surface steps, the stray mending, the fixed curve), each with its
+// ratio to the default detection of the same shape timed in the same process.
 // Run: ./build/bench_detect [--shape michael0] [--benchmark_filter=subdivided]
 #include "isosym/baselines.hpp"
 #include "isosym/eval.hpp"
 #include "isosym/io.hpp"
+#include "isosym/symmetry.hpp"
 
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -99,6 +104,56 @@ void BM_DetectSubdivided(benchmark::State& state, bool simplify, int levels) {
                  (simplify ? "detected on a simplified copy" : "full resolution"));
 }
 
+// One default detection of the shape and its wall time, the baseline of the asymmetry rows.
+struct Detected {
+  SymmetryResult result;
+  double seconds = 0;
+};
+const Detected& detected() {
+  static const Detected d = [] {
+    const auto t = std::chrono::steady_clock::now();
+    Detected x{detect_symmetries_with("isosym", loaded().mesh), 0};
+    x.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+    return x;
+  }();
+  return d;
+}
+
+void BM_Asymmetry(benchmark::State& state, const std::string& measure) {
+  const TriMesh& mesh = loaded().mesh;
+  const Detected& d = detected();
+  const SymmetryResult& r = d.result;
+  if (r.symmetries.size() < 2) {
+    state.SkipWithError("no symmetry detected");
+    return;
+  }
+  const GeodesicSolver solver(mesh);
+  double total = 0;
+  for (auto _ : state) {
+    const auto t = std::chrono::steady_clock::now();
+    if (measure == "area") {
+      benchmark::DoNotOptimize(area_asymmetries(solver, r));
+    } else if (measure == "rigid") {
+      benchmark::DoNotOptimize(fit_rigid_symmetries(mesh, r));
+    } else if (measure == "rigid_at_vertices") {
+      RigidSymmetryOptions o;
+      o.surface_steps = 0;
+      benchmark::DoNotOptimize(fit_rigid_symmetries(mesh, r, o));
+    } else if (measure == "mend_strays") {
+      for (size_t k = 1; k < r.symmetries.size(); ++k) {
+        std::vector<int> map = r.symmetries[k].map;
+        benchmark::DoNotOptimize(mend_isolated_images(mesh, map));
+      }
+    } else {  // fixed_curve
+      benchmark::DoNotOptimize(reflection_fixed_curve(mesh, r.samples, r.sample_maps, r.symmetries[1].map));
+    }
+    total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  }
+  state.counters["detect_s"] = d.seconds;
+  state.counters["ratio_to_detect"] = total / static_cast<double>(state.iterations()) / d.seconds;
+  state.SetLabel(g_shape + ", " + std::to_string(r.symmetries.size()) + " symmetries");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -130,6 +185,9 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("detect_subdivided_twice/simplified", BM_DetectSubdivided, true, 2)
       ->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3)
       ->ReportAggregatesOnly(true)->UseRealTime();
+  for (const std::string measure : {"area", "rigid", "rigid_at_vertices", "mend_strays", "fixed_curve"})
+    benchmark::RegisterBenchmark(("asymmetry/" + measure).c_str(), BM_Asymmetry, measure)
+        ->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -90,9 +90,17 @@ RigidSymmetryFit fit_rigid_symmetry(const TriMesh& mesh, const std::vector<int>&
   const Eigen::MatrixXd X = mesh.V();
   const Eigen::VectorXd& a = mesh.vertex_areas();
   if (!(a.sum() > 0)) throw InvalidInput("fit_rigid_symmetry: the mesh has no area");
+  RigidSymmetryFit fit;
+  bool identity = !orientation_reversing;
+  for (int v = 0; v < n && identity; ++v) identity = map[v] == v;
+  if (identity) {  // exact as it stands: no fit, no surface steps
+    fit.partners = X;
+    fit.mirror_distance = Eigen::VectorXd::Zero(n);
+    fit.max_vertex = n > 0 ? 0 : -1;
+    return fit;
+  }
   Eigen::MatrixXd Y(n, 3);
   for (int v = 0; v < n; ++v) Y.row(v) = X.row(map[v]);
-  RigidSymmetryFit fit;
   fit_motion(X, Y, a, orientation_reversing, mirror_plane, fit);
   // A vertex map rounds each partner to a vertex, a fraction of an edge off (cone3's mirrors:
   // 0.011 of the diameter, on a surface mirror-symmetric to 1e-6). So the partners are then
