@@ -370,9 +370,9 @@ struct RigidSymmetryFit {
   int max_vertex = -1;
 };
 /// Least squares over the vertices, weighted by their areas: a mirror through a plane when
-/// `mirror_plane` (closed form: the plane normal is the least eigenvector of a 3×3 matrix),
-/// otherwise the rotation (orientation_reversing: rotation-reflection) and translation of
-/// Kabsch's method.
+/// both orientation_reversing and `mirror_plane` (closed form: the plane normal is the least
+/// eigenvector of a 3×3 matrix), otherwise Kabsch's rotation (orientation_reversing: the
+/// rotation-reflection) and translation. The identity map fits exactly as it stands.
 /// \throws InvalidInput when the map does not fit the mesh or surface_steps < 0.
 RigidSymmetryFit fit_rigid_symmetry(const TriMesh& mesh, const std::vector<int>& map, bool orientation_reversing,
                                     bool mirror_plane, const RigidSymmetryOptions& options = {});

@@ -107,11 +107,16 @@ RigidSymmetryFit fit_rigid_symmetry(const TriMesh& mesh, const std::vector<int>&
   // taken on the surface near them, nearest to where T puts each vertex, and T fitted again
   // (point-to-surface ICP steps, the correspondence held by the map).
   const auto moved = [&](int v) { return Eigen::Vector3d(fit.linear * X.row(v).transpose() + fit.translation); };
-  for (int step = 0; step <= options.surface_steps; ++step) {
-    if (step > 0) fit_motion(X, Y, a, orientation_reversing, mirror_plane, fit);
+  const auto partners_on_surface = [&] {
 #pragma omp parallel for schedule(static)
-    for (int v = 0; v < n; ++v)
-      if (options.surface_steps > 0) Y.row(v) = closest_near(mesh, map[v], moved(v)).transpose();
+    for (int v = 0; v < n; ++v) Y.row(v) = closest_near(mesh, map[v], moved(v)).transpose();
+  };
+  if (options.surface_steps > 0) {
+    partners_on_surface();
+    for (int step = 0; step < options.surface_steps; ++step) {
+      fit_motion(X, Y, a, orientation_reversing, mirror_plane, fit);
+      partners_on_surface();  // the distances below are to the last fit's partners
+    }
   }
   fit.partners = std::move(Y);
   fit.mirror_distance.resize(n);
