@@ -51,6 +51,8 @@ py::dict region_pair_dict(const RegionPair& p, double diameter = 0) {
   d["asymmetry_mean"] = diameter > 0 ? p.asymmetry_mean / diameter : p.asymmetry_mean;
   if (diameter > 0) d["asymmetry_mean_raw"] = p.asymmetry_mean;
   d["area_asymmetry_mean"] = p.area_asymmetry_mean;
+  d["mirror_distance_mean"] = diameter > 0 ? p.mirror_distance_mean / diameter : p.mirror_distance_mean;
+  if (diameter > 0) d["mirror_distance_mean_raw"] = p.mirror_distance_mean;
   return d;
 }
 
@@ -266,7 +268,7 @@ PYBIND11_MODULE(isosym, m) {
       const GeodesicSolver solver(mesh);
       area = area_asymmetries(solver, r, ao);
       rigid = fit_rigid_symmetries(mesh, r, ro);
-      if (with_regions) paired = paired_regions(solver, r, po, area);
+      if (with_regions) paired = paired_regions(solver, r, po, area, rigid);
     }
     py::dict out = result_dict(r);
     {
@@ -609,19 +611,20 @@ PYBIND11_MODULE(isosym, m) {
 
   m.def("region_asymmetry", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& map,
                                const std::vector<int>& labels, const Eigen::VectorXd& local_asymmetry,
-                               const Eigen::VectorXd& area_asymmetry) {
+                               const Eigen::VectorXd& area_asymmetry, const Eigen::VectorXd& mirror_distance) {
     const TriMesh mesh = mesh_of(V, F);
     py::list out;
-    for (const RegionPair& p : region_asymmetry(mesh, map, labels, local_asymmetry, area_asymmetry))
+    for (const RegionPair& p : region_asymmetry(mesh, map, labels, local_asymmetry, area_asymmetry, mirror_distance))
       out.append(region_pair_dict(p));
     return out;
   }, py::arg("V"), py::arg("F"), py::arg("map"), py::arg("labels"), py::arg("local_asymmetry") = Eigen::VectorXd(),
-        py::arg("area_asymmetry") = Eigen::VectorXd(),
+        py::arg("area_asymmetry") = Eigen::VectorXd(), py::arg("mirror_distance") = Eigen::VectorXd(),
         "Paired-region asymmetry, as `isosym detect --regions`: for each region (vertices sharing a "
         "non-negative label) the label most of its image carries ('partner', by area), the share that does "
         "('overlap'), both areas (fractions of the total), their ratio and the mean of `local_asymmetry` "
         "over the region (a detect() symmetry's 'local_asymmetry'; 0 without) and that of `area_asymmetry` "
-        "('area_asymmetry_mean', signed: > 0 when the region is the larger; a symmetry's 'area_asymmetry').");
+        "('area_asymmetry_mean', signed: > 0 when the region is the larger; a symmetry's 'area_asymmetry') "
+        "and that of `mirror_distance` ('mirror_distance_mean'; a symmetry's rigid 'mirror_distance').");
 
   m.def("evaluate_landmarks", [](const MatrixV& V, const MatrixF& F, const std::vector<std::vector<int>>& maps,
                                  const std::string& vts, const std::string& sym_info, int shape_class,

@@ -849,6 +849,10 @@ TEST(BaselineHybridRealData, RetryTurnedTheOtherWayIsRefusedWhenMoreDistorted) {
   SymmetryOptions plain_settling;
   plain_settling.gmds_settle_iterations = 60;
   plain_settling.gmds_settle_step_scale = 1.0;
+  // The maps as they were before stray images were mended: with the detection's strays mended
+  // (the default), the retry turned the other way tears 40 edges and is dropped for that, so the
+  // distortion rule this test is about is not reached (the result is the same C2, d_C 0.0129).
+  plain_settling.isolated_image_jump = 0;
   const SymmetryResult detected = detect_symmetries(mesh, plain_settling);
   const auto [polished, log] = polish_logged(mesh, detected);
   EXPECT_NE(log.find("turned the other way tears 4 edges"), std::string::npos) << log;

@@ -356,6 +356,18 @@ TEST(RegionAsymmetry, StretchedArmIsTheLargerOfItsPair) {
   EXPECT_LT(signed_pairs[2].area_asymmetry_mean, 0.0);
   EXPECT_LT(std::abs(signed_pairs[0].area_asymmetry_mean), 0.02);
   EXPECT_EQ(pairs[1].area_asymmetry_mean, 0.0);  // not given: 0
+  // The rigid fit's mirror distance over each region: the stretched arm reaches beyond its
+  // partner's mirror image, while the short arm lies along the long one's (measured 0.0132
+  // against 0.0012 and 0.0009 for the rest, of the diameter).
+  const RigidSymmetryFit rigid = fit_rigid_symmetry(mesh, s.map, true, true);
+  const std::vector<RegionPair> rigid_pairs = region_asymmetry(mesh, s.map, h.labels, {}, {}, rigid.mirror_distance);
+  std::printf("mirror distance: rest %.4f, stretched arm %.4f, its partner %.4f of the diameter\n",
+              rigid_pairs[0].mirror_distance_mean / r.diameter, rigid_pairs[1].mirror_distance_mean / r.diameter,
+              rigid_pairs[2].mirror_distance_mean / r.diameter);
+  EXPECT_GT(rigid_pairs[1].mirror_distance_mean, 5 * rigid_pairs[0].mirror_distance_mean);
+  EXPECT_GT(rigid_pairs[1].mirror_distance_mean, 5 * rigid_pairs[2].mirror_distance_mean);
+  EXPECT_EQ(pairs[1].mirror_distance_mean, 0.0);  // not given: 0
+  EXPECT_THROW(region_asymmetry(mesh, s.map, h.labels, {}, {}, Eigen::VectorXd::Zero(3)), InvalidInput);
   EXPECT_THROW(region_asymmetry(mesh, s.map, h.labels, s.local_asymmetry, Eigen::VectorXd::Zero(3)), InvalidInput);
   // The exact mirror pairs every vertex: overlap 1. Unlabelled vertices count for no region,
   // and an image that is unlabelled for no partner.
@@ -394,6 +406,9 @@ TEST(RegionAsymmetry, DetectReportsTheRegionsAndRefusesAWrongLabelFile) {
   EXPECT_EQ(regions[1]["partner"], 2);
   EXPECT_GT(regions[1]["area_ratio"].get<double>(), 1.15);
   EXPECT_GT(regions[1]["asymmetry_mean"].get<double>(), regions[0]["asymmetry_mean"].get<double>());
+  EXPECT_GT(regions[1]["mirror_distance_mean"].get<double>(), 3 * regions[0]["mirror_distance_mean"].get<double>());
+  EXPECT_NEAR(regions[1]["mirror_distance_mean_raw"].get<double>(),
+              regions[1]["mirror_distance_mean"].get<double>() * report["mesh"]["diameter"].get<double>(), 1e-9);
   // The signed area asymmetry peaks on the stretched arm (-x), one value per vertex in its file.
   const nlohmann::json& area = report["symmetries"][1]["area_asymmetry"];
   EXPECT_GT(area["max"].get<double>(), 0.1);

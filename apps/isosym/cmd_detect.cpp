@@ -161,7 +161,7 @@ void add_detect_commands(CLI::App& app) {
       po.labels = labels;
       po.seeds = seeds;
       po.pair_seeds = *pair_seeds;
-      paired = paired_regions(solver, r, po, area);
+      paired = paired_regions(solver, r, po, area, rigid);
       seeds = paired.seeds;
       labels = paired.labels;
       if (*pair_seeds) write_index_file((fs::path(*out) / "region_seeds.txt").string(), seeds);
@@ -307,7 +307,9 @@ void add_detect_commands(CLI::App& app) {
                            {"area_ratio", p.area_ratio},
                            {"asymmetry_mean", p.asymmetry_mean / r.diameter},
                            {"asymmetry_mean_raw", p.asymmetry_mean},
-                           {"area_asymmetry_mean", p.area_asymmetry_mean}});
+                           {"area_asymmetry_mean", p.area_asymmetry_mean},
+                           {"mirror_distance_mean", p.mirror_distance_mean / r.diameter},
+                           {"mirror_distance_mean_raw", p.mirror_distance_mean}});
         list.back()["regions"] = pairs;
       }
       if (s.kind == "rotation") {

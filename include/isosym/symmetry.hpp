@@ -249,17 +249,22 @@ struct RegionPair {
   /// Area-weighted mean of the signed area asymmetry (area_asymmetries) over the region:
   /// > 0 when the region is larger than its image; 0 without.
   double area_asymmetry_mean = 0;
+  /// Area-weighted mean of the rigid fit's mirror distance (RigidSymmetryFit::mirror_distance)
+  /// over the region, absolute units; 0 without.
+  double mirror_distance_mean = 0;
 };
 /// Every region (vertices sharing a non-negative label) paired with the region its image falls
 /// in, by vertex areas. A vertex whose image is unlabelled counts for no partner.
 /// \param labels  one per vertex, negative = unlabelled
 /// \param local_asymmetry  per vertex (Symmetry::local_asymmetry), or empty (means reported 0)
 /// \param area_asymmetry   per vertex (area_asymmetries), or empty (means reported 0)
+/// \param mirror_distance  per vertex (RigidSymmetryFit::mirror_distance), or empty (0)
 /// \throws InvalidInput when the sizes disagree or an image is out of range.
 std::vector<RegionPair> region_asymmetry(const TriMesh& mesh, const std::vector<int>& map,
                                          const std::vector<int>& labels,
                                          const Eigen::VectorXd& local_asymmetry = {},
-                                         const Eigen::VectorXd& area_asymmetry = {});
+                                         const Eigen::VectorXd& area_asymmetry = {},
+                                         const Eigen::VectorXd& mirror_distance = {});
 
 /// Seeds closed under self-maps, for regions that pair: each seed's image under each map joins
 /// the list (after the given seeds, which keep their order and so their labels) unless it lies
@@ -269,6 +274,8 @@ std::vector<RegionPair> region_asymmetry(const TriMesh& mesh, const std::vector<
 /// \throws InvalidInput on a seed out of range or a map of the wrong size.
 std::vector<int> seeds_closed_under(const GeodesicSolver& solver, const std::vector<int>& seeds,
                                     const std::vector<std::vector<int>>& maps, double merge_radius);
+
+struct RigidSymmetryFit;  // below, with fit_rigid_symmetry
 
 /// Where paired_regions gets its regions: a label per vertex, or landmarks whose geodesic
 /// Voronoi cells are the regions (label k = the k-th seed), as detect --regions / --region-seeds.
@@ -295,9 +302,11 @@ struct PairedRegions {
 /// \throws InvalidInput as paired_regions.
 void check_paired_regions_options(const PairedRegionsOptions& options, int num_vertices);
 /// \param area_asymmetry  per symmetry, as area_asymmetries returns it, or empty (means reported 0)
+/// \param rigid           per symmetry, as fit_rigid_symmetries returns it, or empty (0)
 PairedRegions paired_regions(const GeodesicSolver& solver, const SymmetryResult& result,
                              const PairedRegionsOptions& options,
-                             const std::vector<Eigen::VectorXd>& area_asymmetry = {});
+                             const std::vector<Eigen::VectorXd>& area_asymmetry = {},
+                             const std::vector<RigidSymmetryFit>& rigid = {});
 
 /// Signed local area asymmetry (which side is the larger), the log-Jacobian of a left-right
 /// map that morphometry uses: per vertex, the log of the area of a Gaussian neighbourhood over

@@ -9,7 +9,8 @@ namespace isosym {
 
 std::vector<RegionPair> region_asymmetry(const TriMesh& mesh, const std::vector<int>& map,
                                          const std::vector<int>& labels, const Eigen::VectorXd& local_asymmetry,
-                                         const Eigen::VectorXd& area_asymmetry) {
+                                         const Eigen::VectorXd& area_asymmetry,
+                                         const Eigen::VectorXd& mirror_distance) {
   const int n = mesh.num_vertices();
   if (static_cast<int>(map.size()) != n || static_cast<int>(labels.size()) != n)
     throw InvalidInput("region_asymmetry: " + std::to_string(map.size()) + " map entries and " +
@@ -20,13 +21,16 @@ std::vector<RegionPair> region_asymmetry(const TriMesh& mesh, const std::vector<
   if (area_asymmetry.size() != 0 && area_asymmetry.size() != n)
     throw InvalidInput("region_asymmetry: " + std::to_string(area_asymmetry.size()) +
                        " area asymmetry values for " + std::to_string(n) + " vertices");
+  if (mirror_distance.size() != 0 && mirror_distance.size() != n)
+    throw InvalidInput("region_asymmetry: " + std::to_string(mirror_distance.size()) +
+                       " mirror distances for " + std::to_string(n) + " vertices");
   for (int w : map)
     if (w < 0 || w >= n) throw InvalidInput("region_asymmetry: map index out of range");
   const double total = mesh.total_area();
   const Eigen::VectorXd& a = mesh.vertex_areas();
   struct Sums {
     int vertices = 0;
-    double area = 0, asymmetry = 0, area_asymmetry = 0;
+    double area = 0, asymmetry = 0, area_asymmetry = 0, mirror_distance = 0;
     std::map<int, double> image_area;  // by the image's label
   };
   std::map<int, Sums> regions;  // ordered by label
@@ -37,6 +41,7 @@ std::vector<RegionPair> region_asymmetry(const TriMesh& mesh, const std::vector<
     r.area += a[v];
     if (local_asymmetry.size() == n) r.asymmetry += a[v] * local_asymmetry[v];
     if (area_asymmetry.size() == n) r.area_asymmetry += a[v] * area_asymmetry[v];
+    if (mirror_distance.size() == n) r.mirror_distance += a[v] * mirror_distance[v];
     if (labels[map[v]] >= 0) r.image_area[labels[map[v]]] += a[v];
   }
   std::vector<RegionPair> out;
@@ -47,6 +52,7 @@ std::vector<RegionPair> region_asymmetry(const TriMesh& mesh, const std::vector<
     p.area = r.area / total;
     p.asymmetry_mean = r.area > 0 ? r.asymmetry / r.area : 0;
     p.area_asymmetry_mean = r.area > 0 ? r.area_asymmetry / r.area : 0;
+    p.mirror_distance_mean = r.area > 0 ? r.mirror_distance / r.area : 0;
     for (const auto& [image_label, area] : r.image_area)
       if (area > p.overlap) {
         p.overlap = area;
@@ -96,10 +102,14 @@ void check_paired_regions_options(const PairedRegionsOptions& options, int num_v
 }
 
 PairedRegions paired_regions(const GeodesicSolver& solver, const SymmetryResult& result,
-                             const PairedRegionsOptions& options, const std::vector<Eigen::VectorXd>& area_asymmetry) {
+                             const PairedRegionsOptions& options, const std::vector<Eigen::VectorXd>& area_asymmetry,
+                             const std::vector<RigidSymmetryFit>& rigid) {
   check_paired_regions_options(options, solver.mesh().num_vertices());
   if (!area_asymmetry.empty() && area_asymmetry.size() != result.symmetries.size())
     throw InvalidInput("paired_regions: " + std::to_string(area_asymmetry.size()) + " area asymmetries for " +
+                       std::to_string(result.symmetries.size()) + " symmetries");
+  if (!rigid.empty() && rigid.size() != result.symmetries.size())
+    throw InvalidInput("paired_regions: " + std::to_string(rigid.size()) + " rigid fits for " +
                        std::to_string(result.symmetries.size()) + " symmetries");
   PairedRegions out;
   if (!options.labels.empty()) {
@@ -117,7 +127,8 @@ PairedRegions paired_regions(const GeodesicSolver& solver, const SymmetryResult&
   for (size_t k = 1; k < result.symmetries.size(); ++k) {
     const Symmetry& s = result.symmetries[k];
     out.pairs[k] = region_asymmetry(solver.mesh(), s.map, out.labels, s.local_asymmetry,
-                                    area_asymmetry.empty() ? Eigen::VectorXd() : area_asymmetry[k]);
+                                    area_asymmetry.empty() ? Eigen::VectorXd() : area_asymmetry[k],
+                                    rigid.empty() ? Eigen::VectorXd() : rigid[k].mirror_distance);
   }
   return out;
 }

@@ -246,7 +246,8 @@ chained = isosym.region_asymmetry(V, F, mirror_found, rh["region_labels"], rh["s
 got = rh["symmetries"][1]["regions"]
 check("regions" not in rh["symmetries"][0] and [(q["label"], q["partner"]) for q in got] == [(0, 1), (1, 0)]
       and [q["overlap"] for q in got] == [q["overlap"] for q in chained]
-      and all(abs(q["asymmetry_mean"] * rh["diameter"] - c["asymmetry_mean"]) < 1e-12 for q, c in zip(got, chained)),
+      and all(abs(q["asymmetry_mean"] * rh["diameter"] - c["asymmetry_mean"]) < 1e-12 for q, c in zip(got, chained))
+      and all(q["mirror_distance_mean"] >= 0 and "mirror_distance_mean_raw" in q for q in got),
       "detect's regions: feet cells paired %s, overlaps %s" % ([(q["label"], q["partner"]) for q in got],
                                                              [round(q["overlap"], 3) for q in got]))
 for kwargs, word in ((dict(regions=list(cells), region_seeds=feet), "not both"),

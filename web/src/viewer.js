@@ -533,21 +533,23 @@ function showRegionTable() {
     return;
   }
   const t = h('table', { id: 'region-table' },
-    h('tr', {}, ...['region', 'partner', 'overlap', 'area', 'partner area', 'area ratio', 'asymmetry mean', 'area asymmetry']
+    h('tr', {}, ...['region', 'partner', 'overlap', 'area', 'partner area', 'area ratio', 'asymmetry mean', 'area asymmetry', 'mirror distance']
       .map((x) => h('th', { text: x }))));
   for (const r of s.regions) {
     const row = h('tr', { class: 'selectable', onclick: () => selectRegion(r.label) },
       h('td', {}, swatch(r.label), ` ${r.label}`), h('td', {}, swatch(r.partner), ` ${r.partner >= 0 ? r.partner : '–'}`),
       h('td', { text: fmt(r.overlap, 3) }), h('td', { text: fmt(r.area, 4) }), h('td', { text: fmt(r.partner_area, 4) }),
       h('td', { text: fmt(r.area_ratio, 3) }), h('td', { text: fmt(r.asymmetry_mean, 4) }),
-      h('td', { text: r.area_asymmetry_mean === undefined ? '–' : fmt(r.area_asymmetry_mean, 3) }));
+      h('td', { text: r.area_asymmetry_mean === undefined ? '–' : fmt(r.area_asymmetry_mean, 3) }),
+      h('td', { text: r.mirror_distance_mean === undefined ? '–' : fmt(r.mirror_distance_mean, 4) }));
     row.classList.toggle('selected', r.label === state.region);
     t.append(row);
   }
   regionPanel.replaceChildren(h('h2', { text: `Paired regions under ${symmetryName(state.symmetry)}` }), t,
     h('p', { class: 'note', text: 'Partner: the region most of the image falls in; overlap: the share of the region that does; ' +
       'area ratio: area / partner area (> 1: the larger); asymmetry as a fraction of the diameter; area asymmetry: ' +
-      'the mean signed log area ratio (> 0: larger than its image). Click a row to show that pair.' }));
+      'the mean signed log area ratio (> 0: larger than its image); mirror distance: the mean distance of the ' +
+      'partners from their rigid mirror positions, a fraction of the diameter. Click a row to show that pair.' }));
 }
 
 if (group) {
