@@ -45,10 +45,8 @@ double mean_where(const TriMesh& mesh, const Eigen::VectorXd& a, Keep keep) {
 // arm onto the other, so the stretched arm reads positive (the larger of the pair), its partner
 // negative, the trunk about zero, and the peak lies on the stretched arm.
 TEST(AreaAsymmetry, StretchedArmIsTheLargerSide) {
-  const isosym::test::DetectedShape d = isosym::test::detected_stretched_arm_humanoid();
-  const GeneratedShape& shape = d.shape;
-  const TriMesh& mesh = d.mesh;
-  const SymmetryResult& r = d.result;
+  const isosym::test::DetectedShape detected = isosym::test::detected_stretched_arm_humanoid();
+  const auto& [shape, mesh, r] = detected;
   ASSERT_EQ(r.group.name, "C2");
   const GeodesicSolver solver(mesh);
   const std::vector<Eigen::VectorXd> area = area_asymmetries(solver, r);

@@ -108,10 +108,8 @@ TEST(RigidAsymmetry, GroupAverageEvensOutNoise) {
 // A stretched arm: the mirror still lies near the body's mid-plane, and the partners that lie
 // farthest from their mirror positions are on the arms.
 TEST(RigidAsymmetry, StretchedArmLiesFarthestFromItsMirrorImage) {
-  const isosym::test::DetectedShape d = isosym::test::detected_stretched_arm_humanoid();
-  const GeneratedShape& shape = d.shape;
-  const TriMesh& mesh = d.mesh;
-  const SymmetryResult& r = d.result;
+  const isosym::test::DetectedShape detected = isosym::test::detected_stretched_arm_humanoid();
+  const auto& [shape, mesh, r] = detected;
   ASSERT_EQ(r.group.name, "C2");
   const std::vector<RigidSymmetryFit> fits = fit_rigid_symmetries(mesh, r);
   ASSERT_EQ(fits.size(), 2u);

@@ -29,22 +29,22 @@ nlohmann::json group_json(const GroupStructure& g) {
   return j;
 }
 
+std::vector<double> row_of(const Eigen::Vector3d& x) { return {x[0], x[1], x[2]}; }
+std::vector<double> position_of(const TriMesh& mesh, int v) { return row_of(mesh.V().row(v).transpose()); }
+
 // Where a symmetry's signed area asymmetry peaks either way, and how large it runs.
 nlohmann::json area_asymmetry_json(const TriMesh& mesh, const Eigen::VectorXd& a, const std::string& file) {
   const AreaAsymmetryFigures f = area_asymmetry_figures(mesh, a);
-  const auto position = [&](int v) { return std::vector<double>{mesh.V()(v, 0), mesh.V()(v, 1), mesh.V()(v, 2)}; };
   return {{"file", file},
           {"max", f.max},
           {"max_vertex", f.max_vertex},
-          {"max_position", position(f.max_vertex)},
+          {"max_position", position_of(mesh, f.max_vertex)},
           {"min", f.min},
           {"min_vertex", f.min_vertex},
-          {"min_position", position(f.min_vertex)},
+          {"min_position", position_of(mesh, f.min_vertex)},
           {"abs_p95", f.abs_p95},
           {"mean_abs", f.mean_abs}};
 }
-
-std::vector<double> row_of(const Eigen::Vector3d& x) { return {x[0], x[1], x[2]}; }
 
 // The rigid motion that best realises a symmetry, and how far the partners lie from it.
 nlohmann::json rigid_json(const TriMesh& mesh, const RigidSymmetryFit& f, double diameter, const std::string& file) {
@@ -58,7 +58,7 @@ nlohmann::json rigid_json(const TriMesh& mesh, const RigidSymmetryFit& f, double
                       {"max_raw", f.max},
                       {"max_over_diameter", f.max / diameter},
                       {"max_vertex", f.max_vertex},
-                      {"max_position", row_of(mesh.V().row(f.max_vertex).transpose())}};
+                      {"max_position", position_of(mesh, f.max_vertex)}};
   if (f.plane) j["plane"] = {{"normal", row_of(f.plane_normal)}, {"offset", f.plane_offset}};
   return j;
 }
@@ -316,7 +316,7 @@ void add_detect_commands(CLI::App& app) {
         nlohmann::json points = nlohmann::json::array();
         for (const FixedPoint& p : rotation_fixed_points(mesh, curve_samples, curve_maps, s.map, curve_radius))
           points.push_back({{"vertex", p.vertex},
-                            {"position", {mesh.V()(p.vertex, 0), mesh.V()(p.vertex, 1), mesh.V()(p.vertex, 2)}},
+                            {"position", position_of(mesh, p.vertex)},
                             {"moved_over_diameter", p.moved / r.diameter},
                             {"region_vertices", p.region_vertices}});
         list.back()["fixed_points"] = points;

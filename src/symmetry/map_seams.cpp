@@ -16,12 +16,7 @@ namespace {
 template <typename Torn>
 void for_each_torn_edge(const TriMesh& mesh, const std::vector<int>& map, double jump_edge_lengths,
                         const char* caller, Torn&& torn) {
-  const int n = mesh.num_vertices();
-  if (static_cast<int>(map.size()) != n)
-    throw InvalidInput(std::string(caller) + ": the map has " + std::to_string(map.size()) + " entries, the mesh " +
-                       std::to_string(n) + " vertices");
-  for (int w : map)
-    if (w < 0 || w >= n) throw InvalidInput(std::string(caller) + ": map index out of range");
+  detail::check_self_map(caller, mesh.num_vertices(), map);
   if (mesh.num_edges() == 0) return;
   // Euclidean distance never exceeds the geodesic one, so an edge counted here is torn on the
   // surface too; touching parts (a hand on a hip) can only hide a seam, not invent one. The

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MPL-2.0
 // Paired-region asymmetry: labelled regions against the regions their images fall in.
+#include "../detail/check_self_map.hpp"
 #include "isosym/symmetry.hpp"
 
 #include <map>
@@ -15,17 +16,16 @@ std::vector<RegionPair> region_asymmetry(const TriMesh& mesh, const std::vector<
   if (static_cast<int>(map.size()) != n || static_cast<int>(labels.size()) != n)
     throw InvalidInput("region_asymmetry: " + std::to_string(map.size()) + " map entries and " +
                        std::to_string(labels.size()) + " labels for " + std::to_string(n) + " vertices");
-  if (local_asymmetry.size() != 0 && local_asymmetry.size() != n)
-    throw InvalidInput("region_asymmetry: " + std::to_string(local_asymmetry.size()) +
-                       " local asymmetry values for " + std::to_string(n) + " vertices");
-  if (area_asymmetry.size() != 0 && area_asymmetry.size() != n)
-    throw InvalidInput("region_asymmetry: " + std::to_string(area_asymmetry.size()) +
-                       " area asymmetry values for " + std::to_string(n) + " vertices");
-  if (mirror_distance.size() != 0 && mirror_distance.size() != n)
-    throw InvalidInput("region_asymmetry: " + std::to_string(mirror_distance.size()) +
-                       " mirror distances for " + std::to_string(n) + " vertices");
-  for (int w : map)
-    if (w < 0 || w >= n) throw InvalidInput("region_asymmetry: map index out of range");
+  // Each per-vertex field is optional: empty, or one value per vertex.
+  const auto check_field = [n](const Eigen::VectorXd& field, const char* what) {
+    if (field.size() != 0 && field.size() != n)
+      throw InvalidInput("region_asymmetry: " + std::to_string(field.size()) + " " + what + " for " +
+                         std::to_string(n) + " vertices");
+  };
+  check_field(local_asymmetry, "local asymmetry values");
+  check_field(area_asymmetry, "area asymmetry values");
+  check_field(mirror_distance, "mirror distances");
+  detail::check_self_map("region_asymmetry", n, map);
   const double total = mesh.total_area();
   const Eigen::VectorXd& a = mesh.vertex_areas();
   struct Sums {
