@@ -53,6 +53,8 @@ py::dict region_pair_dict(const RegionPair& p, double diameter = 0) {
   d["area_asymmetry_mean"] = p.area_asymmetry_mean;
   d["mirror_distance_mean"] = diameter > 0 ? p.mirror_distance_mean / diameter : p.mirror_distance_mean;
   if (diameter > 0) d["mirror_distance_mean_raw"] = p.mirror_distance_mean;
+  d["surface_distance_mean"] = diameter > 0 ? p.surface_distance_mean / diameter : p.surface_distance_mean;
+  if (diameter > 0) d["surface_distance_mean_raw"] = p.surface_distance_mean;
   return d;
 }
 
@@ -142,9 +144,15 @@ py::dict rigid_fit_dict(const RigidSymmetryFit& f, double diameter) {
   d["rms"] = f.rms;
   d["max"] = f.max;
   d["max_vertex"] = f.max_vertex;
+  d["surface_distance"] = f.surface_distance;
+  d["surface_rms"] = f.surface_rms;
+  d["surface_max"] = f.surface_max;
+  d["surface_max_vertex"] = f.surface_max_vertex;
   if (diameter > 0) {  // the geodesic diameter, when the caller has it
     d["rms_over_diameter"] = f.rms / diameter;
     d["max_over_diameter"] = f.max / diameter;
+    d["surface_rms_over_diameter"] = f.surface_rms / diameter;
+    d["surface_max_over_diameter"] = f.surface_max / diameter;
   }
   return d;
 }
@@ -308,7 +316,8 @@ PYBIND11_MODULE(isosym, m) {
         "'local_asymmetry', the signed 'area_asymmetry' at area_radius × R: > 0 where the part is the "
         "larger of its pair), 'rigid' (non-identity: the rigid motion that best realises it, 'linear' 3×3 "
         "and 'translation', 'plane_normal' and 'plane_offset' for a mirror, per-vertex 'mirror_distance' "
-        "and its 'rms' and 'max', also / diameter; rigid_steps point-to-surface steps), 'group' (name, order, generators, cayley), 'diameter', 'timings_s', "
+        "and its 'rms' and 'max', the signed 'surface_distance' of each mirrored vertex to the surface (> 0 outside) "
+        "and its 'surface_rms' and 'surface_max', also / diameter; rigid_steps point-to-surface steps), 'group' (name, order, generators, cayley), 'diameter', 'timings_s', "
         "'detected_on_vertices' (a mesh above simplify_above vertices is detected on a simplified "
         "copy of simplified_vertices and the maps carried back, on one of larger_copy_vertices when the "
         "copies show nothing but the identity; 0: detected on the mesh itself), "
@@ -338,7 +347,8 @@ PYBIND11_MODULE(isosym, m) {
         py::arg("mirror_plane") = true, py::arg("surface_steps") = RigidSymmetryOptions{}.surface_steps,
         "The rigid motion that best realises a self-map (a mirror plane, or Kabsch's rotation), as detect's "
         "'rigid' in absolute units: how far each vertex's partner lies from where the motion puts it, "
-        "with the 'partners' used (#V×3).");
+        "with the 'partners' used (#V×3), and the signed distance of each vertex's image under the motion to the "
+        "surface ('surface_distance', > 0 outside; 'surface_rms', 'surface_max').");
 
   m.def("symmetry_space", [](const MatrixV& V, const MatrixF& F, std::optional<std::vector<std::vector<int>>> known,
                              int samples, double epsilon_factor, int max_candidates, const std::string& metric, int dim,
@@ -611,20 +621,24 @@ PYBIND11_MODULE(isosym, m) {
 
   m.def("region_asymmetry", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& map,
                                const std::vector<int>& labels, const Eigen::VectorXd& local_asymmetry,
-                               const Eigen::VectorXd& area_asymmetry, const Eigen::VectorXd& mirror_distance) {
+                               const Eigen::VectorXd& area_asymmetry, const Eigen::VectorXd& mirror_distance,
+                               const Eigen::VectorXd& surface_distance) {
     const TriMesh mesh = mesh_of(V, F);
     py::list out;
-    for (const RegionPair& p : region_asymmetry(mesh, map, labels, local_asymmetry, area_asymmetry, mirror_distance))
+    for (const RegionPair& p :
+         region_asymmetry(mesh, map, labels, local_asymmetry, area_asymmetry, mirror_distance, surface_distance))
       out.append(region_pair_dict(p));
     return out;
   }, py::arg("V"), py::arg("F"), py::arg("map"), py::arg("labels"), py::arg("local_asymmetry") = Eigen::VectorXd(),
         py::arg("area_asymmetry") = Eigen::VectorXd(), py::arg("mirror_distance") = Eigen::VectorXd(),
+        py::arg("surface_distance") = Eigen::VectorXd(),
         "Paired-region asymmetry, as `isosym detect --regions`: for each region (vertices sharing a "
         "non-negative label) the label most of its image carries ('partner', by area), the share that does "
         "('overlap'), both areas (fractions of the total), their ratio and the mean of `local_asymmetry` "
         "over the region (a detect() symmetry's 'local_asymmetry'; 0 without) and that of `area_asymmetry` "
         "('area_asymmetry_mean', signed: > 0 when the region is the larger; a symmetry's 'area_asymmetry') "
-        "and that of `mirror_distance` ('mirror_distance_mean'; a symmetry's rigid 'mirror_distance').");
+        "and that of `mirror_distance` ('mirror_distance_mean'; a symmetry's rigid 'mirror_distance') and of "
+        "`surface_distance` ('surface_distance_mean', signed; a symmetry's rigid 'surface_distance').");
 
   m.def("evaluate_landmarks", [](const MatrixV& V, const MatrixF& F, const std::vector<std::vector<int>>& maps,
                                  const std::string& vts, const std::string& sym_info, int shape_class,

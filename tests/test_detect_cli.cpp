@@ -119,6 +119,12 @@ TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
   EXPECT_LT(std::abs(rigid["plane"]["offset"].get<double>()), 1e-6 * diameter);
   EXPECT_LT(rigid["rms_over_diameter"].get<double>(), 1e-3);
   EXPECT_EQ(read_value_file(dir.file("d/" + rigid["file"].get<std::string>())).size(), static_cast<size_t>(n));
+  // Mirrored, every vertex lies on the surface.
+  const nlohmann::json& surface = rigid["surface"];
+  EXPECT_LT(surface["max_abs_over_diameter"].get<double>(), 1e-6) << surface.dump();
+  const std::vector<double> to_surface = read_value_file(dir.file("d/" + surface["file"].get<std::string>()));
+  ASSERT_EQ(to_surface.size(), static_cast<size_t>(n));
+  EXPECT_NEAR(to_surface[surface["max_vertex"].get<int>()], surface["max_raw"].get<double>(), 1e-6 * diameter);
   EXPECT_EQ(p["rigid_steps"].get<int>(), 3);
   EXPECT_FALSE(r.contains("symmetrized"));  // only with --symmetrize
   EXPECT_FALSE(std::filesystem::exists(dir.file("d/symmetrized.ply")));
@@ -267,6 +273,10 @@ TEST(DetectCli, SymmetrizeWritesTheSymmetricPart) {
   EXPECT_GT(rigid["rms_over_diameter"].get<double>(), 1e-3);
   const std::vector<double> distance = read_value_file(dir.file("d/" + rigid["file"].get<std::string>()));
   ASSERT_EQ(distance.size(), static_cast<size_t>(n));
+  // The mirror image sticks out of the surface farthest beyond the short arm, on the stretched one.
+  const nlohmann::json& surface = rigid["surface"];
+  EXPECT_GT(surface["max_raw"].get<double>(), 0.05 * reach) << surface.dump();
+  EXPECT_LT(surface["max_position"][0].get<double>(), -0.5 * reach);
   const nlohmann::json& sym = r["symmetrized"];
   EXPECT_EQ(sym["file"], "symmetrized.ply");
   EXPECT_EQ(sym["elements"].get<int>(), 2);

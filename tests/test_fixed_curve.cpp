@@ -360,10 +360,19 @@ TEST(RegionAsymmetry, StretchedArmIsTheLargerOfItsPair) {
   // partner's mirror image, while the short arm lies along the long one's (measured 0.0132
   // against 0.0012 and 0.0009 for the rest, of the diameter).
   const RigidSymmetryFit rigid = fit_rigid_symmetry(mesh, s.map, true, true);
-  const std::vector<RegionPair> rigid_pairs = region_asymmetry(mesh, s.map, h.labels, {}, {}, rigid.mirror_distance);
+  const std::vector<RegionPair> rigid_pairs =
+      region_asymmetry(mesh, s.map, h.labels, {}, {}, rigid.mirror_distance, rigid.surface_distance);
   std::printf("mirror distance: rest %.4f, stretched arm %.4f, its partner %.4f of the diameter\n",
               rigid_pairs[0].mirror_distance_mean / r.diameter, rigid_pairs[1].mirror_distance_mean / r.diameter,
               rigid_pairs[2].mirror_distance_mean / r.diameter);
+  std::printf("signed surface distance: rest %+.4f, stretched arm %+.4f, its partner %+.4f of the diameter\n",
+              rigid_pairs[0].surface_distance_mean / r.diameter, rigid_pairs[1].surface_distance_mean / r.diameter,
+              rigid_pairs[2].surface_distance_mean / r.diameter);
+  // Against the surface, the stretched arm's mirror image reaches out beyond the short arm.
+  EXPECT_GT(rigid_pairs[1].surface_distance_mean, 5 * std::abs(rigid_pairs[0].surface_distance_mean));
+  EXPECT_GT(rigid_pairs[1].surface_distance_mean, 5 * std::abs(rigid_pairs[2].surface_distance_mean));
+  EXPECT_EQ(pairs[1].surface_distance_mean, 0.0);  // not given: 0
+  EXPECT_THROW(region_asymmetry(mesh, s.map, h.labels, {}, {}, {}, Eigen::VectorXd::Zero(3)), InvalidInput);
   EXPECT_GT(rigid_pairs[1].mirror_distance_mean, 5 * rigid_pairs[0].mirror_distance_mean);
   EXPECT_GT(rigid_pairs[1].mirror_distance_mean, 5 * rigid_pairs[2].mirror_distance_mean);
   EXPECT_EQ(pairs[1].mirror_distance_mean, 0.0);  // not given: 0
@@ -409,6 +418,10 @@ TEST(RegionAsymmetry, DetectReportsTheRegionsAndRefusesAWrongLabelFile) {
   EXPECT_GT(regions[1]["mirror_distance_mean"].get<double>(), 3 * regions[0]["mirror_distance_mean"].get<double>());
   EXPECT_NEAR(regions[1]["mirror_distance_mean_raw"].get<double>(),
               regions[1]["mirror_distance_mean"].get<double>() * report["mesh"]["diameter"].get<double>(), 1e-9);
+  EXPECT_GT(regions[1]["surface_distance_mean"].get<double>(),
+            3 * std::abs(regions[2]["surface_distance_mean"].get<double>()));
+  EXPECT_NEAR(regions[1]["surface_distance_mean_raw"].get<double>(),
+              regions[1]["surface_distance_mean"].get<double>() * report["mesh"]["diameter"].get<double>(), 1e-9);
   // The signed area asymmetry peaks on the stretched arm (-x), one value per vertex in its file.
   const nlohmann::json& area = report["symmetries"][1]["area_asymmetry"];
   EXPECT_GT(area["max"].get<double>(), 0.1);

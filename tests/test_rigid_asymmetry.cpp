@@ -124,6 +124,14 @@ TEST(RigidAsymmetry, StretchedArmLiesFarthestFromItsMirrorImage) {
   EXPECT_GT(std::abs(fit.plane_normal[0]), std::cos(5 * M_PI / 180));
   EXPECT_GT(std::abs(x), 0.5 * reach);
   EXPECT_GT(fit.max, 0.1 * reach);
+  // The mirror image reaches out of the surface farthest on the stretched arm (x < 0, where
+  // the partner distance peaks), beyond its short partner's tip.
+  const double xs = shape.V(fit.surface_max_vertex, 0);
+  std::printf("surface distance: rms %.4f, largest %+.3f at x = %.2f\n", fit.surface_rms,
+              fit.surface_distance[fit.surface_max_vertex], xs);
+  EXPECT_GT(fit.surface_distance[fit.surface_max_vertex], 0.05 * reach);
+  EXPECT_LT(xs, -0.5 * reach);
+  EXPECT_GT(x * xs, 0);  // the side the partner distance peaks on
   // The trunk is nearly where its mirror puts it.
   double trunk = 0;
   for (int v = 0; v < mesh.num_vertices(); ++v)
@@ -135,6 +143,61 @@ TEST(RigidAsymmetry, StretchedArmLiesFarthestFromItsMirrorImage) {
   for (int v = 0; v < mesh.num_vertices(); ++v)
     if (std::abs(shape.V(v, 0)) < 0.2 * reach) trunk_moved = std::max(trunk_moved, (S.row(v) - shape.V.row(v)).norm());
   EXPECT_LT(trunk_moved, 0.25 * fit.max);
+}
+
+// The surface distance measures each mirrored vertex against the surface itself, so a map
+// that slips along the surface reads nothing (the partner distance reads the slip), and it is
+// signed: a side pushed out reads +, its partner -.
+TEST(RigidAsymmetry, SurfaceDistanceIgnoresSlipAndSaysWhichSideBulges) {
+  const GeneratedShape shape = make_humanoid();
+  const TriMesh mesh(moved(shape.V), shape.F);
+  const int n = mesh.num_vertices();
+  const double edge = mesh.edge_lengths().mean();
+  RigidSymmetryOptions at_vertices;
+  at_vertices.surface_steps = 0;  // the partner distance keeps the slip
+  const RigidSymmetryFit exact = fit_rigid_symmetry(mesh, shape.symmetries[1], true, true, at_vertices);
+  EXPECT_LT(exact.surface_max, 1e-9);
+  // Every partner slipped to a neighbour of the exact one (seeded).
+  std::mt19937 rng(7);
+  std::vector<int> slipped = shape.symmetries[1];
+  for (int v = 0; v < n; ++v) {
+    const int g = slipped[v];
+    const int degree = mesh.vv_offsets()[g + 1] - mesh.vv_offsets()[g];
+    slipped[v] = mesh.vertex_neighbors()[mesh.vv_offsets()[g] + static_cast<int>(rng() % degree)];
+  }
+  const RigidSymmetryFit slip = fit_rigid_symmetry(mesh, slipped, true, true, at_vertices);
+  std::printf("slipped partners: partner distance rms %.4f, surface distance rms %.5f (mean edge %.4f)\n",
+              slip.rms, slip.surface_rms, edge);
+  EXPECT_GT(slip.rms, 0.5 * edge);
+  EXPECT_LT(slip.surface_rms, 0.1 * slip.rms);
+  // The side x > 0 pushed out along its normals by delta.
+  const double delta = 0.5 * edge;
+  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(n, 3);
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    const Eigen::Vector3d a = mesh.V().row(mesh.F()(f, 0)), b = mesh.V().row(mesh.F()(f, 1)),
+                          c = mesh.V().row(mesh.F()(f, 2));
+    for (int k = 0; k < 3; ++k) N.row(mesh.F()(f, k)) += (b - a).cross(c - a).transpose();
+  }
+  MatrixV bulged = mesh.V();
+  for (int v = 0; v < n; ++v)
+    if (shape.V(v, 0) > 1e-9) bulged.row(v) += delta * N.row(v).normalized();
+  const TriMesh bulging(bulged, shape.F);
+  const RigidSymmetryFit fit = fit_rigid_symmetry(bulging, shape.symmetries[1], true, true);
+  double side[2] = {0, 0}, area[2] = {0, 0};
+  for (int v = 0; v < n; ++v)
+    if (std::abs(shape.V(v, 0)) > 0.05) {
+      const int s = shape.V(v, 0) > 0 ? 0 : 1;
+      side[s] += bulging.vertex_areas()[v] * fit.surface_distance[v];
+      area[s] += bulging.vertex_areas()[v];
+    }
+  std::printf("pushed out by %.4f: mean surface distance %+.4f on that side, %+.4f on the other\n", delta,
+              side[0] / area[0], side[1] / area[1]);
+  EXPECT_GT(side[0] / area[0], 0.5 * delta);
+  EXPECT_LT(side[1] / area[1], -0.5 * delta);
+  // Off: no field.
+  RigidSymmetryOptions off;
+  off.surface_distance = false;
+  EXPECT_EQ(fit_rigid_symmetry(mesh, shape.symmetries[1], true, true, off).surface_distance.size(), 0);
 }
 
 TEST(RigidAsymmetry, RejectsBadInput) {
@@ -175,6 +238,14 @@ TEST(RigidAsymmetryRealData, ConeIsRigidlySymmetricAPosedBodyIsNot) {
     EXPECT_LT((f.linear * Eigen::Vector3d::UnitY() - Eigen::Vector3d::UnitY()).norm(), 1e-3) << k;
     EXPECT_LT(f.rms / r.diameter, 1e-4) << k;
     EXPECT_LE(f.rms, rounded[k].rms + 1e-12) << k;
+    // Every mirrored vertex lies on the surface. Measured against the surface, not against its
+    // partner, the mirrors' rounded partners do not count either (the turns' are exact).
+    std::printf("  surface distance rms %.2e of the diameter, %.2e with partners at the vertices\n",
+                f.surface_rms / r.diameter, rounded[k].surface_rms / r.diameter);
+    EXPECT_LT(f.surface_rms / r.diameter, 1e-4) << k;
+    if (r.symmetries[k].kind == "reflection") {
+      EXPECT_LT(rounded[k].surface_rms, 0.1 * rounded[k].rms) << k;
+    }
     if (r.symmetries[k].kind == "reflection") {
       EXPECT_TRUE(f.plane) << k;
       EXPECT_LT(std::abs(f.plane_normal.y()), 1e-3) << k;

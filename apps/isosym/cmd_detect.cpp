@@ -63,6 +63,29 @@ nlohmann::json rigid_json(const TriMesh& mesh, const RigidSymmetryFit& f, double
   return j;
 }
 
+// The signed distance of each mirrored vertex to the surface (mirror and compare).
+nlohmann::json surface_distance_json(const TriMesh& mesh, const RigidSymmetryFit& f, double diameter,
+                                     const std::string& file) {
+  const Eigen::VectorXd& d = f.surface_distance;
+  const Eigen::VectorXd& a = mesh.vertex_areas();
+  const double W = a.sum();
+  Eigen::Index hi = 0, lo = 0;
+  const double max = d.size() ? d.maxCoeff(&hi) : 0.0, min = d.size() ? d.minCoeff(&lo) : 0.0;
+  return {{"file", file},
+          {"rms_raw", f.surface_rms},
+          {"rms_over_diameter", f.surface_rms / diameter},
+          {"mean_raw", a.dot(d) / W},
+          {"max_abs_raw", f.surface_max},
+          {"max_abs_over_diameter", f.surface_max / diameter},
+          {"max_abs_vertex", f.surface_max_vertex},
+          {"max_raw", max},
+          {"max_vertex", static_cast<int>(hi)},
+          {"max_position", position_of(mesh, static_cast<int>(hi))},
+          {"min_raw", min},
+          {"min_vertex", static_cast<int>(lo)},
+          {"min_position", position_of(mesh, static_cast<int>(lo))}};
+}
+
 }  // namespace
 
 void add_detect_commands(CLI::App& app) {
@@ -294,6 +317,9 @@ void add_detect_commands(CLI::App& app) {
         const std::string rigid_file = "mirror_distance_" + std::to_string(k) + ".txt";
         write_value_file((fs::path(*out) / rigid_file).string(), rigid[k].mirror_distance);
         list.back()["rigid"] = rigid_json(mesh, rigid[k], r.diameter, rigid_file);
+        const std::string surface_file = "surface_distance_" + std::to_string(k) + ".txt";
+        write_value_file((fs::path(*out) / surface_file).string(), rigid[k].surface_distance);
+        list.back()["rigid"]["surface"] = surface_distance_json(mesh, rigid[k], r.diameter, surface_file);
       }
       if (!labels.empty() && k > 0) {
         nlohmann::json pairs = nlohmann::json::array();
@@ -309,7 +335,9 @@ void add_detect_commands(CLI::App& app) {
                            {"asymmetry_mean_raw", p.asymmetry_mean},
                            {"area_asymmetry_mean", p.area_asymmetry_mean},
                            {"mirror_distance_mean", p.mirror_distance_mean / r.diameter},
-                           {"mirror_distance_mean_raw", p.mirror_distance_mean}});
+                           {"mirror_distance_mean_raw", p.mirror_distance_mean},
+                           {"surface_distance_mean", p.surface_distance_mean / r.diameter},
+                           {"surface_distance_mean_raw", p.surface_distance_mean}});
         list.back()["regions"] = pairs;
       }
       if (s.kind == "rotation") {

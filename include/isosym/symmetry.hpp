@@ -252,6 +252,10 @@ struct RegionPair {
   /// Area-weighted mean of the rigid fit's mirror distance (RigidSymmetryFit::mirror_distance)
   /// over the region, absolute units; 0 without.
   double mirror_distance_mean = 0;
+  /// Area-weighted mean of the rigid fit's signed surface distance
+  /// (RigidSymmetryFit::surface_distance) over the region, absolute units: > 0 when the region's
+  /// mirror image reaches outside the surface, as a part larger than its partner does; 0 without.
+  double surface_distance_mean = 0;
 };
 /// Every region (vertices sharing a non-negative label) paired with the region its image falls
 /// in, by vertex areas. A vertex whose image is unlabelled counts for no partner.
@@ -259,12 +263,14 @@ struct RegionPair {
 /// \param local_asymmetry  per vertex (Symmetry::local_asymmetry), or empty (means reported 0)
 /// \param area_asymmetry   per vertex (area_asymmetries), or empty (means reported 0)
 /// \param mirror_distance  per vertex (RigidSymmetryFit::mirror_distance), or empty (0)
+/// \param surface_distance per vertex (RigidSymmetryFit::surface_distance), or empty (0)
 /// \throws InvalidInput when the sizes disagree or an image is out of range.
 std::vector<RegionPair> region_asymmetry(const TriMesh& mesh, const std::vector<int>& map,
                                          const std::vector<int>& labels,
                                          const Eigen::VectorXd& local_asymmetry = {},
                                          const Eigen::VectorXd& area_asymmetry = {},
-                                         const Eigen::VectorXd& mirror_distance = {});
+                                         const Eigen::VectorXd& mirror_distance = {},
+                                         const Eigen::VectorXd& surface_distance = {});
 
 /// Seeds closed under self-maps, for regions that pair: each seed's image under each map joins
 /// the list (after the given seeds, which keep their order and so their labels) unless it lies
@@ -364,6 +370,9 @@ struct RigidSymmetryOptions {
   /// (SHREC'07 cone 3's mirrors: 0.011 of the diameter at 0 steps, on a surface that is
   /// mirror-symmetric to 1e-6).
   int surface_steps = 3;
+  /// Also measure each vertex's mirror image against the whole surface (surface_distance):
+  /// an AABB tree over the faces, a few ms at 5k vertices.
+  bool surface_distance = true;
 };
 struct RigidSymmetryFit {
   Eigen::Matrix3d linear = Eigen::Matrix3d::Identity();  ///< orthogonal; det −1 reverses orientation
@@ -377,6 +386,17 @@ struct RigidSymmetryFit {
   double rms = 0;  ///< area-weighted RMS of mirror_distance (the Procrustes residual)
   double max = 0;
   int max_vertex = -1;
+  /// Per vertex the signed distance from T(x_v) to the closest point of the surface, absolute
+  /// units: > 0 where the mirror image lies outside the surface (the part around v reaches
+  /// beyond its partner's mirror image), < 0 inside. This is the surface-to-surface measure of
+  /// mirror-and-compare asymmetry: it needs no partner, so the map's slip along the surface
+  /// does not count, only the offset across it. One-sided by nature: a stretched arm reads
+  /// high, its short partner (whose mirror image lies on the long arm's surface) near 0.
+  /// Empty when RigidSymmetryOptions::surface_distance is off.
+  Eigen::VectorXd surface_distance;
+  double surface_rms = 0;       ///< area-weighted RMS of surface_distance
+  double surface_max = 0;       ///< largest |surface_distance|
+  int surface_max_vertex = -1;  ///< where it is
 };
 /// Least squares over the vertices, weighted by their areas: a mirror through a plane when
 /// both orientation_reversing and `mirror_plane` (closed form: the plane normal is the least

@@ -11,7 +11,8 @@ namespace isosym {
 std::vector<RegionPair> region_asymmetry(const TriMesh& mesh, const std::vector<int>& map,
                                          const std::vector<int>& labels, const Eigen::VectorXd& local_asymmetry,
                                          const Eigen::VectorXd& area_asymmetry,
-                                         const Eigen::VectorXd& mirror_distance) {
+                                         const Eigen::VectorXd& mirror_distance,
+                                         const Eigen::VectorXd& surface_distance) {
   const int n = mesh.num_vertices();
   if (static_cast<int>(map.size()) != n || static_cast<int>(labels.size()) != n)
     throw InvalidInput("region_asymmetry: " + std::to_string(map.size()) + " map entries and " +
@@ -25,12 +26,13 @@ std::vector<RegionPair> region_asymmetry(const TriMesh& mesh, const std::vector<
   check_field(local_asymmetry, "local asymmetry values");
   check_field(area_asymmetry, "area asymmetry values");
   check_field(mirror_distance, "mirror distances");
+  check_field(surface_distance, "surface distances");
   detail::check_self_map("region_asymmetry", n, map);
   const double total = mesh.total_area();
   const Eigen::VectorXd& a = mesh.vertex_areas();
   struct Sums {
     int vertices = 0;
-    double area = 0, asymmetry = 0, area_asymmetry = 0, mirror_distance = 0;
+    double area = 0, asymmetry = 0, area_asymmetry = 0, mirror_distance = 0, surface_distance = 0;
     std::map<int, double> image_area;  // by the image's label
   };
   std::map<int, Sums> regions;  // ordered by label
@@ -42,6 +44,7 @@ std::vector<RegionPair> region_asymmetry(const TriMesh& mesh, const std::vector<
     if (local_asymmetry.size() == n) r.asymmetry += a[v] * local_asymmetry[v];
     if (area_asymmetry.size() == n) r.area_asymmetry += a[v] * area_asymmetry[v];
     if (mirror_distance.size() == n) r.mirror_distance += a[v] * mirror_distance[v];
+    if (surface_distance.size() == n) r.surface_distance += a[v] * surface_distance[v];
     if (labels[map[v]] >= 0) r.image_area[labels[map[v]]] += a[v];
   }
   std::vector<RegionPair> out;
@@ -53,6 +56,7 @@ std::vector<RegionPair> region_asymmetry(const TriMesh& mesh, const std::vector<
     p.asymmetry_mean = r.area > 0 ? r.asymmetry / r.area : 0;
     p.area_asymmetry_mean = r.area > 0 ? r.area_asymmetry / r.area : 0;
     p.mirror_distance_mean = r.area > 0 ? r.mirror_distance / r.area : 0;
+    p.surface_distance_mean = r.area > 0 ? r.surface_distance / r.area : 0;
     for (const auto& [image_label, area] : r.image_area)
       if (area > p.overlap) {
         p.overlap = area;
@@ -128,7 +132,8 @@ PairedRegions paired_regions(const GeodesicSolver& solver, const SymmetryResult&
     const Symmetry& s = result.symmetries[k];
     out.pairs[k] = region_asymmetry(solver.mesh(), s.map, out.labels, s.local_asymmetry,
                                     area_asymmetry.empty() ? Eigen::VectorXd() : area_asymmetry[k],
-                                    rigid.empty() ? Eigen::VectorXd() : rigid[k].mirror_distance);
+                                    rigid.empty() ? Eigen::VectorXd() : rigid[k].mirror_distance,
+                                    rigid.empty() ? Eigen::VectorXd() : rigid[k].surface_distance);
   }
   return out;
 }

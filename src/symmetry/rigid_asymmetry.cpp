@@ -5,12 +5,18 @@
 #include "../detail/closest_point.hpp"
 #include "isosym/symmetry.hpp"
 
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Simple_cartesian.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
+#include <vector>
 
 namespace isosym {
 
@@ -80,10 +86,103 @@ Eigen::Vector3d closest_near(const TriMesh& mesh, int g, const Eigen::Vector3d& 
   return out;
 }
 
+// Signed distance to a triangle mesh: the closest point from an AABB tree (CGAL), the sign
+// from the angle-weighted pseudo-normal of the face, edge or vertex it lies on (Bærentzen and
+// Aanæs 2005), so that points off an edge or a corner get a consistent side.
+class SignedSurfaceDistance {
+ public:
+  explicit SignedSurfaceDistance(const TriMesh& mesh) : mesh_(mesh) {
+    const auto& V = mesh.V();
+    const auto& F = mesh.F();
+    const int m = mesh.num_faces();
+    const auto point = [&](int v) { return Point(V(v, 0), V(v, 1), V(v, 2)); };
+    triangles_.reserve(m);
+    for (int f = 0; f < m; ++f) triangles_.emplace_back(point(F(f, 0)), point(F(f, 1)), point(F(f, 2)));
+    tree_ = std::make_unique<Tree>(triangles_.begin(), triangles_.end());
+    tree_->accelerate_distance_queries();  // built now: the queries below run in parallel
+    face_normals_.resize(m, 3);
+    vertex_normals_ = Eigen::MatrixXd::Zero(mesh.num_vertices(), 3);
+    for (int f = 0; f < m; ++f) {
+      const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+      const Eigen::Vector3d cross = (b - a).cross(c - a);
+      const double len = cross.norm();
+      const Eigen::Vector3d nf = len > 0 ? Eigen::Vector3d(cross / len) : Eigen::Vector3d::Zero();
+      face_normals_.row(f) = nf;
+      const Eigen::Vector3d p[3] = {a, b, c};
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d e1 = p[(k + 1) % 3] - p[k], e2 = p[(k + 2) % 3] - p[k];
+        const double angle = std::atan2(e1.cross(e2).norm(), e1.dot(e2));
+        vertex_normals_.row(F(f, k)) += angle * nf;
+      }
+    }
+  }
+
+  double operator()(const Eigen::Vector3d& p) const {
+    const auto hit = tree_->closest_point_and_primitive(Point(p[0], p[1], p[2]));
+    const int f = static_cast<int>(hit.second - triangles_.begin());
+    const auto& V = mesh_.V();
+    const auto& F = mesh_.F();
+    const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+    const Eigen::Vector3d w = detail::closest_barycentric(p, a, b, c);
+    const Eigen::Vector3d q = w[0] * a + w[1] * b + w[2] * c;
+    // Which feature of face f the closest point lies on: inside, an edge (one weight 0) or a corner.
+    constexpr double tiny = 1e-12;
+    const int zeros = (w[0] <= tiny) + (w[1] <= tiny) + (w[2] <= tiny);
+    Eigen::Vector3d normal = face_normals_.row(f);
+    if (zeros == 2) {
+      for (int k = 0; k < 3; ++k)
+        if (w[k] > tiny) normal = vertex_normals_.row(F(f, k));
+    } else if (zeros == 1) {
+      int u = -1, v = -1;
+      for (int k = 0; k < 3; ++k)
+        if (w[k] > tiny) (u < 0 ? u : v) = F(f, k);
+      normal = edge_normal(u, v);
+    }
+    const double d = (p - q).norm();
+    return (p - q).dot(normal) < 0 ? -d : d;
+  }
+
+ private:
+  using K = CGAL::Simple_cartesian<double>;
+  using Point = K::Point_3;
+  using Triangles = std::vector<K::Triangle_3>;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_triangle_primitive<K, Triangles::const_iterator>>>;
+
+  // The sum of the normals of the faces sharing edge (u, v): one face on a boundary.
+  Eigen::Vector3d edge_normal(int u, int v) const {
+    Eigen::Vector3d n = Eigen::Vector3d::Zero();
+    for (int i = mesh_.vf_offsets()[u]; i < mesh_.vf_offsets()[u + 1]; ++i) {
+      const int f = mesh_.vertex_faces()[i];
+      if (mesh_.F()(f, 0) == v || mesh_.F()(f, 1) == v || mesh_.F()(f, 2) == v) n += face_normals_.row(f);
+    }
+    return n;
+  }
+
+  const TriMesh& mesh_;
+  Triangles triangles_;
+  std::unique_ptr<Tree> tree_;
+  Eigen::MatrixXd face_normals_, vertex_normals_;
+};
+
+RigidSymmetryFit fit_one(const TriMesh& mesh, const std::vector<int>& map, bool orientation_reversing,
+                         bool mirror_plane, const RigidSymmetryOptions& options,
+                         std::unique_ptr<SignedSurfaceDistance>& surface);
+
 }  // namespace
 
 RigidSymmetryFit fit_rigid_symmetry(const TriMesh& mesh, const std::vector<int>& map, bool orientation_reversing,
                                     bool mirror_plane, const RigidSymmetryOptions& options) {
+  std::unique_ptr<SignedSurfaceDistance> surface;
+  return fit_one(mesh, map, orientation_reversing, mirror_plane, options, surface);
+}
+
+namespace {
+
+// fit_rigid_symmetry, with the surface's distance tree built on first need and kept in
+// `surface` for the next fit.
+RigidSymmetryFit fit_one(const TriMesh& mesh, const std::vector<int>& map, bool orientation_reversing,
+                         bool mirror_plane, const RigidSymmetryOptions& options,
+                         std::unique_ptr<SignedSurfaceDistance>& surface) {
   detail::check_self_map("fit_rigid_symmetry", mesh.num_vertices(), map);
   if (options.surface_steps < 0) throw InvalidInput("fit_rigid_symmetry: surface_steps must be >= 0");
   const int n = mesh.num_vertices();
@@ -97,6 +196,10 @@ RigidSymmetryFit fit_rigid_symmetry(const TriMesh& mesh, const std::vector<int>&
     fit.partners = X;
     fit.mirror_distance = Eigen::VectorXd::Zero(n);
     fit.max_vertex = n > 0 ? 0 : -1;
+    if (options.surface_distance) {
+      fit.surface_distance = Eigen::VectorXd::Zero(n);
+      fit.surface_max_vertex = fit.max_vertex;
+    }
     return fit;
   }
   Eigen::MatrixXd Y(n, 3);
@@ -125,15 +228,27 @@ RigidSymmetryFit fit_rigid_symmetry(const TriMesh& mesh, const std::vector<int>&
   Eigen::Index at = 0;
   fit.max = n > 0 ? fit.mirror_distance.maxCoeff(&at) : 0.0;
   fit.max_vertex = static_cast<int>(at);
+  if (options.surface_distance) {
+    if (!surface) surface = std::make_unique<SignedSurfaceDistance>(mesh);
+    fit.surface_distance.resize(n);
+#pragma omp parallel for schedule(static)
+    for (int v = 0; v < n; ++v) fit.surface_distance[v] = (*surface)(moved(v));
+    fit.surface_rms = std::sqrt(a.dot(fit.surface_distance.cwiseAbs2()) / a.sum());
+    fit.surface_max = n > 0 ? fit.surface_distance.cwiseAbs().maxCoeff(&at) : 0.0;
+    fit.surface_max_vertex = static_cast<int>(at);
+  }
   return fit;
 }
+
+}  // namespace
 
 std::vector<RigidSymmetryFit> fit_rigid_symmetries(const TriMesh& mesh, const SymmetryResult& result,
                                                    const RigidSymmetryOptions& options) {
   std::vector<RigidSymmetryFit> fits;
+  std::unique_ptr<SignedSurfaceDistance> surface;  // one tree for every element
   for (const Symmetry& s : result.symmetries)
-    fits.push_back(fit_rigid_symmetry(mesh, s.map, s.orientation_reversing,
-                                      s.orientation_reversing && s.order == 2, options));
+    fits.push_back(fit_one(mesh, s.map, s.orientation_reversing, s.orientation_reversing && s.order == 2,
+                           options, surface));
   return fits;
 }
 

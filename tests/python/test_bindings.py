@@ -58,13 +58,17 @@ planes = [s["rigid"]["plane_normal"] for s in r["symmetries"] if s["kind"] == "r
 check(len(planes) == 5 and all(abs(p[2]) < 1e-3 for p in planes), "five mirror planes through the z axis")
 check(all(s["rigid"]["mirror_distance"].shape == (n,) and np.allclose(s["rigid"]["linear"] @ s["rigid"]["linear"].T, np.eye(3))
           for s in r["symmetries"][1:]), "orthogonal linear parts, a distance per vertex")
+surface_max = max(s["rigid"]["surface_max_over_diameter"] for s in r["symmetries"][1:])
+check(all(s["rigid"]["surface_distance"].shape == (n,) for s in r["symmetries"][1:]) and surface_max < 1e-4,
+      "mirrored, every vertex on the surface: at most %.2e of the diameter off" % surface_max)
 # Its symmetric part moves a noisy copy back towards the clean shape (the same maps, noise
 # the ten elements do not share).
 rng = np.random.default_rng(3)
 noisy = V + rng.normal(0, 0.02, V.shape)
 fits = [isosym.rigid_symmetry(noisy, F, s["map"], s["orientation_reversing"], s["kind"] == "reflection", 0)
         for s in r["symmetries"]]
-check(all(f["partners"].shape == (n, 3) for f in fits) and all(f["rms"] > 0.01 for f in fits[1:]),
+check(all(f["partners"].shape == (n, 3) and f["surface_distance"].shape == (n,) for f in fits)
+      and all(f["rms"] > 0.01 and 0 < f["surface_rms"] < f["rms"] for f in fits[1:]),
       "rigid_symmetry on a noisy copy: residuals %.3f-%.3f" % (min(f["rms"] for f in fits[1:]), max(f["rms"] for f in fits[1:])))
 sym = isosym.detect(V, F, symmetrize=True)["symmetrized"]
 check(sym.shape == V.shape and np.abs(sym - V).max() < 0.1, "symmetrized pentapus stays put (moved at most %.4f)" % np.abs(sym - V).max())
@@ -247,7 +251,8 @@ got = rh["symmetries"][1]["regions"]
 check("regions" not in rh["symmetries"][0] and [(q["label"], q["partner"]) for q in got] == [(0, 1), (1, 0)]
       and [q["overlap"] for q in got] == [q["overlap"] for q in chained]
       and all(abs(q["asymmetry_mean"] * rh["diameter"] - c["asymmetry_mean"]) < 1e-12 for q, c in zip(got, chained))
-      and all(q["mirror_distance_mean"] >= 0 and "mirror_distance_mean_raw" in q for q in got),
+      and all(q["mirror_distance_mean"] >= 0 and "mirror_distance_mean_raw" in q for q in got)
+      and all("surface_distance_mean" in q and "surface_distance_mean_raw" in q for q in got),
       "detect's regions: feet cells paired %s, overlaps %s" % ([(q["label"], q["partner"]) for q in got],
                                                              [round(q["overlap"], 3) for q in got]))
 for kwargs, word in ((dict(regions=list(cells), region_seeds=feet), "not both"),
