@@ -8,7 +8,7 @@
 // the original ones, smoothed) on a simplified copy (the default) and at full resolution
 // (--simplify-above 0), and twice subdivided (80k) on the copy.
 // `asymmetry/*` times the measures detect adds after the detection (the signed area asymmetry,
-// the rigid fits with their surface steps, the stray mending, the fixed curve), each with its
+// the rigid fits with their surface steps and surface distances, the stray mending, the fixed curve), each with its
 // ratio to the default detection of the same shape timed in the same process.
 // Run: ./build/bench_detect [--shape michael0] [--benchmark_filter=subdivided]
 #include "isosym/baselines.hpp"
@@ -135,9 +135,14 @@ void BM_Asymmetry(benchmark::State& state, const std::string& measure) {
       benchmark::DoNotOptimize(area_asymmetries(solver, r));
     } else if (measure == "rigid") {
       benchmark::DoNotOptimize(fit_rigid_symmetries(mesh, r));
+    } else if (measure == "rigid_without_surface_distance") {
+      RigidSymmetryOptions o;
+      o.surface_distance = false;
+      benchmark::DoNotOptimize(fit_rigid_symmetries(mesh, r, o));
     } else if (measure == "rigid_at_vertices") {
       RigidSymmetryOptions o;
       o.surface_steps = 0;
+      o.surface_distance = false;
       benchmark::DoNotOptimize(fit_rigid_symmetries(mesh, r, o));
     } else if (measure == "mend_strays") {
       for (size_t k = 1; k < r.symmetries.size(); ++k) {
@@ -185,7 +190,8 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("detect_subdivided_twice/simplified", BM_DetectSubdivided, true, 2)
       ->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3)
       ->ReportAggregatesOnly(true)->UseRealTime();
-  for (const std::string measure : {"area", "rigid", "rigid_at_vertices", "mend_strays", "fixed_curve"})
+  for (const std::string measure : {"area", "rigid", "rigid_without_surface_distance", "rigid_at_vertices", "mend_strays",
+                                   "fixed_curve"})
     benchmark::RegisterBenchmark(("asymmetry/" + measure).c_str(), BM_Asymmetry, measure)
         ->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
   benchmark::Initialize(&argc, argv);

@@ -327,13 +327,26 @@ TEST(AsymmetryCli, TablesTheStretchedArmAgainstTheSymmetricHumanoid) {
   EXPECT_GT(s["rigid_rms"].get<double>(), 10 * p["rigid_rms"].get<double>());
   EXPECT_GT(s["rigid_max"].get<double>(), s["rigid_rms"].get<double>());
   EXPECT_GT(out["summary"]["median_rigid_rms"].get<double>(), 0);
+  EXPECT_GT(s["surface_rms"].get<double>(), 10 * p["surface_rms"].get<double>());
+  EXPECT_GE(s["surface_max"].get<double>(), s["surface_rms"].get<double>());
+  EXPECT_GT(out["summary"]["median_surface_rms"].get<double>(), 0);
+  EXPECT_EQ(out["parameters"]["rigid_steps"].get<int>(), 3);
   EXPECT_EQ(out["summary"]["most_asymmetric"], b);
   EXPECT_EQ(out["summary"]["found"], 2);
   const std::string table = iotest::read_raw(dir.file("t.csv"));
   EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 3) << table;
   EXPECT_EQ(table.rfind("mesh,vertices,group,found,symmetry,kind,", 0), 0u) << table;
-  EXPECT_NE(table.find(",halves_imbalance,rigid_rms,rigid_max,seconds\n"), std::string::npos) << table;
+  EXPECT_NE(table.find(",halves_imbalance,rigid_rms,rigid_max,surface_rms,surface_max,seconds\n"), std::string::npos)
+      << table;
   EXPECT_NE(table.find(b + ","), std::string::npos) << table;
+  // Without the surface steps the partners stay at the vertices: the rigid residual reads the
+  // rounding, the surface distance does not need the steps.
+  const CliRun rounded = run_cli("asymmetry " + a + " --rigid-steps 0 -q", dir);
+  ASSERT_EQ(rounded.code, 0) << rounded.err;
+  const nlohmann::json r0 = nlohmann::json::parse(rounded.out);
+  EXPECT_EQ(r0["parameters"]["rigid_steps"].get<int>(), 0);
+  EXPECT_GT(r0["shapes"][0]["rigid_rms"].get<double>(), p["rigid_rms"].get<double>());
+  EXPECT_LT(r0["shapes"][0]["surface_rms"].get<double>(), r0["shapes"][0]["rigid_rms"].get<double>());
 
   iotest::write_raw(dir.file("bad.off"), "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
   const CliRun bad = run_cli("asymmetry " + a + " " + dir.file("bad.off") + " --csv " + dir.file("u.csv") + " -q", dir);

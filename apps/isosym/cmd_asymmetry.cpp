@@ -36,6 +36,8 @@ const char* const kColumns[] = {"mesh",
                                 "halves_imbalance",
                                 "rigid_rms",
                                 "rigid_max",
+                                "surface_rms",
+                                "surface_max",
                                 "seconds"};
 
 std::string csv_cell(const nlohmann::json& v) {
@@ -65,6 +67,7 @@ void add_asymmetry_command(CLI::App& app) {
   auto opts = std::make_shared<SymmetryOptions>();
   auto mo = std::make_shared<MethodOptions>();
   auto area_options = std::make_shared<AreaAsymmetryOptions>();
+  auto rigid_options = std::make_shared<RigidSymmetryOptions>();
   cmd->add_option("meshes", *meshes, "Input meshes (OFF, PLY, OBJ, STL)")->required();
   in->add_to(*cmd, false);
   cmd->add_option("--csv", *csv, "Also write the rows as CSV here");
@@ -79,9 +82,13 @@ void add_asymmetry_command(CLI::App& app) {
                   "Scale of the signed area asymmetry, in units of the covering radius R (as detect)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_option("--rigid-steps", rigid_options->surface_steps,
+                  "Point-to-surface steps of the rigid fit (as detect): the columns rigid_rms, rigid_max")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   add_symmetry_options(*cmd, *opts);
   add_simplify_options(*cmd, mo->simplify_above, mo->simplified_vertices);
-  cmd->callback([meshes, in, csv, kind, method, opts, mo, area_options] {
+  cmd->callback([meshes, in, csv, kind, method, opts, mo, area_options, rigid_options] {
     // Every mesh is read and checked before any work, so a bad file stops the run at once and
     // nothing is written.
     std::vector<TriMesh> loaded;
@@ -92,7 +99,7 @@ void add_asymmetry_command(CLI::App& app) {
     }
     use_detection_options(*mo, *opts);
     nlohmann::json rows = nlohmann::json::array();
-    std::vector<double> global, area_mean, rigid_rms;
+    std::vector<double> global, area_mean, rigid_rms, surface_rms;
     std::string most_asymmetric;
     double most = -1;
     for (size_t i = 0; i < loaded.size(); ++i) {
@@ -110,7 +117,7 @@ void add_asymmetry_command(CLI::App& app) {
       if (k > 0) {
         const GeodesicSolver solver(mesh);
         const std::vector<Eigen::VectorXd> area = area_asymmetries(solver, r, *area_options);
-        const AsymmetrySummary s = summarize_asymmetry(solver, r, k, area[k]);
+        const AsymmetrySummary s = summarize_asymmetry(solver, r, k, area[k], *rigid_options);
         const auto& p = mesh.V().row(s.area.max_vertex);
         row["symmetry"] = k;
         row["kind"] = s.kind;
@@ -125,9 +132,12 @@ void add_asymmetry_command(CLI::App& app) {
         row["halves_imbalance"] = s.halves_imbalance >= 0 ? nlohmann::json(s.halves_imbalance) : nlohmann::json();
         row["rigid_rms"] = s.rigid_rms;
         row["rigid_max"] = s.rigid_max;
+        row["surface_rms"] = s.surface_rms;
+        row["surface_max"] = s.surface_max;
         global.push_back(s.global_asymmetry);
         area_mean.push_back(s.area.mean_abs);
         rigid_rms.push_back(s.rigid_rms);
+        surface_rms.push_back(s.surface_rms);
         if (s.area.mean_abs > most) {
           most = s.area.mean_abs;
           most_asymmetric = path;
@@ -140,13 +150,15 @@ void add_asymmetry_command(CLI::App& app) {
     out["parameters"] = {{"kind", *kind},
                          {"method", *method},
                          {"samples", opts->samples},
-                         {"area_radius_over_R", area_options->radius_factor}};
+                         {"area_radius_over_R", area_options->radius_factor},
+                         {"rigid_steps", rigid_options->surface_steps}};
     out["shapes"] = rows;
     out["summary"] = {{"shapes", rows.size()},
                       {"found", global.size()},
                       {"median_global_asymmetry", median(global)},
                       {"median_area_asymmetry_mean_abs", median(area_mean)},
                       {"median_rigid_rms", median(rigid_rms)},
+                      {"median_surface_rms", median(surface_rms)},
                       {"most_asymmetric", most_asymmetric.empty() ? nlohmann::json() : nlohmann::json(most_asymmetric)}};
     if (!csv->empty()) {
       std::ostringstream text;

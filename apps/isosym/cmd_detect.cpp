@@ -127,7 +127,8 @@ void add_detect_commands(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_option("--rigid-steps", rigid_options->surface_steps,
-                  "Point-to-surface steps of the rigid fit (DIR/mirror_distance_K.txt): partners moved off "
+                  "Point-to-surface steps of the rigid fit (DIR/mirror_distance_K.txt, and the mirrored "
+                  "vertices' signed distance to the surface, DIR/surface_distance_K.txt): partners moved off "
                   "their vertices to the surface nearest the fitted motion (0: partners at the vertices)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();

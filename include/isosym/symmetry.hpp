@@ -431,11 +431,14 @@ struct AsymmetrySummary {
   double halves_imbalance = -1;
   /// fit_rigid_symmetry's RMS and largest mirror distance (the extrinsic asymmetry).
   double rigid_rms = 0, rigid_max = 0;
+  /// Its RMS and largest |signed distance| of the mirrored vertices to the surface.
+  double surface_rms = 0, surface_max = 0;
 };
 /// The summary of symmetry k of a detection; area_asymmetry is its area_asymmetries entry.
 /// \throws InvalidInput when k is out of range or the sizes disagree.
 AsymmetrySummary summarize_asymmetry(const GeodesicSolver& solver, const SymmetryResult& result, int k,
-                                     const Eigen::VectorXd& area_asymmetry);
+                                     const Eigen::VectorXd& area_asymmetry,
+                                     const RigidSymmetryOptions& rigid_options = {});
 
 /// Vertices where a dense self-map turns the wrong way: most of their faces' image triangles
 /// keep the orientation (reversing = true, a reflection) or reverse it (reversing = false).

@@ -31,7 +31,8 @@ AreaAsymmetryFigures area_asymmetry_figures(const TriMesh& mesh, const Eigen::Ve
 }
 
 AsymmetrySummary summarize_asymmetry(const GeodesicSolver& solver, const SymmetryResult& result, int k,
-                                     const Eigen::VectorXd& area_asymmetry) {
+                                     const Eigen::VectorXd& area_asymmetry,
+                                     const RigidSymmetryOptions& rigid_options) {
   const TriMesh& mesh = solver.mesh();
   const int n = mesh.num_vertices();
   if (k < 0 || k >= static_cast<int>(result.symmetries.size()))
@@ -50,9 +51,11 @@ AsymmetrySummary summarize_asymmetry(const GeodesicSolver& solver, const Symmetr
   out.local_asymmetry_mean = a.dot(s.local_asymmetry) / D;
   out.area = area_asymmetry_figures(mesh, area_asymmetry);
   const RigidSymmetryFit rigid =
-      fit_rigid_symmetry(mesh, s.map, s.orientation_reversing, s.orientation_reversing && s.order == 2);
+      fit_rigid_symmetry(mesh, s.map, s.orientation_reversing, s.orientation_reversing && s.order == 2, rigid_options);
   out.rigid_rms = rigid.rms / D;
   out.rigid_max = rigid.max / D;
+  out.surface_rms = rigid.surface_rms / D;
+  out.surface_max = rigid.surface_max / D;
   if (s.kind == "reflection") {
     std::vector<int> samples = result.samples;
     MatrixXfR maps = result.sample_maps;

@@ -317,11 +317,13 @@ ReportResult write_report(const std::string& dir_string, const ReportOptions& op
           for (float x : a) asym_max = std::max(asym_max, double(x));
           data["asymmetry"] = float_array(a);
         }
-        // The signed area asymmetry and the rigid fit's mirror distance (when detect wrote them).
+        // The signed area asymmetry and the rigid fit's distances (when detect wrote them).
         if (s.contains("area_asymmetry") && file_of(s["area_asymmetry"]))
           data["area"] = float_array(values_of(s["area_asymmetry"]["file"].get<std::string>()));
         if (s.contains("rigid") && file_of(s["rigid"]))
           data["mirror"] = float_array(values_of(s["rigid"]["file"].get<std::string>()));
+        if (s.contains("rigid") && s["rigid"].contains("surface") && file_of(s["rigid"]["surface"]))
+          data["surface"] = float_array(values_of(s["rigid"]["surface"]["file"].get<std::string>()));
         // A reflection's fixed curve, as segment end points for the viewer.
         if (s.contains("fixed_curve") && s["fixed_curve"].contains("file")) {
           const fs::path curve_file = dir / s["fixed_curve"]["file"].get<std::string>();
@@ -474,6 +476,8 @@ PngResult write_report_pngs(const std::string& dir_string, const PngOptions& opt
     if (syms > 1) shots.push_back({"area_1.png", "shot=viewer&mode=area&symmetry=1"});
     if (syms > 1 && meta_doc["symmetries"][1].contains("rigid"))
       shots.push_back({"mirror_1.png", "shot=viewer&mode=mirror&symmetry=1"});
+    if (syms > 1 && meta_doc["symmetries"][1].contains("rigid") && meta_doc["symmetries"][1]["rigid"].contains("surface"))
+      shots.push_back({"surface_1.png", "shot=viewer&mode=surface&symmetry=1"});
     if (syms > 1 && meta_doc.contains("regions"))
       shots.push_back({"regions_1.png", "shot=viewer&mode=regions&symmetry=1"});
     if (meta_doc.contains("partial") && !meta_doc["partial"]["points"].empty())

@@ -240,6 +240,15 @@ try {
       const mirrorCaption = await page.$eval('#viewer .caption', (e) => e.textContent);
       check(mirrorCaption.includes('rigid'), `the caption names the rigid fit (${mirrorCaption})`);
       await page.screenshot({ path: join(out, 'screenshots', `${rep.name}-mirror.png`) });
+      // The signed distance to the surface: its colour bar centred on 0.
+      await page.selectOption('#mode-select', 'surface');
+      await page.waitForFunction(() => document.body.dataset.state === 'ready' && document.body.dataset.mode === 'surface');
+      const sixth = await page.evaluate(() => window.isosymViewer.pixels());
+      check(sixth.fraction > 0.03 && sixth.hash !== fifth.hash, 'the surface distance is drawn, unlike the mirror distance');
+      const surfaceTicks = await page.$$eval('#colorbar .ticks span', (t) => t.map((e) => Number(e.textContent)));
+      check(surfaceTicks.length === 3 && surfaceTicks[0] === -surfaceTicks[2] && surfaceTicks[1] === 0 && surfaceTicks[2] >= 0.01,
+        `the surface colour bar is centred on 0, at least ±0.01 (${surfaceTicks})`);
+      await page.screenshot({ path: join(out, 'screenshots', `${rep.name}-surface.png`) });
     }
     check(await page.$('#cayley-table') !== null, 'Cayley table shown');
     const groupName = await page.$eval('#group-name', (e) => e.textContent).catch(() => '');
@@ -305,7 +314,7 @@ try {
   console.log(`  ${pngs.length} pictures in ${r.seconds.toFixed(1)} s`);
   check(pngs.length >= 2 && pngs.every((f) => existsSync(join(rep.dir, f)) && statSync(join(rep.dir, f)).size > 10000),
     `--png wrote ${pngs.join(', ')}`);
-  for (const view of ['area_1.png', 'mirror_1.png'])
+  for (const view of ['area_1.png', 'mirror_1.png', 'surface_1.png'])
     check(pngs.some((f) => f.endsWith(view)), `--png draws ${view}`);
 }
 

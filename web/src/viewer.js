@@ -74,10 +74,11 @@ const modes = [];
 if (symmetries.length) modes.push(['correspondence', 'Correspondence'], ['asymmetry', 'Local asymmetry']);
 if (symmetries.some((s) => s.area_asymmetry)) modes.push(['area', 'Area asymmetry (signed)']);
 if (symmetries.some((s) => s.rigid)) modes.push(['mirror', 'Mirror distance (rigid)']);
+if (symmetries.some((s) => s.rigid && s.rigid.surface)) modes.push(['surface', 'Mirror to surface (rigid, signed)']);
 if (symmetries.length && meta.regions) modes.push(['regions', 'Paired regions']);
 if (parts.length) modes.push(['membership', 'Part membership'], ['partmap', 'Partial correspondence']);
 // The modes that show one symmetry (the symmetry selector applies to them).
-const SYMMETRY_MODES = new Set(['correspondence', 'asymmetry', 'area', 'mirror', 'regions']);
+const SYMMETRY_MODES = new Set(['correspondence', 'asymmetry', 'area', 'mirror', 'surface', 'regions']);
 const modeSelect = h('select', { id: 'mode-select' },
   ...modes.map(([v, label]) => h('option', { value: v, text: label })));
 const symSelect = h('select', { id: 'symmetry-select' },
@@ -390,6 +391,22 @@ async function update() {
         caption.textContent = `${symmetryName(k)}: distance of each partner from its rigid ${fit.plane ? 'mirror' : 'motion'} position`;
         showColorbar('mirror distance (fraction of the diameter; at least 0.01 full scale)', 0, hi / D,
           `RMS ${fmt(fit.rms_over_diameter, 4)} of the diameter.${plane} On a posed body this measures the pose.`);
+      } else if (state.mode === 'surface') {
+        // Signed distance of each mirrored vertex to the surface: red outside (the part reaches
+        // beyond its partner's mirror image), blue inside.
+        const a = data.surface ? decode(data.surface) : new Float32Array(view.n);
+        const D = (meta.detect_mesh && meta.detect_mesh.diameter) || 1;
+        let hi = 0.01 * D;  // full scale at least ±1% of the diameter, as the mirror distance
+        for (let v = 0; v < a.length; ++v) hi = Math.max(hi, Math.abs(a[v]));
+        setColors((v, rgb) => {
+          const c = ramp(HEAT_STOPS, 0.5 + 0.5 * a[v] / hi);
+          rgb[0] = c[0]; rgb[1] = c[1]; rgb[2] = c[2];
+        });
+        const surface = (s.rigid && s.rigid.surface) || {};
+        caption.textContent = `${symmetryName(k)}: signed distance of each vertex's rigid mirror image to the surface (red: outside)`;
+        showColorbar('distance to the surface (fraction of the diameter; at least ±0.01 full scale)', -hi / D, hi / D,
+          `RMS ${fmt(surface.rms_over_diameter, 4)} of the diameter. Only the offset across the surface counts, ` +
+          'not the map sliding along it; a part longer than its partner reads red where it reaches beyond.');
       } else {
         const a = data.asymmetry ? decode(data.asymmetry) : new Float32Array(view.n);
         let hi = 0;
@@ -533,7 +550,7 @@ function showRegionTable() {
     return;
   }
   const t = h('table', { id: 'region-table' },
-    h('tr', {}, ...['region', 'partner', 'overlap', 'area', 'partner area', 'area ratio', 'asymmetry mean', 'area asymmetry', 'mirror distance']
+    h('tr', {}, ...['region', 'partner', 'overlap', 'area', 'partner area', 'area ratio', 'asymmetry mean', 'area asymmetry', 'mirror distance', 'to surface']
       .map((x) => h('th', { text: x }))));
   for (const r of s.regions) {
     const row = h('tr', { class: 'selectable', onclick: () => selectRegion(r.label) },
@@ -541,7 +558,8 @@ function showRegionTable() {
       h('td', { text: fmt(r.overlap, 3) }), h('td', { text: fmt(r.area, 4) }), h('td', { text: fmt(r.partner_area, 4) }),
       h('td', { text: fmt(r.area_ratio, 3) }), h('td', { text: fmt(r.asymmetry_mean, 4) }),
       h('td', { text: r.area_asymmetry_mean === undefined ? '–' : fmt(r.area_asymmetry_mean, 3) }),
-      h('td', { text: r.mirror_distance_mean === undefined ? '–' : fmt(r.mirror_distance_mean, 4) }));
+      h('td', { text: r.mirror_distance_mean === undefined ? '–' : fmt(r.mirror_distance_mean, 4) }),
+      h('td', { text: r.surface_distance_mean === undefined ? '–' : fmt(r.surface_distance_mean, 4) }));
     row.classList.toggle('selected', r.label === state.region);
     t.append(row);
   }
