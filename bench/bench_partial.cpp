@@ -5,11 +5,13 @@
 // setting is scored as the test PartialRealData.ToscaHumanWithAFootRemoved scores it: IoU of
 // the dropped region {u < 0.5} with the ideal one (the vertices whose mirror was removed), the
 // fraction kept of the vertices whose mirror survived, and d_C of the part's map.
-// Run: ./build/bench_partial [--shapes michael0,david0,cat0] [--spectral]
+// Run: ./build/bench_partial [--shapes michael0,david0,cat0] [--spectral] [--starts N]
 //      [--set TOL,ETA,BUMP,SMOOTHING,OUTER,RESTART,FACTOR,FIXED]... (PartialOptions fields; TOL 0:
 //      FACTOR × the start map's noise level; missing fields keep their defaults)
 //      [--dump DIR] (per vertex: u, ideal state, position and asymmetries, one CSV per
 //      shape and setting). --spectral starts from refine_symmetries_spectrally's map.
+//      --starts N: start as `isosym partial --starts N` (the part of least objective among the
+//      N least distorted candidates' parts), one row per shape and setting.
 //      --subdivided: each shape Loop-subdivided first (20k vertices), then solved on a
 //      simplified copy (as `isosym partial` does above 10000 vertices) and at full resolution,
 //      both in this process: wall time, IoU, kept, d_C and the time ratio.
@@ -76,6 +78,7 @@ int main(int argc, char** argv) {
   std::vector<PartialOptions> settings;
   std::string dump;
   bool spectral = false, subdivided = false;
+  int starts = 0;  // > 0: start as `isosym partial --starts N` does, the part of least objective
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--shapes" && i + 1 < argc) {
@@ -92,6 +95,8 @@ int main(int argc, char** argv) {
       if (v.size() > 6) o.tolerance_factor = std::stod(v[6]);
       if (v.size() > 7) o.drop_fixed_patches = std::stoi(v[7]) != 0;
       settings.push_back(o);
+    } else if (arg == "--starts" && i + 1 < argc) {
+      starts = std::stoi(argv[++i]);
     } else if (arg == "--spectral") {
       spectral = true;
     } else if (arg == "--subdivided") {
@@ -142,6 +147,32 @@ int main(int argc, char** argv) {
   for (const std::string& name : shapes) {
     const FootCut c = cut_foot(dir, name, 0);
     const TriMesh& mesh = c.mesh;
+    if (starts > 0) {  // the start chosen among several, per setting; no dump
+      const GeodesicSolver geodesics(mesh);
+      for (const PartialOptions& o : settings) {
+        const auto t = std::chrono::steady_clock::now();
+        PartialStartOptions so;
+        so.starts = starts;
+        const PartialStart start = start_partial_symmetry(mesh, so, {}, o);
+        if (!start.solver) {
+          std::printf("%-10s no full candidate\n", name.c_str());
+          break;
+        }
+        const PartialResult& r = start.result;
+        const CutPartScore score = score_part_on_cut(geodesics, c.cut, c.whole_vertices, c.truth, r, start.full.diameter);
+        std::string tried;
+        for (const PartialStart::Trial& tr : start.trials) {
+          char one[48];
+          std::snprintf(one, sizeof one, " %d:%.4f", tr.symmetry, tr.objective);
+          tried.append(one);
+        }
+        std::printf("%-10s start %d of%s | IoU %6.3f kept %6.3f d_C %7.4f dist %7.4f | %6.2f s (with detection)\n",
+                    name.c_str(), start.symmetry, tried.c_str(), score.iou, score.kept, score.d_c, r.distortion_mean,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count());
+        std::fflush(stdout);
+      }
+      continue;
+    }
     const SymmetryResult detected = detect_symmetries(mesh, partial_start_options());  // as `isosym partial`
     const SymmetryResult full = spectral ? refine_symmetries_spectrally(mesh, detected) : detected;
     const int best = least_distorted_symmetry(full);

@@ -100,19 +100,23 @@ struct PartialRun {
   std::vector<PartialSweepPoint> points;
 };
 
+// solve(start) gives the points from the chosen start (its solver, solve_options and result).
 template <typename Solve>
-PartialRun run_partial(const TriMesh& mesh, int symmetry, int simplify_above, int simplified_vertices, Solve solve) {
+PartialRun run_partial(const TriMesh& mesh, int symmetry, int starts, int simplify_above, int simplified_vertices,
+                       const PartialOptions& solve_options, Solve solve) {
   py::gil_scoped_release release;
   PartialStartOptions so;
   so.symmetry = symmetry;
+  so.starts = starts;
   so.simplify_above = simplify_above;
   so.simplified_vertices = simplified_vertices;
-  const PartialStart start = start_partial_symmetry(mesh, so);
+  if (starts < 1) throw InvalidInput("partial: starts must be >= 1");
+  const PartialStart start = start_partial_symmetry(mesh, so, {}, solve_options);
   if (!start.solver) throw InvalidInput("partial: no full-symmetry candidate besides the identity");
   PartialRun run;
   run.symmetry = start.symmetry;
   run.detected_on_vertices = start.copy ? start.copy->num_vertices() : 0;
-  run.points = solve(*start.solver);
+  run.points = solve(start);
   return run;
 }
 
@@ -458,38 +462,41 @@ PYBIND11_MODULE(isosym, m) {
         "Removes the geodesic ball of `radius` × sqrt(area) around `vertex`, as `isosym cut`: "
         "(V, F, new_to_old), so ground truth transfers to the cut mesh.");
 
-  m.def("partial", [](const MatrixV& V, const MatrixF& F, double partiality, double eta, int symmetry,
+  m.def("partial", [](const MatrixV& V, const MatrixF& F, double partiality, double eta, int symmetry, int starts,
                       int simplify_above, int simplified_vertices) {
     PartialOptions po;
     po.partiality = partiality;
     po.eta = eta;
-    const PartialRun run = run_partial(mesh_of(V, F), symmetry, simplify_above, simplified_vertices,
-                                       [&](const PartialSymmetrySolver& solver) {
+    const PartialRun run = run_partial(mesh_of(V, F), symmetry, starts, simplify_above, simplified_vertices, po,
+                                       [&](const PartialStart& start) {
                                          PartialSweepPoint p;
                                          p.partiality = partiality;
                                          p.eta = eta;
-                                         p.result = solver.solve(po);
+                                         p.result = start.result;
                                          p.pareto = true;
                                          return std::vector<PartialSweepPoint>{p};
                                        });
     return partial_dict(run.points.front().result, run);
   }, py::arg("V"), py::arg("F"), py::arg("partiality") = PartialOptions{}.partiality,
         py::arg("eta") = PartialOptions{}.eta, py::arg("symmetry") = -1,
+        py::arg("starts") = PartialStartOptions{}.starts,
         py::arg("simplify_above") = MethodOptions{}.simplify_above,
         py::arg("simplified_vertices") = MethodOptions{}.simplified_vertices,
-        "Partial intrinsic symmetry, as `isosym partial`: the full candidate `symmetry` (default: "
-        "the least distorted) starts the alternating minimisation; a dict with 'membership' (u per "
+        "Partial intrinsic symmetry, as `isosym partial`: the full candidate `symmetry` (default: of the "
+        "`starts` least distorted, the one whose part has the least objective) starts the alternating minimisation; a dict with 'membership' (u per "
         "vertex), 'map' (-1 outside the part), 'area_fraction', 'boundary_length_relative', "
         "distortions / diameter (the part's and the full map's), 'tolerance', 'objective', "
         "'detected_on_vertices' (a mesh above simplify_above vertices is solved on a simplified copy of "
         "simplified_vertices and the results carried back; 0: solved on the mesh itself).");
 
   m.def("partial_sweep", [](const MatrixV& V, const MatrixF& F, const std::vector<double>& partialities,
-                            const std::vector<double>& etas, int symmetry, int simplify_above, int simplified_vertices) {
+                            const std::vector<double>& etas, int symmetry, int starts, int simplify_above,
+                            int simplified_vertices) {
     if (partialities.empty() || etas.empty()) throw InvalidInput("partial_sweep: empty partialities or etas");
-    const PartialRun run = run_partial(mesh_of(V, F), symmetry, simplify_above, simplified_vertices,
-                                       [&](const PartialSymmetrySolver& solver) {
-                                         return partial_symmetry_sweep(solver, partialities, etas);
+    const PartialRun run = run_partial(mesh_of(V, F), symmetry, starts, simplify_above, simplified_vertices, {},
+                                       [&](const PartialStart& start) {
+                                         return partial_symmetry_sweep(*start.solver, partialities, etas,
+                                                                       start.solve_options);
                                        });
     py::list out;
     for (const PartialSweepPoint& p : run.points) {
@@ -502,6 +509,7 @@ PYBIND11_MODULE(isosym, m) {
     return out;
   }, py::arg("V"), py::arg("F"), py::arg("partialities") = std::vector<double>{0.005, 0.01, 0.02, 0.05, 0.3},
         py::arg("etas") = std::vector<double>{0, 0.02, 0.1, 0.5}, py::arg("symmetry") = -1,
+        py::arg("starts") = PartialStartOptions{}.starts,
         py::arg("simplify_above") = MethodOptions{}.simplify_above,
         py::arg("simplified_vertices") = MethodOptions{}.simplified_vertices,
         "The (λ0, η) sweep, as `isosym partial --sweep` (same default grids): one detection and solver, "

@@ -385,6 +385,9 @@ TEST(PartialCli, CutAndPartialWriteTheirFilesAndRejectBadInput) {
   bad = run_cli("partial " + off + " --out " + dir.file("p") + " --partiality 1.5 -q", dir);
   EXPECT_EQ(bad.code, 2) << bad.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("p/partial.json")));
+  bad = run_cli("partial " + off + " --out " + dir.file("p") + " --starts 0 -q", dir);
+  EXPECT_NE(bad.code, 0) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("p/partial.json")));
 
   const CliRun cut = run_cli("cut " + off + " --remove-ball 0 0.15 --out " + dir.file("c.off") +
                                  " --map-out " + dir.file("c_map.txt"),
@@ -404,6 +407,12 @@ TEST(PartialCli, CutAndPartialWriteTheirFilesAndRejectBadInput) {
   const nlohmann::json report = nlohmann::json::parse(iotest::read_raw(dir.file("p/partial.json")));
   ASSERT_EQ(report["points"].size(), 4u);
   EXPECT_EQ(report["parameters"]["drop_fixed_patches"].get<bool>(), true);
+  // One start by default, listed with its objective.
+  EXPECT_EQ(report["parameters"]["starts"].get<int>(), 1);
+  ASSERT_EQ(report["start_trials"].size(), 1u);
+  EXPECT_EQ(report["start_trials"][0]["chosen"], true);
+  EXPECT_EQ(report["start_trials"][0]["symmetry"], report["parameters"]["symmetry"]);
+  EXPECT_GT(report["start_trials"][0]["objective"].get<double>(), 0);
   int pareto = 0;
   for (const auto& p : report["points"]) {
     pareto += p["pareto"].get<bool>();
@@ -548,4 +557,61 @@ TEST(PartialRealData, HumanWithAsymmetricArmsKeepsItsLegsAndDropsAnArm) {
   EXPECT_GE(kept.membership[orbits.landmarks[14]], 0.5);
   EXPECT_LT(fixed_in_part(r), 0.5 * fixed_in_part(kept));
   EXPECT_LT(r.area_fraction, kept.area_fraction);
+}
+
+// Several starts (PartialStartOptions::starts): each of the least distorted candidates starts
+// a solve at the first start's τ, and the part of least objective (Eq. 28) is kept. On SHREC'07
+// human 9 the second candidate's part has the lower objective (measured 0.192 against 0.271:
+// both arms dropped, 0.897 of the area kept at distortion 0.0063, against 0.914 at 0.0099), but
+// its map turns the body half round, front to back: the mid-line landmarks move 0.12-0.17 of the
+// diameter (mean 0.11; the default start's 0-0.16, mean 0.06) and the hips (34, 35) land 0.12
+// from their partners, which the default start's part maps them onto (0.013-0.015). The
+// objective is what is minimised; which symmetry a user means, it cannot say.
+TEST(PartialRealData, SeveralStartsKeepThePartOfLeastObjective) {
+  const std::string dir = shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/");
+  ISOSYM_REQUIRE_SHARED(dir + "Meshes/9.off");
+  const TriMesh mesh = read_mesh(dir + "Meshes/9.off");
+  const LandmarkOrbits orbits = read_landmark_orbits(dir + "Corrs/9.vts", dir + "Corrs/1.sym.info", mesh.num_vertices());
+  PartialStartOptions one;
+  one.detect.max_rejections = 6;  // so that the search reaches the second candidate
+  PartialStartOptions several = one;
+  several.starts = 3;
+  const PartialStart single = start_partial_symmetry(mesh, one), multi = start_partial_symmetry(mesh, several);
+  ASSERT_TRUE(single.solver && multi.solver);
+  ASSERT_EQ(single.trials.size(), 1u);
+  ASSERT_GE(multi.trials.size(), 2u);
+  // The first trial is the single start, solved the same way (τ of its own map, kept for the rest).
+  EXPECT_EQ(multi.trials[0].symmetry, single.symmetry);
+  EXPECT_NEAR(multi.trials[0].objective, single.trials[0].objective, 1e-12);
+  EXPECT_EQ(single.solve_options.tolerance, 0.0);
+  EXPECT_NEAR(multi.solve_options.tolerance, single.result.tolerance, 1e-12);
+  double least = multi.trials[0].objective;
+  for (const PartialStart::Trial& t : multi.trials) {
+    std::printf("start %d (%s, full distortion %.4f): objective %.4f, part %.3f of the area at %.4f\n", t.symmetry,
+                multi.full.symmetries[t.symmetry].kind.c_str(),
+                multi.full.symmetries[t.symmetry].distortion_mean / multi.full.diameter, t.objective, t.area_fraction,
+                t.distortion_mean);
+    least = std::min(least, t.objective);
+  }
+  for (size_t i = 1; i < multi.trials.size(); ++i)  // tried in order of full distortion
+    EXPECT_LE(multi.full.symmetries[multi.trials[i - 1].symmetry].distortion_mean,
+              multi.full.symmetries[multi.trials[i].symmetry].distortion_mean);
+  EXPECT_EQ(multi.result.objective.back(), least);
+  EXPECT_NE(multi.symmetry, single.symmetry);
+  EXPECT_LT(multi.result.distortion_mean, 0.8 * single.result.distortion_mean);
+  EXPECT_GT(multi.result.area_fraction, 0.85);
+  // The chosen map turns the body round: the hip landmarks (34, 35, a left-right pair) land
+  // far from their partners, where the default start's part maps them onto each other.
+  const GeodesicSolver geodesics(mesh);
+  const auto hip_error = [&](const PartialResult& r, int l) {
+    const int image = r.map[orbits.landmarks[l]];
+    return image < 0 ? -1.0 : geodesics.distances_from({orbits.landmarks[l ^ 1]})[image] / multi.full.diameter;
+  };
+  for (int l : {34, 35}) {
+    std::printf("hip landmark %d: %.3f from its partner (default start %.3f)\n", l, hip_error(multi.result, l),
+                hip_error(single.result, l));
+    EXPECT_GT(hip_error(multi.result, l), 0.08) << l;
+    EXPECT_GE(hip_error(single.result, l), 0.0) << l;
+    EXPECT_LT(hip_error(single.result, l), 0.03) << l;
+  }
 }

@@ -100,8 +100,18 @@ void add_partial_commands(CLI::App& app) {
     cmd->add_option("--lambdas", *lambdas, "λ0 grid for --sweep (comma-separated)")->capture_default_str();
     cmd->add_option("--etas", *etas, "η grid for --sweep (comma-separated)")->capture_default_str();
     cmd->add_option("--symmetry", start_options->symmetry,
-                    "Index of the full-symmetry candidate to start from (default: the least "
-                    "distorted non-identity one)");
+                    "Index of the full-symmetry candidate to start from (default: of the --starts least "
+                    "distorted non-identity ones, the one whose part has the least objective)");
+    cmd->add_option("--starts", start_options->starts,
+                    "Without --symmetry: solve from this many of the least distorted candidates and keep the "
+                    "part of least objective (Eq. 28, at the first start's τ); 1: the least distorted alone")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    cmd->add_option("--max-rejections", so->max_rejections,
+                    "The full detection stops refining candidates after this many rejected in a row (raise it "
+                    "with --starts, so that the search reaches more candidates)")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
     cmd->add_option("-m,--samples", so->samples, "Farthest-point samples M")->capture_default_str();
     cmd->add_option("--accept-cap", so->accept_cap,
                     "Full candidates accepted up to this mean distortion (fraction of the diameter)")
@@ -113,7 +123,7 @@ void add_partial_commands(CLI::App& app) {
       const TriMesh mesh = load_mesh(*in);
       ProgressBar bar(in->quiet);
       // A large mesh: detection and minimisation on a simplified copy, results carried back.
-      const PartialStart start = start_partial_symmetry(mesh, *start_options, bar.callback());
+      const PartialStart start = start_partial_symmetry(mesh, *start_options, bar.callback(), *po);
       if (!start.not_simplified.empty() && !in->quiet)
         std::fprintf(stderr, "%s: simplification skipped (%s): working at full resolution\n", in->path.c_str(),
                      start.not_simplified.c_str());
@@ -126,12 +136,12 @@ void add_partial_commands(CLI::App& app) {
       std::vector<PartialSweepPoint> points;
       if (*sweep) {
         points = partial_symmetry_sweep(solver, parse_grid(*lambdas, "--lambdas"), parse_grid(*etas, "--etas"),
-                                        *po, bar.callback());
+                                        start.solve_options, bar.callback());
       } else {
         PartialSweepPoint p;
         p.partiality = po->partiality;
         p.eta = po->eta;
-        p.result = solver.solve(*po);
+        p.result = start.result;  // solved while choosing the start
         p.pareto = true;
         points.push_back(std::move(p));
       }
@@ -185,12 +195,25 @@ void add_partial_commands(CLI::App& app) {
                               {"sweep", *sweep},
                               {"symmetry", k},
                               {"symmetry_kind", full.symmetries[k].kind},
+                              {"starts", start_options->starts},
+                              {"max_rejections", so->max_rejections},
                               {"samples", so->samples},
                               {"accept_cap_over_diameter", so->accept_cap},
                               {"seed", so->seed},
                               {"simplify_above", start_options->simplify_above},
                               {"detected_on_vertices", coarse ? coarse->num_vertices() : 0}};
       report["points"] = list;
+      // Every start tried, the chosen one (least objective) marked.
+      nlohmann::json trials = nlohmann::json::array();
+      for (const PartialStart::Trial& t : start.trials)
+        trials.push_back({{"symmetry", t.symmetry},
+                          {"kind", full.symmetries[t.symmetry].kind},
+                          {"full_distortion_mean", full.symmetries[t.symmetry].distortion_mean / full.diameter},
+                          {"objective", t.objective},
+                          {"area_fraction", t.area_fraction},
+                          {"distortion_mean", t.distortion_mean},
+                          {"chosen", t.symmetry == k}});
+      report["start_trials"] = trials;
       nlohmann::json timings(full.timings_s);
       report["timings_s"] = {{"detect", timings}};
       double total = 0;

@@ -160,7 +160,20 @@ int least_distorted_symmetry(const SymmetryResult& result, const std::string& ki
 /// a simplified copy (simplified_copy) when the mesh has more than `simplify_above` vertices.
 struct PartialStartOptions {
   SymmetryOptions detect = partial_start_options();
-  int symmetry = -1;              ///< the candidate to start from; -1: least_distorted_symmetry
+  int symmetry = -1;              ///< the candidate to start from; -1: the best of `starts`
+  /// With symmetry = -1: solve from each of this many least distorted non-identity candidates
+  /// and keep the start whose part has the least objective (Eq. 28, every start at the τ of the
+  /// least distorted one, so that the objectives compare); 1 (the default): the least distorted
+  /// candidate alone. Eq. 28 is minimised over maps and parts alike, and the least distorted
+  /// full map need not start the part of least objective. But the least objective need not be
+  /// the symmetry a user means: on SHREC'07 human 9 (detect.max_rejections 6, so that the
+  /// search reaches the second candidate) the least distorted full map reflects the legs and
+  /// the torso and each arm onto itself, and its part keeps 0.914 of the area at distortion
+  /// 0.0099 (objective 0.271), the legs and hips mapped to their partners; started from the
+  /// second candidate, the part drops both arms and keeps 0.897 at 0.0063 (objective 0.192),
+  /// but that map turns the body half round, front to back, moving the landmarks of the
+  /// mid-line 0.12-0.17 of the diameter: on that coarse model the turn is the more isometric.
+  int starts = 1;
   int simplify_above = 10000;     ///< as MethodOptions::simplify_above (0: never)
   int simplified_vertices = 5000;
 };
@@ -170,10 +183,25 @@ struct PartialStart {
   SymmetryResult full;            ///< detected on the copy when there is one
   int symmetry = -1;              ///< the start candidate; -1 when only the identity was found
   std::unique_ptr<PartialSymmetrySolver> solver;  ///< null when symmetry is -1
+  /// The options the start was chosen with; with several starts and τ = 0, τ is fixed to the
+  /// least distorted start's (PartialResult::tolerance), so solve further points with these.
+  PartialOptions solve_options;
+  /// One per start tried (several only with PartialStartOptions::starts > 1 and symmetry = -1).
+  struct Trial {
+    int symmetry = -1;
+    double objective = 0;       ///< the last of PartialResult::objective
+    double area_fraction = 0;
+    double distortion_mean = 0; ///< of the part, fraction of the diameter
+  };
+  std::vector<Trial> trials;
+  /// The chosen start's solution at solve_options (empty membership when no start was solved).
+  PartialResult result;
 };
+/// The detection and the start of a partial symmetry, solved at `solve_options` from each start
+/// tried (PartialStartOptions::starts).
 /// \throws InvalidInput when options.symmetry names a candidate that was not found.
 PartialStart start_partial_symmetry(const TriMesh& mesh, const PartialStartOptions& options = {},
-                                    const ProgressFn& progress = {});
+                                    const ProgressFn& progress = {}, const PartialOptions& solve_options = {});
 
 /// One point of a (λ0, η) sweep.
 struct PartialSweepPoint {

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <future>
+#include <limits>
 
 namespace isosym {
 
@@ -588,7 +589,7 @@ SymmetryOptions partial_start_options() {
 }
 
 PartialStart start_partial_symmetry(const TriMesh& mesh, const PartialStartOptions& options,
-                                    const ProgressFn& progress) {
+                                    const ProgressFn& progress, const PartialOptions& solve_options) {
   PartialStart start;
   if (std::optional<TriMesh> copy =
           simplified_copy(mesh, options.simplify_above, options.simplified_vertices, &start.not_simplified))
@@ -598,10 +599,37 @@ PartialStart start_partial_symmetry(const TriMesh& mesh, const PartialStartOptio
   if (options.symmetry >= found || options.symmetry == 0)
     throw InvalidInput("partial: symmetry " + std::to_string(options.symmetry) + " is not a candidate (" +
                        std::to_string(found - 1) + " found besides the identity)");
-  start.symmetry = options.symmetry > 0 ? options.symmetry : least_distorted_symmetry(start.full);
-  if (start.symmetry > 0)
-    start.solver = start.copy ? std::make_unique<PartialSymmetrySolver>(mesh, *start.copy, start.full, start.symmetry)
-                              : std::make_unique<PartialSymmetrySolver>(mesh, start.full, start.symmetry);
+  // The starts: the one asked for, or the `starts` least distorted non-identity candidates.
+  std::vector<int> starts;
+  if (options.symmetry > 0) {
+    starts.push_back(options.symmetry);
+  } else {
+    for (int k = 1; k < found; ++k) starts.push_back(k);
+    std::stable_sort(starts.begin(), starts.end(), [&](int a, int b) {
+      return start.full.symmetries[a].distortion_mean < start.full.symmetries[b].distortion_mean;
+    });
+    if (static_cast<int>(starts.size()) > std::max(1, options.starts)) starts.resize(std::max(1, options.starts));
+  }
+  start.solve_options = solve_options;
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < starts.size(); ++i) {
+    const int k = starts[i];
+    report_progress(progress, "partial starts", double(i) / starts.size());
+    auto solver = start.copy ? std::make_unique<PartialSymmetrySolver>(mesh, *start.copy, start.full, k)
+                             : std::make_unique<PartialSymmetrySolver>(mesh, start.full, k);
+    PartialResult r = solver->solve(start.solve_options);
+    // Objectives compare at one τ: the first (least distorted) start's.
+    if (i == 0 && starts.size() > 1 && !(start.solve_options.tolerance > 0)) start.solve_options.tolerance = r.tolerance;
+    const double objective = r.objective.empty() ? 0.0 : r.objective.back();
+    start.trials.push_back({k, objective, r.area_fraction, r.distortion_mean});
+    if (!start.solver || objective < best) {
+      best = objective;
+      start.symmetry = k;
+      start.solver = std::move(solver);
+      start.result = std::move(r);
+    }
+  }
+  if (!starts.empty()) report_progress(progress, "partial starts", 1.0);
   return start;
 }
 

@@ -305,6 +305,15 @@ try:
     check(False, "an empty sweep grid rejected")
 except ValueError as err:
     check("empty" in str(err), "an empty sweep grid raises ValueError: %s" % err)
+# Two starts: the part of least objective among them (here at most as large as the default's).
+p2 = isosym.partial(Vc, Fc, starts=2)
+check(p2["objective"][-1] <= p["objective"][-1] + 1e-12,
+      "partial(starts=2): objective %.4f, one start %.4f" % (p2["objective"][-1], p["objective"][-1]))
+try:
+    isosym.partial(Vc, Fc, starts=0)
+    check(False, "starts=0 rejected")
+except ValueError as err:
+    check("starts" in str(err), "starts=0 raises ValueError: %s" % err)
 # Forced onto a simplified copy: the results still come on the mesh given.
 q = isosym.partial(Vc, Fc, simplify_above=1000, simplified_vertices=2000)
 check(1500 < q["detected_on_vertices"] < 2500, "partial: solved on a copy of %d vertices" % q["detected_on_vertices"])
