@@ -164,20 +164,6 @@ class SignedSurfaceDistance {
   Eigen::MatrixXd face_normals_, vertex_normals_;
 };
 
-RigidSymmetryFit fit_one(const TriMesh& mesh, const std::vector<int>& map, bool orientation_reversing,
-                         bool mirror_plane, const RigidSymmetryOptions& options,
-                         std::unique_ptr<SignedSurfaceDistance>& surface);
-
-}  // namespace
-
-RigidSymmetryFit fit_rigid_symmetry(const TriMesh& mesh, const std::vector<int>& map, bool orientation_reversing,
-                                    bool mirror_plane, const RigidSymmetryOptions& options) {
-  std::unique_ptr<SignedSurfaceDistance> surface;
-  return fit_one(mesh, map, orientation_reversing, mirror_plane, options, surface);
-}
-
-namespace {
-
 // fit_rigid_symmetry, with the surface's distance tree built on first need and kept in
 // `surface` for the next fit.
 RigidSymmetryFit fit_one(const TriMesh& mesh, const std::vector<int>& map, bool orientation_reversing,
@@ -241,6 +227,12 @@ RigidSymmetryFit fit_one(const TriMesh& mesh, const std::vector<int>& map, bool 
 }
 
 }  // namespace
+
+RigidSymmetryFit fit_rigid_symmetry(const TriMesh& mesh, const std::vector<int>& map, bool orientation_reversing,
+                                    bool mirror_plane, const RigidSymmetryOptions& options) {
+  std::unique_ptr<SignedSurfaceDistance> surface;
+  return fit_one(mesh, map, orientation_reversing, mirror_plane, options, surface);
+}
 
 std::vector<RigidSymmetryFit> fit_rigid_symmetries(const TriMesh& mesh, const SymmetryResult& result,
                                                    const RigidSymmetryOptions& options) {
