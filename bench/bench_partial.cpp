@@ -122,14 +122,14 @@ int main(int argc, char** argv) {
         const auto t = std::chrono::steady_clock::now();
         PartialStartOptions so;  // as `isosym partial`
         if (!on_copy) so.simplify_above = 0;
-        const PartialStart start = start_partial_symmetry(mesh, so);
+        const PartialStart start = start_partial_symmetry(mesh, so, {}, settings[0]);
         if (!start.solver) {
           std::printf("%-10s no full candidate\n", name.c_str());
           continue;
         }
         const TriMesh* coarse = start.copy.get();
         const SymmetryResult& full = start.full;
-        const PartialResult r = start.solver->solve(settings[0]);
+        const PartialResult& r = start.result;  // solved while starting
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
         if (on_copy) copy_seconds = seconds;
         const CutPartScore score = score_part_on_cut(geodesics, c.cut, c.whole_vertices, c.truth, r, full.diameter);

@@ -110,7 +110,6 @@ PartialRun run_partial(const TriMesh& mesh, int symmetry, int starts, int simpli
   so.starts = starts;
   so.simplify_above = simplify_above;
   so.simplified_vertices = simplified_vertices;
-  if (starts < 1) throw InvalidInput("partial: starts must be >= 1");
   const PartialStart start = start_partial_symmetry(mesh, so, {}, solve_options);
   if (!start.solver) throw InvalidInput("partial: no full-symmetry candidate besides the identity");
   PartialRun run;
@@ -336,7 +335,6 @@ PYBIND11_MODULE(isosym, m) {
   m.def("rigid_symmetry", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& map, bool orientation_reversing,
                              bool mirror_plane, int surface_steps) {
     const TriMesh mesh = mesh_of(V, F);
-    if (surface_steps < 0) throw InvalidInput("rigid_symmetry: surface_steps must be >= 0");
     RigidSymmetryOptions ro;
     ro.surface_steps = surface_steps;
     RigidSymmetryFit f;

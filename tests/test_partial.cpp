@@ -232,6 +232,14 @@ TEST(Partial, StartPicksTheLeastDistortedCandidate) {
   PartialStartOptions missing;
   missing.symmetry = static_cast<int>(h.full.symmetries.size());
   EXPECT_THROW(start_partial_symmetry(h.mesh, missing), InvalidInput);
+  // The start was solved at the default options: one trial, its result kept.
+  ASSERT_EQ(start.trials.size(), 1u);
+  EXPECT_EQ(start.trials[0].symmetry, start.symmetry);
+  EXPECT_EQ(start.result.membership.size(), h.mesh.num_vertices());
+  EXPECT_EQ(start.trials[0].objective, start.result.objective.back());
+  PartialStartOptions none;
+  none.starts = 0;
+  EXPECT_THROW(start_partial_symmetry(h.mesh, none), InvalidInput);
 }
 
 // A large mesh is solved on a simplified copy (isosym partial above --simplify-above): the
@@ -355,7 +363,7 @@ TEST(PartialRealData, SubdividedHumanWithAFootRemovedIsSolvedOnASimplifiedCopy) 
   ASSERT_NE(start.solver, nullptr);
   const TriMesh* coarse = start.copy.get();
   const SymmetryResult& full = start.full;
-  const PartialResult r = start.solver->solve({});
+  const PartialResult& r = start.result;  // solved at the default options while starting
   const GeodesicSolver geodesics(mesh);
   const CutPartScore score = score_part_on_cut(geodesics, cut, whole.num_vertices(), gt, r, full.diameter);
   std::printf("michael0 at %d vertices minus a foot, solved on %d: IoU %.3f, kept %.3f, d_C in part %.4f, "
@@ -510,7 +518,7 @@ TEST(PartialRealData, HumanWithAsymmetricArmsKeepsItsLegsAndDropsAnArm) {
   const Symmetry& full = start.full.symmetries[start.symmetry];
   EXPECT_EQ(full.kind, "reflection");
   EXPECT_LE(full.fixed_patch, 0.1);
-  const PartialResult r = start.solver->solve({});
+  const PartialResult& r = start.result;  // solved at the default options while starting
   const GeodesicSolver solver(mesh);
   const double diameter = start.full.diameter;
   const auto u = [&](int l) { return r.membership[orbits.landmarks[l]]; };

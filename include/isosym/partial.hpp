@@ -199,7 +199,8 @@ struct PartialStart {
 };
 /// The detection and the start of a partial symmetry, solved at `solve_options` from each start
 /// tried (PartialStartOptions::starts).
-/// \throws InvalidInput when options.symmetry names a candidate that was not found.
+/// \throws InvalidInput when options.symmetry names a candidate that was not found or
+///         options.starts < 1.
 PartialStart start_partial_symmetry(const TriMesh& mesh, const PartialStartOptions& options = {},
                                     const ProgressFn& progress = {}, const PartialOptions& solve_options = {});
 

@@ -596,6 +596,7 @@ PartialStart start_partial_symmetry(const TriMesh& mesh, const PartialStartOptio
     start.copy = std::make_unique<TriMesh>(std::move(*copy));
   start.full = detect_symmetries(start.copy ? *start.copy : mesh, options.detect, progress);
   const int found = static_cast<int>(start.full.symmetries.size());
+  if (options.starts < 1) throw InvalidInput("partial: starts must be >= 1, not " + std::to_string(options.starts));
   if (options.symmetry >= found || options.symmetry == 0)
     throw InvalidInput("partial: symmetry " + std::to_string(options.symmetry) + " is not a candidate (" +
                        std::to_string(found - 1) + " found besides the identity)");
@@ -608,7 +609,7 @@ PartialStart start_partial_symmetry(const TriMesh& mesh, const PartialStartOptio
     std::stable_sort(starts.begin(), starts.end(), [&](int a, int b) {
       return start.full.symmetries[a].distortion_mean < start.full.symmetries[b].distortion_mean;
     });
-    if (static_cast<int>(starts.size()) > std::max(1, options.starts)) starts.resize(std::max(1, options.starts));
+    if (static_cast<int>(starts.size()) > options.starts) starts.resize(options.starts);
   }
   start.solve_options = solve_options;
   double best = std::numeric_limits<double>::infinity();

@@ -242,6 +242,19 @@ function render() {
   view.frames++;
 }
 
+// Heat colours for one value per vertex, full scale the largest |value| but at least `floor`
+// (so a near-symmetric shape stays near neutral instead of its noise filling the ramp); signed
+// values are centred on 0. Returns the full scale.
+function heatColors(a, floor, signed) {
+  let hi = floor;
+  for (let v = 0; v < a.length; ++v) hi = Math.max(hi, Math.abs(a[v]));
+  setColors((v, rgb) => {
+    const c = ramp(HEAT_STOPS, signed ? 0.5 + 0.5 * a[v] / hi : a[v] / hi);
+    rgb[0] = c[0]; rgb[1] = c[1]; rgb[2] = c[2];
+  });
+  return hi;
+}
+
 function setColors(fn) {
   const attr = view.main.geometry.getAttribute('color');
   const a = attr.array;
@@ -362,14 +375,7 @@ async function update() {
       } else if (state.mode === 'area') {
         // Signed: red where the part is larger than its image, blue where smaller, light at 0.
         const a = data.area ? decode(data.area) : new Float32Array(view.n);
-        // Full scale at least ±0.05 (5% of area): a near-symmetric shape stays near neutral
-        // instead of its noise being stretched over the whole ramp.
-        let hi = 0.05;
-        for (let v = 0; v < a.length; ++v) hi = Math.max(hi, Math.abs(a[v]));
-        setColors((v, rgb) => {
-          const c = ramp(HEAT_STOPS, 0.5 + 0.5 * a[v] / hi);
-          rgb[0] = c[0]; rgb[1] = c[1]; rgb[2] = c[2];
-        });
+        const hi = heatColors(a, 0.05, true);  // full scale at least ±0.05 (5% of area)
         caption.textContent = `${symmetryName(k)}: signed area asymmetry (red: larger than its image)`;
         showColorbar('log(area / image area), made odd under the symmetry (scale of this symmetry, at least ±0.05)', -hi, hi,
           '0.26 ≈ 30% more area than the mirror part; a part and its image read opposite values.');
@@ -377,14 +383,7 @@ async function update() {
         // How far each vertex's partner lies from where the best rigid motion puts it.
         const a = data.mirror ? decode(data.mirror) : new Float32Array(view.n);
         const D = (meta.detect_mesh && meta.detect_mesh.diameter) || 1;
-        // Full scale at least 1% of the diameter: a rigidly symmetric shape stays blue instead of
-        // its rounding noise being stretched over the whole ramp.
-        let hi = 0.01 * D;
-        for (let v = 0; v < a.length; ++v) hi = Math.max(hi, a[v]);
-        setColors((v, rgb) => {
-          const c = ramp(HEAT_STOPS, a[v] / hi);
-          rgb[0] = c[0]; rgb[1] = c[1]; rgb[2] = c[2];
-        });
+        const hi = heatColors(a, 0.01 * D, false);  // full scale at least 1% of the diameter
         const fit = s.rigid || {};
         const plane = fit.plane ? ` Mirror plane: normal (${fit.plane.normal.map((x) => fmt(x, 3)).join(', ')}), ` +
           `offset ${fmt(fit.plane.offset, 4)}.` : '';
@@ -396,12 +395,7 @@ async function update() {
         // beyond its partner's mirror image), blue inside.
         const a = data.surface ? decode(data.surface) : new Float32Array(view.n);
         const D = (meta.detect_mesh && meta.detect_mesh.diameter) || 1;
-        let hi = 0.01 * D;  // full scale at least ±1% of the diameter, as the mirror distance
-        for (let v = 0; v < a.length; ++v) hi = Math.max(hi, Math.abs(a[v]));
-        setColors((v, rgb) => {
-          const c = ramp(HEAT_STOPS, 0.5 + 0.5 * a[v] / hi);
-          rgb[0] = c[0]; rgb[1] = c[1]; rgb[2] = c[2];
-        });
+        const hi = heatColors(a, 0.01 * D, true);  // at least ±1% of the diameter, as the mirror distance
         const surface = (s.rigid && s.rigid.surface) || {};
         caption.textContent = `${symmetryName(k)}: signed distance of each vertex's rigid mirror image to the surface (red: outside)`;
         showColorbar('distance to the surface (fraction of the diameter; at least ±0.01 full scale)', -hi / D, hi / D,
