@@ -72,6 +72,10 @@ py::dict result_dict(const SymmetryResult& r) {
     d["global_asymmetry"] = s.global_asymmetry;
     d["seam_edges"] = s.seam_edges;
     d["fixed_patch"] = s.fixed_patch;
+    if (s.guide_error_max >= 0) {
+      d["guide_error_max"] = s.guide_error_max / r.diameter;
+      d["guide_error_mean"] = s.guide_error_mean / r.diameter;
+    }
     syms.append(d);
   }
   py::dict group;
@@ -241,9 +245,13 @@ PYBIND11_MODULE(isosym, m) {
                      int simplify_above, int simplified_vertices, double accept_fallback_cap,
                      int gmds_settle_iterations, int larger_copy_vertices, const std::vector<int>& regions,
                      const std::vector<int>& region_seeds, bool pair_seeds, double area_radius, int rigid_steps,
-                     bool symmetrize) {
+                     bool symmetrize, const std::vector<std::array<int, 2>>& pairs, bool pairs_exchange,
+                     double pairs_tolerance) {
     const TriMesh mesh = mesh_of(V, F);
     MethodOptions mo;
+    mo.isosym.guide.pairs = pairs;
+    mo.isosym.guide.exchange = pairs_exchange;
+    mo.isosym.guide.tolerance = pairs_tolerance;
     mo.simplify_above = simplify_above;
     mo.simplified_vertices = simplified_vertices;
     if (larger_copy_vertices < 0) throw InvalidInput("detect: larger_copy_vertices must be >= 0");
@@ -314,6 +322,8 @@ PYBIND11_MODULE(isosym, m) {
         py::arg("regions") = std::vector<int>{}, py::arg("region_seeds") = std::vector<int>{},
         py::arg("pair_seeds") = false, py::arg("area_radius") = AreaAsymmetryOptions{}.radius_factor,
         py::arg("rigid_steps") = RigidSymmetryOptions{}.surface_steps, py::arg("symmetrize") = false,
+        py::arg("pairs") = std::vector<std::array<int, 2>>{}, py::arg("pairs_exchange") = SymmetryGuide{}.exchange,
+        py::arg("pairs_tolerance") = SymmetryGuide{}.tolerance,
         "Finds the intrinsic symmetries and their group, as `isosym detect`: a dict with "
         "'symmetries' (identity first; kind, order, distortions / diameter, dense 'map', "
         "'local_asymmetry', the signed 'area_asymmetry' at area_radius × R: > 0 where the part is the "
@@ -330,7 +340,10 @@ PYBIND11_MODULE(isosym, m) {
         "non-identity symmetry gets 'regions' (per region: partner, overlap, areas, area_ratio, "
         "asymmetry_mean / diameter and _raw, as report.json) and the dict 'region_labels' (and "
         "'region_seeds', the seeds used). symmetrize=True adds 'symmetrized': the vertex positions of the "
-        "shape's symmetric part under the group (detect --symmetrize).");
+        "shape's symmetric part under the group (detect --symmetrize). pairs= (landmark vertex pairs "
+        "(a, b), detect --pairs) seeks only the symmetries that exchange each pair (pairs_exchange=False: "
+        "send a to b) to within pairs_tolerance of the diameter; each symmetry then has 'guide_error_max' "
+        "and 'guide_error_mean' / diameter.");
 
   m.def("rigid_symmetry", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& map, bool orientation_reversing,
                              bool mirror_plane, int surface_steps) {

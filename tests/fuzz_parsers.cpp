@@ -333,6 +333,22 @@ TEST(FuzzParsers, PolylineObj) {
   });
 }
 
+// Landmark pairs ('a b' per line, detect --pairs): every mutant is read or refused with one
+// line naming the file, and what is read is in range.
+TEST(FuzzParsers, VertexPairs) {
+  TempDir dir;
+  const std::string base = "# pairs\n0 1\n\n 3 5 \n2 2\n";
+  const std::string base_path = write_raw(dir.file("base.txt"), base);
+  ASSERT_EQ(read_vertex_pairs(base_path, 6), (std::vector<std::array<int, 2>>{{0, 1}, {3, 5}, {2, 2}}));
+  fuzz_reader(dir, base, ".txt", 10, [](const std::string& path, std::mt19937& rng) {
+    for (const auto& pair : read_vertex_pairs(path, 6, static_cast<int>(rng() % 2)))
+      for (int v : pair) {
+        EXPECT_GE(v, 0);
+        EXPECT_LT(v, 6);
+      }
+  });
+}
+
 // Landmark lists ('vertexId [x y z]' per line, --region-seeds and SHREC'07 .vts): every mutant
 // is read or refused with one line naming the file, and what is read is in range.
 TEST(FuzzParsers, LandmarkList) {

@@ -436,6 +436,36 @@ TEST(PartialCli, CutAndPartialWriteTheirFilesAndRejectBadInput) {
   EXPECT_GE(pareto, 1);
 }
 
+// --pairs guides the full detection the part starts from, also on a simplified copy (the
+// guide carried to its nearest vertices); a pair no symmetry exchanges leaves no start.
+TEST(PartialCli, PairsGuideTheStartAlsoOnASimplifiedCopy) {
+  if (std::string(ISOSYM_CLI_PATH).empty()) GTEST_SKIP() << "CLI not built";
+  iotest::TempDir dir;
+  const GeneratedShape shape = make_humanoid();
+  const std::string off = dir.file("h.off");
+  write_mesh(off, shape.V, shape.F);
+  Eigen::Index hand = 0, foot = 0;
+  shape.V.col(0).maxCoeff(&hand);
+  shape.V.col(2).minCoeff(&foot);
+  const std::string pairs = iotest::write_raw(dir.file("pairs.txt"), std::to_string(hand) + " " +
+                                                                          std::to_string(shape.symmetries[1][hand]) + "\n");
+  const CliRun part = run_cli("partial " + off + " --out " + dir.file("p") + " --pairs " + pairs +
+                                  " --simplify-above 1000 --simplified-vertices 1500 -q",
+                              dir);
+  ASSERT_EQ(part.code, 0) << part.err;
+  const nlohmann::json report = nlohmann::json::parse(iotest::read_raw(dir.file("p/partial.json")));
+  const nlohmann::json& guide = report["parameters"]["guide"];
+  EXPECT_EQ(guide["pairs"], 1);
+  EXPECT_LE(guide["start_error_max_over_diameter"].get<double>(), 0.05);
+  EXPECT_GT(report["parameters"]["detected_on_vertices"].get<int>(), 1000);
+
+  const std::string wrong = iotest::write_raw(dir.file("wrong.txt"), std::to_string(hand) + " " + std::to_string(foot) + "\n");
+  const CliRun none = run_cli("partial " + off + " --out " + dir.file("q") + " --pairs " + wrong + " -q", dir);
+  EXPECT_EQ(none.code, 3) << none.err;
+  EXPECT_NE(none.err.find("that respects --pairs"), std::string::npos) << none.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("q/partial.json")));
+}
+
 TEST(PartialCli, LargeMeshIsSolvedOnASimplifiedCopy) {
   if (std::string(ISOSYM_CLI_PATH).empty()) GTEST_SKIP() << "CLI not built";
   iotest::TempDir dir;

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MPL-2.0
 #include "cli_common.hpp"
 
+#include "isosym/eval.hpp"
+
 #include <cmath>
 
 #include <cstdio>
@@ -166,6 +168,42 @@ void use_detection_options(MethodOptions& mo, const SymmetryOptions& options) {
   mo.zoomout.max_fixed_patch = options.max_fixed_patch;  // the detection's and the polish's
   mo.zoomout.isolated_image_jump = options.isolated_image_jump;
   mo.ovsjanikov.log = mo.canonical.log = mo.zoomout.log = options.log;
+}
+
+void GuideFileOptions::add_to(CLI::App& cmd) {
+  cmd.add_option("--pairs", path,
+                 "Guided detection: landmark pairs 'a b' (vertex ids, one pair per line; 'a a' for a point on the "
+                 "mid-line); only symmetries that exchange every pair are sought and kept")
+      ->check(CLI::ExistingFile);
+  cmd.add_option("--pairs-base", index_base, "Index base of --pairs (1 for 1-based ids)")->capture_default_str();
+  cmd.add_flag("--pairs-forward", [this](int64_t) { guide.exchange = false; },
+               "--pairs names images, T(a) = b, not exchanged pairs (a rotation of order above 2)");
+  cmd.add_option("--pairs-tolerance", guide.tolerance,
+                 "A symmetry respects --pairs when each image lies within this geodesic distance of its partner "
+                 "(fraction of the diameter)")
+      ->capture_default_str();
+}
+
+const SymmetryGuide& GuideFileOptions::read(int num_vertices) {
+  if (!(guide.tolerance > 0)) throw InvalidInput("--pairs-tolerance must be > 0, got " + format_number(guide.tolerance));
+  if (!path.empty()) guide.pairs = read_vertex_pairs(path, num_vertices, index_base);
+  return guide;
+}
+
+nlohmann::json GuideFileOptions::json() const {
+  if (path.empty()) return nullptr;
+  return {{"file", path},
+          {"pairs", guide.pairs.size()},
+          {"exchange", guide.exchange},
+          {"tolerance_over_diameter", guide.tolerance}};
+}
+
+void add_guide_errors(nlohmann::json& symmetry, const Symmetry& s, double diameter) {
+  if (s.guide_error_max < 0) return;
+  symmetry["guide_error_max"] = s.guide_error_max / diameter;
+  symmetry["guide_error_mean"] = s.guide_error_mean / diameter;
+  symmetry["guide_error_max_raw"] = s.guide_error_max;
+  symmetry["guide_error_mean_raw"] = s.guide_error_mean;
 }
 
 void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {

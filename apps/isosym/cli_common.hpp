@@ -77,6 +77,20 @@ void add_symmetry_options(CLI::App& cmd, isosym::SymmetryOptions& options);
 void use_detection_options(isosym::MethodOptions& mo, const isosym::SymmetryOptions& options);
 /// --simplify-above, --simplified-vertices (as MethodOptions' fields of those names).
 void add_simplify_options(CLI::App& cmd, int& simplify_above, int& simplified_vertices);
+
+/// --pairs FILE and the options that go with it (guided detection, SymmetryOptions::guide).
+struct GuideFileOptions {
+  std::string path;
+  int index_base = 0;
+  isosym::SymmetryGuide guide;  ///< exchange and tolerance from the options; pairs from the file
+  void add_to(CLI::App& cmd);
+  /// Reads the file (if one was given) into guide.pairs and returns the guide.
+  const isosym::SymmetryGuide& read(int num_vertices);
+  /// report.json's parameters.guide (null without a file).
+  nlohmann::json json() const;
+};
+/// Each symmetry's guide errors for report.json (as fractions of the diameter, and raw).
+void add_guide_errors(nlohmann::json& symmetry, const isosym::Symmetry& s, double diameter);
 /// --no-even-copy, --larger-copy-vertices (MethodOptions::even_copy_retry, larger_copy_vertices).
 void add_copy_retry_options(CLI::App& cmd, bool& even_copy_retry, int& larger_copy_vertices);
 /// Registers `detect` (full symmetry detection with report files).

@@ -103,6 +103,7 @@ void add_detect_commands(CLI::App& app) {
   auto area_options = std::make_shared<AreaAsymmetryOptions>();
   auto rigid_options = std::make_shared<RigidSymmetryOptions>();
   auto symmetrize = std::make_shared<bool>(false);
+  auto guide = std::make_shared<GuideFileOptions>();
   in->add_to(*cmd);
   cmd->add_option("--method", *method,
                   "isosym (this paper's detection, then each reflection polished by involutive "
@@ -121,6 +122,7 @@ void add_detect_commands(CLI::App& app) {
   cmd->add_option("-o,--out", *out, "Output folder")->required();
   add_symmetry_options(*cmd, *opts);
   cmd->add_flag("--require-symmetry", *require, "Exit with code 3 when no symmetry is found");
+  guide->add_to(*cmd);
   cmd->add_option("--area-radius", area_options->radius_factor,
                   "Scale of the signed area asymmetry (DIR/area_asymmetry_K.txt), in units of the covering "
                   "radius R")
@@ -153,7 +155,7 @@ void add_detect_commands(CLI::App& app) {
     opts->log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   }, "Log each stage's sizes and decisions on stderr");
   cmd->callback([in, out, opts, require, method, html, mo, regions, region_seeds, region_seeds_base, pair_seeds,
-                 area_options, rigid_options, symmetrize] {
+                 area_options, rigid_options, symmetrize, guide] {
     const TriMesh mesh = load_mesh(*in);
     std::vector<int> labels;
     if (!regions->empty()) {
@@ -165,6 +167,7 @@ void add_detect_commands(CLI::App& app) {
     std::vector<int> seeds;
     if (!region_seeds->empty()) seeds = read_landmark_vertices(*region_seeds, mesh.num_vertices(), *region_seeds_base);
     if (*pair_seeds && seeds.empty()) throw InvalidInput("--pair-seeds needs --region-seeds");
+    opts->guide = guide->read(mesh.num_vertices());
     ProgressBar bar(in->quiet);
     use_detection_options(*mo, *opts);
     const SymmetryResult r = detect_symmetries_with(*method, mesh, *mo, bar.callback());
@@ -253,7 +256,8 @@ void add_detect_commands(CLI::App& app) {
         {"larger_copy_vertices", mo->larger_copy_vertices},
         {"detected_on_vertices", r.detected_on_vertices > 0 ? r.detected_on_vertices : mesh.num_vertices()},
         {"area_radius_over_R", area_options->radius_factor},
-        {"rigid_steps", rigid_options->surface_steps}};
+        {"rigid_steps", rigid_options->surface_steps},
+        {"guide", guide->json()}};
     if (*method == "isosym" || *method == "zoomout") {
       const ZoomOutOptions& z = mo->zoomout;
       report["parameters"]["zoomout"] = {{"k_final", z.k_final},
@@ -314,6 +318,7 @@ void add_detect_commands(CLI::App& app) {
                       {"asymmetry", asym_file},
                       {"ply", ply_file},
                       {"area_asymmetry", area_asymmetry_json(mesh, area[k], area_file)}});
+      add_guide_errors(list.back(), s, r.diameter);
       if (k > 0) {
         const std::string rigid_file = "mirror_distance_" + std::to_string(k) + ".txt";
         write_value_file((fs::path(*out) / rigid_file).string(), rigid[k].mirror_distance);

@@ -118,9 +118,12 @@ void add_partial_commands(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--seed", so->seed, "Seed of every randomised step")->capture_default_str();
     add_simplify_options(*cmd, start_options->simplify_above, start_options->simplified_vertices);
-    cmd->callback([in, out, po, start_options, sweep, lambdas, etas] {
+    auto guide = std::make_shared<GuideFileOptions>();
+    guide->add_to(*cmd);
+    cmd->callback([in, out, po, start_options, sweep, lambdas, etas, guide] {
       const SymmetryOptions* so = &start_options->detect;
       const TriMesh mesh = load_mesh(*in);
+      start_options->detect.guide = guide->read(mesh.num_vertices());
       ProgressBar bar(in->quiet);
       // A large mesh: detection and minimisation on a simplified copy, results carried back.
       const PartialStart start = start_partial_symmetry(mesh, *start_options, bar.callback(), *po);
@@ -128,7 +131,8 @@ void add_partial_commands(CLI::App& app) {
         std::fprintf(stderr, "%s: simplification skipped (%s): working at full resolution\n", in->path.c_str(),
                      start.not_simplified.c_str());
       if (!start.solver)
-        throw ExitError(kNoSymmetry, in->path + ": no full-symmetry candidate to start a partial symmetry from");
+        throw ExitError(kNoSymmetry, in->path + ": no full-symmetry candidate to start a partial symmetry from" +
+                                         (guide->path.empty() ? "" : " that respects --pairs"));
       const SymmetryResult& full = start.full;
       const TriMesh* coarse = start.copy.get();
       const int k = start.symmetry;
@@ -201,7 +205,10 @@ void add_partial_commands(CLI::App& app) {
                               {"accept_cap_over_diameter", so->accept_cap},
                               {"seed", so->seed},
                               {"simplify_above", start_options->simplify_above},
-                              {"detected_on_vertices", coarse ? coarse->num_vertices() : 0}};
+                              {"detected_on_vertices", coarse ? coarse->num_vertices() : 0},
+                              {"guide", guide->json()}};
+      if (full.symmetries[k].guide_error_max >= 0)  // the start's guide error, on the mesh it was detected on
+        report["parameters"]["guide"]["start_error_max_over_diameter"] = full.symmetries[k].guide_error_max / full.diameter;
       report["points"] = list;
       // Every start tried, the chosen one (least objective) marked.
       nlohmann::json trials = nlohmann::json::array();

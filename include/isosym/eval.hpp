@@ -8,6 +8,7 @@
 #include "isosym/baselines.hpp"
 #include "isosym/geodesic.hpp"
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -150,6 +151,11 @@ GroundTruthPolish polish_ground_truth(const GeodesicSolver& solver, const Ground
 /// \throws InvalidInput naming the file and line on a malformed line or an id out of range, or
 ///   when the file lists none; IOError when it cannot be opened.
 std::vector<int> read_landmark_vertices(const std::string& path, int num_vertices, int index_base = 0);
+/// Landmark pairs (a guide for detect_symmetries, SymmetryGuide::pairs): one pair per line,
+/// `a b`; blank lines and lines starting with `#` skipped.
+/// \throws InvalidInput naming the file and line on a malformed line or an id out of range, or
+///   when the file lists none; IOError when it cannot be opened.
+std::vector<std::array<int, 2>> read_vertex_pairs(const std::string& path, int num_vertices, int index_base = 0);
 
 /// SHREC'07 landmarks: vertex ids (0-based) and the orbits of the symmetry group
 /// (`<class>.sym.info`: one orbit per line; single landmarks after the blank line are fixed).

@@ -17,6 +17,31 @@
 
 namespace isosym {
 
+/// Landmark pairs the symmetries sought must respect (guided detection). A user who knows which
+/// points correspond (the corners of the eyes in a face study, the hands of a figure) can say
+/// so when the least distorted self-maps are not the ones meant: SHREC'07 human 9's least
+/// distorted maps turn it half round or swap its legs, its mirror ranks behind them.
+struct SymmetryGuide {
+  /// Vertex pairs (a, b); (a, a) names a point the symmetry keeps in place (the mid-line).
+  std::vector<std::array<int, 2>> pairs;
+  /// true: each pair is exchanged, T(a) ≈ b and T(b) ≈ a (a reflection's or half turn's pairs);
+  /// false: T(a) ≈ b only (a rotation of higher order).
+  bool exchange = true;
+  /// A map respects the guide when every such image lies within this geodesic distance of its
+  /// partner, as a fraction of the diameter (the 0.05 of SHREC'07's landmark evaluation).
+  double tolerance = 0.05;
+  bool empty() const { return pairs.empty(); }
+};
+
+/// The guide's constraints as directed (source, target) vertex pairs: both directions of each
+/// pair when it is exchanged, once for (a, a).
+std::vector<std::array<int, 2>> guide_constraints(const SymmetryGuide& guide);
+/// \throws InvalidInput when a vertex is out of range or the tolerance is not positive.
+void check_symmetry_guide(const SymmetryGuide& guide, int num_vertices);
+/// The guide carried to another mesh of the same shape (a simplified copy): each vertex to the
+/// nearest vertex of `to` by position.
+SymmetryGuide guide_on(const SymmetryGuide& guide, const TriMesh& from, const TriMesh& to);
+
 struct SymmetryOptions {
   /// Optional log of each stage's sizes and decisions (one line per call); silent if empty.
   std::function<void(const std::string&)> log;
@@ -118,6 +143,11 @@ struct SymmetryOptions {
   /// (the identity with two legs swapped) is exact on most pairs; without the tolerance such
   /// maps come first (TOSCA dog0's 20k-vertex copy: its reflection ranked 162nd of 286).
   double rank_tolerance_factor = 1.0;
+  /// Guided detection (empty: none): only maps that respect the guide are refined and kept.
+  /// Every coarse map is then extended and checked before the local-minimum filter (a map
+  /// near the guided one may be less distorted and would hide it), at the guide's tolerance
+  /// plus 2 R (a coarse image snaps to a sample, and the source to its nearest sample).
+  SymmetryGuide guide;
 };
 
 struct Symmetry {
@@ -133,6 +163,10 @@ struct Symmetry {
   int seam_edges = 0;                       ///< map_seam_edges(mesh, map); measure_symmetries: at MapMeasureOptions::seam_jump
   /// map_fixed_patch_fraction(mesh, sample_maps, map, R / 2): the area the map keeps in place
   double fixed_patch = 0;
+  /// With a guide (SymmetryOptions::guide): the largest and mean geodesic error of its
+  /// constraints, d(map[a], b), absolute units; -1 without one.
+  double guide_error_max = -1;
+  double guide_error_mean = -1;
 };
 
 struct SymmetryResult {
@@ -203,6 +237,10 @@ CoarseMap extend_to_all_samples(const CoarseMap& anchors_only, const Eigen::Matr
 /// Finds the approximate intrinsic symmetries of a mesh and classifies their group.
 SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& options = {},
                                  const ProgressFn& progress = {});
+
+/// Sets every symmetry's guide_error_max and guide_error_mean from its dense map (geodesics
+/// from the guide's targets on `solver`'s mesh); with an empty guide, sets them to -1.
+void measure_guide_errors(const GeodesicSolver& solver, const SymmetryGuide& guide, SymmetryResult& result);
 
 /// Sets each symmetry's order (from result.group.element_orders) and kind: the first is the
 /// identity; orientation-reversing maps of order 2 are reflections, other reversing ones

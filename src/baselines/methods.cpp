@@ -52,14 +52,41 @@ SymmetryResult isosym_pipeline(const TriMesh& mesh, const MethodOptions& options
   return r;
 }
 
-}  // namespace
-
-std::vector<std::string> method_names() {
-  return {"isosym", "isosym-gmds", "ovsjanikov", "canonical", "canonical3", "zoomout"};
+// With a guide, the maps found are measured against it on the mesh itself, and those that
+// miss it (a polish or transfer can move a map; the baselines never saw the guide) dropped.
+void keep_maps_respecting_guide(const TriMesh& mesh, const MethodOptions& options, SymmetryResult& r) {
+  const SymmetryGuide& guide = options.isosym.guide;
+  const GeodesicSolver solver(mesh);
+  measure_guide_errors(solver, guide, r);
+  const double limit = guide.tolerance * r.diameter;
+  std::vector<std::vector<int>> kept;
+  std::vector<std::string> warnings;
+  for (size_t k = 1; k < r.symmetries.size(); ++k) {
+    const Symmetry& s = r.symmetries[k];
+    if (s.guide_error_max <= limit) {
+      kept.push_back(s.map);
+      continue;
+    }
+    char line[240];
+    std::snprintf(line, sizeof line,
+                  "a %s (mean distortion %.4f of the diameter) sends a guide point %.4f of the diameter from its "
+                  "partner (tolerance %.4f) and was dropped",
+                  s.kind.c_str(), s.distortion_mean / r.diameter, s.guide_error_max / r.diameter, guide.tolerance);
+    warnings.push_back(line);
+    detail::logf(options.isosym.log, "guide: %s", line);
+  }
+  if (warnings.empty()) return;
+  SymmetryResult m = measure_symmetries(
+      solver, farthest_point_samples(solver, std::min(options.zoomout.measure.samples, mesh.num_vertices())), kept,
+      options.zoomout.measure);
+  detail::keep_detection_record(r, m);
+  m.warnings.insert(m.warnings.end(), warnings.begin(), warnings.end());
+  r = std::move(m);
+  measure_guide_errors(solver, guide, r);
 }
 
-SymmetryResult detect_symmetries_with(const std::string& method, const TriMesh& mesh,
-                                      const MethodOptions& options, const ProgressFn& progress) {
+SymmetryResult detect_with(const std::string& method, const TriMesh& mesh, const MethodOptions& options,
+                           const ProgressFn& progress) {
   if (options.simplify_above > 0 && mesh.num_vertices() > options.simplify_above) {
     const auto t_all = Clock::now();
     report_progress(progress, "simplify", 0);
@@ -85,7 +112,7 @@ SymmetryResult detect_symmetries_with(const std::string& method, const TriMesh& 
       // (The samples' thread is joined when `full` goes out of scope; a rare case, not worth
       // a cancellation path.)
       detail::logf(options.isosym.log, "simplification skipped (%s): detecting at full resolution", why.c_str());
-      return detect_symmetries_with(method, mesh, at_coarse, progress);
+      return detect_with(method, mesh, at_coarse, progress);
     }
     double t_simplify = seconds_since(t_all);
     // The mesh's solver and samples, once ready, for both copies.
@@ -95,8 +122,10 @@ SymmetryResult detect_symmetries_with(const std::string& method, const TriMesh& 
       // The copy's eigenbasis serves the default pipeline's refinement and, for every method,
       // the sub-vertex images the maps are carried back with (precise_map_images).
       const std::shared_future<TimedBasis> basis = eigenbasis_beside(coarse, options.zoomout);
-      const SymmetryResult found = method == "isosym" ? isosym_pipeline(coarse, at_coarse, progress, basis)
-                                                      : detect_symmetries_with(method, coarse, at_coarse, progress);
+      MethodOptions on_copy = at_coarse;
+      on_copy.isosym.guide = guide_on(options.isosym.guide, mesh, coarse);
+      const SymmetryResult found = method == "isosym" ? isosym_pipeline(coarse, on_copy, progress, basis)
+                                                      : detect_with(method, coarse, on_copy, progress);
       const auto t = Clock::now();
       report_progress(progress, "transfer", 0);
       const LaplaceEigenbasis& b = basis.get().basis;
@@ -215,6 +244,32 @@ SymmetryResult detect_symmetries_with(const std::string& method, const TriMesh& 
   std::string names;
   for (const auto& m : method_names()) names += (names.empty() ? "" : ", ") + m;
   throw InvalidInput("unknown method '" + method + "' (supported: " + names + ")");
+}
+
+}  // namespace
+
+std::vector<std::string> method_names() {
+  return {"isosym", "isosym-gmds", "ovsjanikov", "canonical", "canonical3", "zoomout"};
+}
+
+SymmetryResult detect_symmetries_with(const std::string& method, const TriMesh& mesh,
+                                      const MethodOptions& options, const ProgressFn& progress) {
+  check_symmetry_guide(options.isosym.guide, mesh.num_vertices());
+  SymmetryResult r = detect_with(method, mesh, options, progress);
+  if (!options.isosym.guide.empty()) {
+    const auto t = Clock::now();
+    keep_maps_respecting_guide(mesh, options, r);
+    if (r.symmetries.size() <= 1) {
+      char line[160];
+      const size_t n = options.isosym.guide.pairs.size();
+      std::snprintf(line, sizeof line, "no symmetry respects the guide (%zu pair%s, tolerance %.4f of the diameter)", n,
+                    n == 1 ? "" : "s", options.isosym.guide.tolerance);
+      r.warnings.push_back(line);
+    }
+    r.timings_s["guide"] = seconds_since(t);
+    r.timings_s["total"] += r.timings_s["guide"];
+  }
+  return r;
 }
 
 }  // namespace isosym

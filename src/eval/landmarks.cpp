@@ -140,6 +140,35 @@ std::vector<int> read_landmark_vertices(const std::string& path, int num_vertice
   return vertices;
 }
 
+std::vector<std::array<int, 2>> read_vertex_pairs(const std::string& path, int num_vertices, int index_base) {
+  std::vector<std::array<int, 2>> pairs;
+  std::ifstream in = open_or_throw(path);
+  std::string line;
+  for (long line_no = 1; std::getline(in, line); ++line_no) {
+    const std::vector<std::string> t = tokens_of(line);
+    if (t.empty() || t[0][0] == '#') continue;
+    std::array<int, 2> pair{};
+    if (t.size() != 2)
+      throw InvalidInput(path + ": expected a pair of vertex ids 'a b', got " + std::to_string(t.size()) + " fields" +
+                         at_line(line_no));
+    for (int i = 0; i < 2; ++i)
+      if (!parse_int(t[i], pair[i]))
+        throw InvalidInput(path + ": not a vertex id: '" + t[i] + "'" + at_line(line_no));
+    for (int& v : pair) {
+      const long long id = static_cast<long long>(v) - index_base;
+      if (id < 0 || id >= num_vertices)
+        throw InvalidInput(path + ": vertex " + std::to_string(v) + " out of range [" + std::to_string(index_base) +
+                           ", " + std::to_string(num_vertices + static_cast<long long>(index_base)) + ")" +
+                           at_line(line_no));
+      v = static_cast<int>(id);
+    }
+    pairs.push_back(pair);
+  }
+  if (in.bad()) throw IOError(path + ": read error");
+  if (pairs.empty()) throw InvalidInput(path + ": no pairs");
+  return pairs;
+}
+
 LandmarkOrbits read_landmark_orbits(const std::string& vts_path, const std::string& sym_info_path,
                                     int num_vertices) {
   LandmarkOrbits result;

@@ -594,7 +594,9 @@ PartialStart start_partial_symmetry(const TriMesh& mesh, const PartialStartOptio
   if (std::optional<TriMesh> copy =
           simplified_copy(mesh, options.simplify_above, options.simplified_vertices, &start.not_simplified))
     start.copy = std::make_unique<TriMesh>(std::move(*copy));
-  start.full = detect_symmetries(start.copy ? *start.copy : mesh, options.detect, progress);
+  SymmetryOptions detect = options.detect;
+  if (start.copy) detect.guide = guide_on(detect.guide, mesh, *start.copy);
+  start.full = detect_symmetries(start.copy ? *start.copy : mesh, detect, progress);
   const int found = static_cast<int>(start.full.symmetries.size());
   if (options.starts < 1) throw InvalidInput("partial: starts must be >= 1, not " + std::to_string(options.starts));
   if (options.symmetry >= found || options.symmetry == 0)

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <functional>
 #include <cstdio>
@@ -32,6 +33,8 @@ struct Context {
   const SymmetryOptions& options;
   double R, diameter, delta;
   Eigen::MatrixXd vertex_normals;
+  /// The guide's (source, target) constraints (guide_constraints); their targets' maps cached.
+  std::vector<std::array<int, 2>> guide;
 };
 
 Eigen::Vector3d face_normal(const TriMesh& mesh, int f) {
@@ -191,6 +194,43 @@ Built build_symmetry(Context& c, const std::vector<int>& image_vertices, double 
   return Built::kRefined;
 }
 
+// The image extend_to_all_samples first gives sample j, from the anchors alone: the sample
+// whose distances to the anchors' images best match j's to the anchors (max form). Cheap
+// beside a full extension, it lets a guided search drop coarse maps far from the guide before
+// extending the rest (SHREC'07 table 143: 8535 coarse maps, 1919 near the guide).
+int anchor_placed_image(const CoarseMap& m, const Eigen::MatrixXd& D, int anchors, int j) {
+  const int A = std::min(anchors, static_cast<int>(D.rows()));
+  if (j < A) return m.images[j];
+  int image = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (int s = 0; s < D.rows(); ++s) {
+    double e = 0;
+    for (int a = 0; a < A && e < best; ++a) e = std::max(e, std::abs(D(j, a) - D(s, m.images[a])));
+    if (e < best) {
+      best = e;
+      image = s;
+    }
+  }
+  return image;
+}
+
+// The guide's errors under s.map (Symmetry::guide_error_max, _mean); returns the constraint of
+// the largest.
+size_t measure_guide(Context& c, Symmetry& s) {
+  size_t worst = 0;
+  if (c.guide.empty()) return worst;
+  s.guide_error_max = s.guide_error_mean = 0;
+  for (size_t k = 0; k < c.guide.size(); ++k) {
+    const double e = c.cache.map(c.guide[k][1])[s.map[c.guide[k][0]]];
+    if (e > s.guide_error_max) {
+      s.guide_error_max = e;
+      worst = k;
+    }
+    s.guide_error_mean += e / c.guide.size();
+  }
+  return worst;
+}
+
 // Dense map, distortion, asymmetry, orientation and tears of refined sample images.
 void measure_refined(Context& c, const std::vector<SurfacePoint>& images, Symmetry& s) {
   const MatrixXfR I = image_maps(c.cache, images);
@@ -203,6 +243,7 @@ void measure_refined(Context& c, const std::vector<SurfacePoint>& images, Symmet
   s.orientation_reversing = reverses_orientation(c, images);
   s.seam_edges = map_seam_edges(c.mesh, s.map);
   s.fixed_patch = map_fixed_patch_fraction(c.mesh, c.fps.maps, s.map, 0.5 * c.R, c.vertex_normals);
+  measure_guide(c, s);
 }
 
 // d_Π between a map given by sample images (vertices) and a symmetry (Sec. 3), in its mean
@@ -264,6 +305,7 @@ SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& opt
   if (mesh.num_components() != 1)
     throw InvalidInput("detect: the mesh has " + std::to_string(mesh.num_components()) +
                        " components; geodesics need one (use the largest component)");
+  check_symmetry_guide(options.guide, mesh.num_vertices());
   const auto t_all = Clock::now();
   PreparedShape prepared(mesh);
   prepare_shape(mesh, options, progress, prepared);
@@ -337,7 +379,31 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
                                                    : options.epsilon_factor * R;
   result.delta = options.delta_factor * R;
   Context c{mesh, solver, cache, fps, options, R, result.diameter, result.delta,
-            area_weighted_vertex_normals(mesh)};
+            area_weighted_vertex_normals(mesh), guide_constraints(options.guide)};
+  const bool guided = !c.guide.empty();
+  const double guide_tolerance = options.guide.tolerance * result.diameter;
+  // Each constraint's source stands in a coarse map for its nearest sample.
+  std::vector<int> guide_source_sample;
+  {
+    std::vector<int> targets;
+    for (const auto& [a, b] : c.guide) {
+      Eigen::Index nearest = 0;
+      fps.maps.col(a).minCoeff(&nearest);
+      guide_source_sample.push_back(static_cast<int>(nearest));
+      targets.push_back(b);
+    }
+    cache.prefetch(targets);
+  }
+  // A coarse map respects the guide to within its tolerance plus 2 R: R from the source to its
+  // sample (moved as far by an isometry), R from the image to the sample it snaps to.
+  const auto coarse_respects_guide = [&](const CoarseMap& m, bool extended) {
+    for (size_t k = 0; k < c.guide.size(); ++k) {
+      const int j = guide_source_sample[k];
+      const int image = extended ? m.images[j] : anchor_placed_image(m, fps.D, options.anchors, j);
+      if (fps.maps(image, c.guide[k][1]) > guide_tolerance + 2 * R) return false;
+    }
+    return true;
+  };
 
   t = Clock::now();
   report_progress(progress, "branch and bound", 0);
@@ -349,13 +415,26 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
   result.coarse_candidates = static_cast<int>(coarse.size());
   logf(options.log, "branch and bound: %zu anchor maps (epsilon %.4f = %.2f R)", coarse.size(), result.epsilon,
        result.epsilon / R);
-  coarse = local_minima(std::move(coarse), fps.D, 2 * R);
+  // Guided, the maps are checked first: the local-minimum filter would otherwise keep a less
+  // distorted neighbour of the guided map that misses the guide.
+  const size_t all_coarse = coarse.size();
+  if (guided) std::erase_if(coarse, [&](const CoarseMap& m) { return !coarse_respects_guide(m, false); });
+  if (!guided) coarse = local_minima(std::move(coarse), fps.D, 2 * R);
   // Each extension is O(M³) and independent of the others (a disc-like face crop: ~1000 maps).
   std::vector<CoarseMap> extended(coarse.size());
 #pragma omp parallel for schedule(dynamic, 4)
   for (int m = 0; m < static_cast<int>(coarse.size()); ++m)
     extended[m] = extend_to_all_samples(coarse[m], fps.D, bo.anchors);
-  logf(options.log, "local minima: %zu", coarse.size());
+  if (guided) {
+    const size_t placed = extended.size();
+    std::erase_if(extended, [&](const CoarseMap& m) { return !coarse_respects_guide(m, true); });
+    logf(options.log,
+         "guide: %zu of %zu coarse maps send every guide point within %.4f of the diameter of its partner (%zu placed "
+         "from the anchors)",
+         extended.size(), all_coarse, (guide_tolerance + 2 * R) / result.diameter, placed);
+    extended = local_minima(std::move(extended), fps.D, 2 * R);
+  }
+  logf(options.log, "local minima: %zu", extended.size());
   // Best first by mean distortion over all sample pairs beyond the snapping tolerance (a
   // steadier ranking than the max; see SymmetryOptions::rank_tolerance_factor).
   {
@@ -384,6 +463,7 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
     id.map.resize(mesh.num_vertices());
     std::iota(id.map.begin(), id.map.end(), 0);
     id.local_asymmetry = Eigen::VectorXd::Zero(mesh.num_vertices());
+    measure_guide(c, id);
     syms.push_back(std::move(id));
   }
   // A candidate (sample images as vertices) is refined unless it lies within δ of a map
@@ -449,6 +529,13 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
     // human 9: its legs swapped, the rest kept, 0.011 of the diameter, under the cap).
     const bool piecewise = probe_ok && s.fixed_patch > options.max_fixed_patch;
     if (piecewise) logf(options.log, "  keeps %.3f of the area in place: a piecewise map, rejected", s.fixed_patch);
+    const bool misses_guide = probe_ok && guided && s.guide_error_max > guide_tolerance;
+    if (misses_guide) {
+      const size_t worst = measure_guide(c, s);
+      logf(options.log, "  misses the guide (vertex %d lands %.4f of the diameter from %d), rejected",
+           c.guide[worst][0], s.guide_error_max / result.diameter, c.guide[worst][1]);
+    }
+    const bool unfit = piecewise || misses_guide;  // neither kept nor a fallback, whatever its distortion
     const std::vector<int> refined = vertices_of(s.sample_images);
     const bool far_from_found = !near_any(refined, syms, result.delta) && !near_any(refined, pool, 0.25 * result.delta);
     // A map that tears the surface (a part folded onto itself) is the worse fallback whatever
@@ -459,10 +546,10 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
       if (s.seam_edges != fallback->seam_edges) return s.seam_edges < fallback->seam_edges;
       return s.distortion_mean < fallback->distortion_mean;
     };
-    if (probe_ok && !piecewise && s.distortion_mean > cap && s.distortion_mean <= fallback_cap && far_from_found &&
+    if (probe_ok && !unfit && s.distortion_mean > cap && s.distortion_mean <= fallback_cap && far_from_found &&
         better_fallback())
       fallback = s;
-    if (!probe_ok || piecewise || s.distortion_mean > cap || !far_from_found) {
+    if (!probe_ok || unfit || s.distortion_mean > cap || !far_from_found) {
       rejected.push_back(std::move(s));
       return false;
     }
@@ -665,10 +752,35 @@ Eigen::VectorXd local_asymmetry(const MatrixXfR& sample_maps, const MatrixXfR& i
   return a;
 }
 
+namespace {
+
+// The order of an element the Cayley table leaves without one (a guided search keeps a turn
+// without its powers): the least k with map^k within δ of the identity at the samples (mean
+// form), up to SymmetryOptions::max_finite_order; 0 if none, or without the samples' maps.
+int order_by_powers(const SymmetryResult& r, const std::vector<int>& map) {
+  const int M = static_cast<int>(r.samples.size());
+  if (M == 0 || r.sample_maps.rows() != M || r.sample_maps.cols() != static_cast<Eigen::Index>(map.size()) ||
+      !(r.delta > 0))
+    return 0;
+  std::vector<int> power = r.samples;  // map^k of each sample
+  for (int k = 1; k <= SymmetryOptions{}.max_finite_order; ++k) {
+    double moved = 0;
+    for (int i = 0; i < M; ++i) {
+      power[i] = map[power[i]];
+      moved += r.sample_maps(i, power[i]);
+    }
+    if (moved / M <= r.delta) return k;
+  }
+  return 0;
+}
+
+}  // namespace
+
 void label_symmetry_kinds(SymmetryResult& result) {
   for (size_t k = 0; k < result.symmetries.size(); ++k) {
     Symmetry& s = result.symmetries[k];
     s.order = k < result.group.element_orders.size() ? result.group.element_orders[k] : 0;
+    if (s.order == 0 && k > 0) s.order = order_by_powers(result, s.map);
     if (k == 0) {
       s.kind = "identity";
       s.order = 1;

@@ -98,6 +98,26 @@ try:
 except ValueError as e:
     check("gmds_settle_iterations" in str(e), "negative gmds_settle_iterations rejected: %s" % e)
 
+# Guided: the +x tip and the next tip round exchanged single out the reflection between them.
+tip = int(np.argmax(V[:, 0]))
+nxt = int(np.asarray(exact[1])[tip])  # the turn by 72 degrees
+rg = isosym.detect(V, F, pairs=[(tip, nxt)])
+check(rg["group"]["name"] == "C2" and rg["symmetries"][1]["kind"] == "reflection",
+      "guided pentapus: %s, %s" % (rg["group"]["name"], [s["kind"] for s in rg["symmetries"]]))
+ge = rg["symmetries"][1].get("guide_error_max", 1)
+check(ge <= 0.05 and rg["symmetries"][1]["map"][tip] != tip, "the guided reflection moves the tip to its partner "
+      "(error %.4f of the diameter)" % ge)
+check("guide_error_max" not in r["symmetries"][1], "no guide errors unguided")
+rf = isosym.detect(V, F, pairs=[(tip, nxt)], pairs_exchange=False)
+check(sorted(s["kind"] for s in rf["symmetries"][1:]) == ["reflection", "rotation"],
+      "sent onward: the reflection and the turn (%s)" % [s["kind"] for s in rf["symmetries"]])
+for kwargs, says in [({"pairs": [(tip, n)]}, "names vertex"), ({"pairs": [(tip, nxt)], "pairs_tolerance": 0}, "tolerance")]:
+    try:
+        isosym.detect(V, F, **kwargs)
+        check(False, "bad guide %s rejected" % kwargs)
+    except ValueError as e:
+        check(says in str(e), "bad guide rejected: %s" % e)
+
 # Above simplify_above vertices the detection runs on a simplified copy and the maps are
 # carried back: the pentapus (4082 vertices) forced down to 1500 keeps all of D5.
 check(r["detected_on_vertices"] == 0, "the pentapus is detected on itself by default")
