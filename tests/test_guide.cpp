@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numeric>
 #include <nlohmann/json.hpp>
 
 #include "io_test_helpers.hpp"
@@ -72,6 +73,21 @@ TEST(Guide, ConstraintsChecksAndTransfer) {
   SymmetryGuide h;
   h.pairs = {{0, 7}, {7, 7}};
   EXPECT_EQ(guide_on(h, grid, TriMesh(reversed, faces)).pairs, (Pairs{{n - 1, n - 8}, {n - 8, n - 8}}));
+
+  // Errors per constraint: under the identity, how far apart each pair is; (7, 7) none.
+  const GeodesicSolver solver(grid);
+  std::vector<int> identity(n), flipped(n);
+  std::iota(identity.begin(), identity.end(), 0);
+  for (int v = 0; v < n; ++v) flipped[v] = n - 1 - v;  // the half turn of the square grid
+  const auto errors = guide_errors(solver, h, {identity, flipped});
+  ASSERT_EQ(errors.size(), 2u);
+  ASSERT_EQ(errors[0].size(), 3u);  // (0, 7), (7, 0), (7, 7)
+  EXPECT_NEAR(errors[0][0], solver.distances_from({7})[0], 1e-6);
+  EXPECT_NEAR(errors[0][1], errors[0][0], 1e-6);
+  EXPECT_EQ(errors[0][2], 0);
+  EXPECT_NEAR(errors[1][0], solver.distances_from({7})[n - 1], 1e-6);
+  EXPECT_THROW(guide_errors(solver, h, {std::vector<int>(n, n)}), InvalidInput);
+  EXPECT_THROW(guide_errors(solver, h, {std::vector<int>(3, 0)}), InvalidInput);
 }
 
 TEST(Guide, ReadsVertexPairsAndRefusesBadLines) {
@@ -263,11 +279,23 @@ TEST(DetectCli, PairsGuideTheSearchAndBadPairFilesAreRefused) {
   EXPECT_LE(report["symmetries"][1]["guide_error_max"].get<double>(), 0.05);
   EXPECT_NEAR(report["symmetries"][1]["guide_error_max_raw"].get<double>(),
               report["symmetries"][1]["guide_error_max"].get<double>() * report["mesh"]["diameter"].get<double>(), 1e-9);
+  // Where the symmetry puts each guide point: the hand onto its partner, and back.
+  const nlohmann::json& points = report["symmetries"][1]["guide_points"];
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_EQ(points[0]["source"], hand);
+  EXPECT_EQ(points[0]["target"], partner);
+  EXPECT_EQ(points[1]["source"], partner);
+  for (const auto& p : points) {
+    EXPECT_LE(p["error_over_diameter"].get<double>(), 0.05);
+    const int image = p["image"].get<int>();
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(p["image_position"][c].get<double>(), shape.V(image, c));
+  }
   // Unguided, report.json says so.
   ASSERT_EQ(run_cli("detect " + off + " --out " + dir.file("u") + " -q", dir).code, 0);
   const nlohmann::json plain = nlohmann::json::parse(iotest::read_raw(dir.file("u/report.json")));
   EXPECT_TRUE(plain["parameters"]["guide"].is_null());
   EXPECT_FALSE(plain["symmetries"][1].contains("guide_error_max"));
+  EXPECT_FALSE(plain["symmetries"][1].contains("guide_points"));
 
   const auto refused = [&](const std::string& args, const std::string& says) {
     const CliRun bad = run_cli("detect " + off + " --out " + dir.file("e") + " -q " + args, dir);

@@ -287,6 +287,14 @@ void add_detect_commands(CLI::App& app) {
       curve_maps = solver.distance_matrix(curve_samples);
     // The samples' covering radius (a baseline's result may not carry it).
     const double curve_radius = r.covering_radius > 0 ? r.covering_radius : curve_maps.colwise().minCoeff().maxCoeff();
+    // Guided: where each symmetry puts each guide point, beside where the guide says.
+    const auto constraints = guide_constraints(opts->guide);
+    std::vector<std::vector<double>> errors;
+    if (!constraints.empty()) {
+      std::vector<std::vector<int>> maps;
+      for (const Symmetry& s : r.symmetries) maps.push_back(s.map);
+      errors = guide_errors(solver, opts->guide, maps);
+    }
     nlohmann::json list = nlohmann::json::array();
     for (size_t k = 0; k < r.symmetries.size(); ++k) {
       const Symmetry& s = r.symmetries[k];
@@ -319,6 +327,20 @@ void add_detect_commands(CLI::App& app) {
                       {"ply", ply_file},
                       {"area_asymmetry", area_asymmetry_json(mesh, area[k], area_file)}});
       add_guide_errors(list.back(), s, r.diameter);
+      if (!constraints.empty()) {
+        nlohmann::json points = nlohmann::json::array();
+        for (size_t c = 0; c < constraints.size(); ++c) {
+          const auto [a, b] = constraints[c];
+          points.push_back({{"source", a},
+                            {"target", b},
+                            {"image", s.map[a]},
+                            {"error_over_diameter", errors[k][c] / r.diameter},
+                            {"error_raw", errors[k][c]},
+                            {"target_position", position_of(mesh, b)},
+                            {"image_position", position_of(mesh, s.map[a])}});
+        }
+        list.back()["guide_points"] = points;
+      }
       if (k > 0) {
         const std::string rigid_file = "mirror_distance_" + std::to_string(k) + ".txt";
         write_value_file((fs::path(*out) / rigid_file).string(), rigid[k].mirror_distance);

@@ -238,8 +238,13 @@ CoarseMap extend_to_all_samples(const CoarseMap& anchors_only, const Eigen::Matr
 SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& options = {},
                                  const ProgressFn& progress = {});
 
-/// Sets every symmetry's guide_error_max and guide_error_mean from its dense map (geodesics
-/// from the guide's targets on `solver`'s mesh); with an empty guide, sets them to -1.
+/// Each map's error at each of the guide's constraints (guide_constraints order): the geodesic
+/// distance d(map[a], b) on `solver`'s mesh, absolute units.
+/// \throws InvalidInput as check_symmetry_guide, or when a map has not #V entries in range.
+std::vector<std::vector<double>> guide_errors(const GeodesicSolver& solver, const SymmetryGuide& guide,
+                                              const std::vector<std::vector<int>>& maps);
+/// Sets every symmetry's guide_error_max and guide_error_mean from its dense map (guide_errors);
+/// with an empty guide, sets them to -1.
 void measure_guide_errors(const GeodesicSolver& solver, const SymmetryGuide& guide, SymmetryResult& result);
 
 /// Sets each symmetry's order (from result.group.element_orders) and kind: the first is the

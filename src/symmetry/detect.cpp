@@ -394,6 +394,23 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
     }
     cache.prefetch(targets);
   }
+  // Guided, an anchor's candidate images are first those consistent with the guide: s is a
+  // candidate image of sample i when |d(i, a) - d(s, b)| <= ε for every constraint (a, b) (an
+  // isometry keeps the distances to the landmarks), by descriptor among them. The descriptors
+  // alone may not rank the guided map's images among the k candidates (SHREC'07 octopus 128:
+  // no coarse map near its reflection s6).
+  const auto guided_descriptor_distances = [&] {
+    Eigen::MatrixXd guided_E = E;
+    const int M = static_cast<int>(fps.samples.size());
+    for (int i = 0; i < M; ++i)
+      for (int j = 0; j < M; ++j) {
+        double worst = 0;
+        for (size_t k = 0; k < c.guide.size() && worst <= result.epsilon; ++k)
+          worst = std::max(worst, std::abs(double(fps.maps(i, c.guide[k][0])) - fps.maps(j, c.guide[k][1])));
+        if (worst > result.epsilon) guided_E(i, j) += 1 + E.maxCoeff();  // after every consistent image
+      }
+    return guided_E;
+  };
   // A coarse map respects the guide to within its tolerance plus 2 R: R from the source to its
   // sample (moved as far by an isometry), R from the image to the sample it snaps to.
   const auto coarse_respects_guide = [&](const CoarseMap& m, bool extended) {
@@ -411,7 +428,7 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
   bo.anchors = options.anchors;
   bo.candidates = options.candidates;
   bo.epsilon = result.epsilon;
-  std::vector<CoarseMap> coarse = branch_and_bound(fps.D, E, bo);
+  std::vector<CoarseMap> coarse = branch_and_bound(fps.D, guided ? guided_descriptor_distances() : E, bo);
   result.coarse_candidates = static_cast<int>(coarse.size());
   logf(options.log, "branch and bound: %zu anchor maps (epsilon %.4f = %.2f R)", coarse.size(), result.epsilon,
        result.epsilon / R);

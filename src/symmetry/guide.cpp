@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <string>
 
 namespace isosym {
@@ -46,11 +47,8 @@ SymmetryGuide guide_on(const SymmetryGuide& guide, const TriMesh& from, const Tr
   return out;
 }
 
-void measure_guide_errors(const GeodesicSolver& solver, const SymmetryGuide& guide, SymmetryResult& result) {
-  if (guide.empty()) {
-    for (Symmetry& s : result.symmetries) s.guide_error_max = s.guide_error_mean = -1;
-    return;
-  }
+std::vector<std::vector<double>> guide_errors(const GeodesicSolver& solver, const SymmetryGuide& guide,
+                                              const std::vector<std::vector<int>>& maps) {
   const int n = solver.mesh().num_vertices();
   check_symmetry_guide(guide, n);
   const auto constraints = guide_constraints(guide);
@@ -58,20 +56,35 @@ void measure_guide_errors(const GeodesicSolver& solver, const SymmetryGuide& gui
   for (const auto& c : constraints) targets.push_back(c[1]);
   std::sort(targets.begin(), targets.end());
   targets.erase(std::unique(targets.begin(), targets.end()), targets.end());
-  const MatrixXfR from_targets = solver.distance_matrix(targets);
-  for (Symmetry& s : result.symmetries) {
-    if (static_cast<int>(s.map.size()) != n)
-      throw InvalidInput("measure_guide_errors: a map of " + std::to_string(s.map.size()) + " entries for " +
-                         std::to_string(n) + " vertices");
-    double worst = 0, sum = 0;
+  const MatrixXfR from_targets = targets.empty() ? MatrixXfR() : solver.distance_matrix(targets);
+  std::vector<std::vector<double>> errors;
+  for (const std::vector<int>& map : maps) {
+    if (static_cast<int>(map.size()) != n)
+      throw InvalidInput("guide_errors: a map of " + std::to_string(map.size()) + " entries for " + std::to_string(n) +
+                         " vertices");
+    std::vector<double>& e = errors.emplace_back();
     for (const auto& [a, b] : constraints) {
+      if (map[a] < 0 || map[a] >= n)
+        throw InvalidInput("guide_errors: map[" + std::to_string(a) + "] = " + std::to_string(map[a]) + " out of range");
       const auto row = std::lower_bound(targets.begin(), targets.end(), b) - targets.begin();
-      const double e = from_targets(row, s.map[a]);
-      worst = std::max(worst, e);
-      sum += e;
+      e.push_back(from_targets(row, map[a]));
     }
-    s.guide_error_max = worst;
-    s.guide_error_mean = sum / constraints.size();
+  }
+  return errors;
+}
+
+void measure_guide_errors(const GeodesicSolver& solver, const SymmetryGuide& guide, SymmetryResult& result) {
+  if (guide.empty()) {
+    for (Symmetry& s : result.symmetries) s.guide_error_max = s.guide_error_mean = -1;
+    return;
+  }
+  std::vector<std::vector<int>> maps;
+  for (const Symmetry& s : result.symmetries) maps.push_back(s.map);
+  const std::vector<std::vector<double>> errors = guide_errors(solver, guide, maps);
+  for (size_t k = 0; k < maps.size(); ++k) {
+    const std::vector<double>& e = errors[k];
+    result.symmetries[k].guide_error_max = *std::max_element(e.begin(), e.end());
+    result.symmetries[k].guide_error_mean = std::accumulate(e.begin(), e.end(), 0.0) / e.size();
   }
 }
 

@@ -92,12 +92,22 @@ const reports = [
     reports[1].regions = readFileSync(seeds, 'utf8').split(/\s+/).filter(Boolean).length;
 }
 
-// 2. A TOSCA shape (5k vertices) through detect --report, when the data is there.
+// 2. A TOSCA shape (5k vertices) through detect --report, when the data is there, guided by
+// three of its ground-truth pairs (1-based, X.vts[k] -> X.sym.vts[k]).
 const tosca = join(shared, 'data', 'tosca_r_bcicp', 'Dataset', 'TOSCA_Isometric', 'vtx_5k', 'cat0.off');
+const guidePairs = 3;
+let guideConstraints = 0;  // a pair (a, a) on the mid-line is one constraint, others two
 if (existsSync(tosca)) {
-  console.log('isosym detect cat0 --report');
+  console.log('isosym detect cat0 --report --pairs');
   const dir = join(out, 'cat0');
-  const r = run(isosym, ['detect', tosca, '--out', dir, '--report', '-q']);
+  const corres = join(dirname(tosca), 'corres');
+  const lines = (f) => readFileSync(join(corres, f), 'utf8').trim().split(/\s+/);
+  const src = lines('cat0.vts'), dst = lines('cat0.sym.vts');
+  const pairs = join(out, 'cat0-pairs.txt');
+  const picked = [0, 1000, 2000].slice(0, guidePairs);
+  guideConstraints = picked.reduce((sum, k) => sum + (src[k] === dst[k] ? 1 : 2), 0);
+  writeFileSync(pairs, picked.map((k) => `${src[k]} ${dst[k]}`).join('\n') + '\n');
+  const r = run(isosym, ['detect', tosca, '--out', dir, '--report', '-q', '--pairs', pairs, '--pairs-base', '1']);
   console.log(`  detect + report took ${r.seconds.toFixed(1)} s`);
   reports.push({ name: 'tosca-cat0', dir, minSymmetries: 2, space: false });
 } else {
@@ -203,6 +213,20 @@ try {
         await page.evaluate((k) => window.isosymViewer.selectSymmetry(k), state.symmetry);
         await page.waitForFunction((k) => document.body.dataset.state === 'ready' && document.body.dataset.symmetry === String(k), state.symmetry);
       }
+    }
+
+    // The guided TOSCA report: the guide's landmarks, where the pairs and the symmetry put them.
+    if (rep.name === 'tosca-cat0' && shown.kind === 'reflection') {
+      const marks = await page.evaluate(() => Number(document.body.dataset.guidePoints));
+      check(marks === guideConstraints, `the guide's ${guideConstraints} landmarks are drawn (${marks})`);
+      const note = await page.$eval('#colorbar', (e) => e.textContent);
+      const m = /Guide: \d+ landmarks, the farthest ([0-9.]+) of the diameter/.exec(note);
+      check(m && Number(m[1]) <= 0.05, `the guide's error is shown: "${m ? m[0] : note}"`);
+      await page.screenshot({ path: join(out, 'screenshots', `${rep.name}-guide.png`) });
+      // Nested parameters (the guide's, ZoomOut's) are listed by dotted key, not as "[object Object]".
+      const cells = await page.$$eval('table.kv td', (tds) => tds.map((t) => t.textContent));
+      check(!cells.includes('[object Object]') && cells.includes('guide.pairs') && cells.includes('zoomout.k_final'),
+        'the parameter table lists guide.pairs and zoomout.k_final');
     }
 
     // Another symmetry: other colours.

@@ -29,12 +29,20 @@ function h(tag, attrs = {}, ...children) {
   return e;
 }
 
+// Nested objects (parameters.zoomout, parameters.guide) as dotted keys; null as "none".
 function kvTable(obj, digits = 4) {
   const t = h('table', { class: 'kv' });
-  for (const [k, v] of Object.entries(obj || {})) {
-    const val = typeof v === 'number' ? fmt(v, digits) : Array.isArray(v) ? JSON.stringify(v) : String(v);
-    t.append(h('tr', {}, h('td', { text: k }), h('td', { text: val })));
-  }
+  const rows = (o, prefix) => {
+    for (const [k, v] of Object.entries(o || {})) {
+      if (v && typeof v === 'object' && !Array.isArray(v)) {
+        rows(v, `${prefix}${k}.`);
+        continue;
+      }
+      const val = typeof v === 'number' ? fmt(v, digits) : Array.isArray(v) ? JSON.stringify(v) : v === null ? 'none' : String(v);
+      t.append(h('tr', {}, h('td', { text: prefix + k }), h('td', { text: val })));
+    }
+  };
+  rows(obj, '');
   return t;
 }
 
@@ -100,6 +108,13 @@ const caption = h('div', { class: 'caption' });
 viewerBox.append(caption, h('div', { class: 'hint hide-in-shot', text: 'drag: rotate · wheel: zoom · right drag: pan' }));
 const colorbar = h('div', { class: 'colorbar', id: 'colorbar' });
 // A reflection's fixed curve parts the surface in two halves; their areas measure its asymmetry.
+// Guided detection: how far the symmetry puts the guide's landmarks from where the guide says.
+function guideNote(s) {
+  if (!(s.guide_points || []).length) return '';
+  return ` Guide: ${s.guide_points.length} landmarks, the farthest ${fmt(s.guide_error_max, 4)} of the diameter ` +
+    `from where the pairs say (mean ${fmt(s.guide_error_mean, 4)}).`;
+}
+
 function halvesNote(curve) {
   if (!curve || !(curve.area_positive_raw + curve.area_negative_raw > 0)) return '';
   const total = curve.area_positive_raw + curve.area_negative_raw;
@@ -202,9 +217,11 @@ function initView() {
   const controls = new OrbitControls(camera, renderer.domElement);
   controls.enableDamping = false;
   view = {
-    renderer, scene, camera, controls, main, ref, base, n, frame, gap, frames: 0, curve: null, poles: [],
+    renderer, scene, camera, controls, main, ref, base, n, frame, gap, frames: 0, curve: null, poles: [], marks: [],
     poleGeometry: new THREE.SphereGeometry(0.012 * size.length(), 16, 12),
     poleMaterial: new THREE.MeshBasicMaterial({ color: 0x111111 }),
+    targetMaterial: new THREE.MeshBasicMaterial({ color: 0xffffff }),
+    imageMaterial: new THREE.MeshBasicMaterial({ color: 0xd0208a }),
   };
   controls.addEventListener('change', render);
   window.addEventListener('resize', () => { resize(); fit(); render(); });
@@ -327,7 +344,13 @@ async function update() {
   }
   for (const m of view.poles) view.main.remove(m);
   view.poles = [];
+  for (const m of view.marks) {
+    view.main.remove(m);
+    if (m.isLineSegments) m.geometry.dispose();
+  }
+  view.marks = [];
   let curveSegments = 0;
+  let guidePoints = 0;
   try {
     if (usesSym) {
       const k = state.symmetry;
@@ -348,6 +371,27 @@ async function update() {
         view.main.add(ball);
         view.poles.push(ball);
       }
+      // Guided detection's landmarks (detect --pairs): a white ball where the guide sends each
+      // point, a magenta one where this symmetry does, and a line between them.
+      const guide = s.guide_points || [];
+      const ends = [];
+      for (const p of guide) {
+        for (const [at, material] of [[p.target_position, view.targetMaterial], [p.image_position, view.imageMaterial]]) {
+          const ball = new THREE.Mesh(view.poleGeometry, material);
+          ball.position.set(at[0], at[1], at[2]);
+          view.main.add(ball);
+          view.marks.push(ball);
+        }
+        ends.push(...p.target_position, ...p.image_position);
+      }
+      if (guide.length) {
+        const g = new THREE.BufferGeometry();
+        g.setAttribute('position', new THREE.BufferAttribute(new Float32Array(ends), 3));
+        const lines = new THREE.LineSegments(g, new THREE.LineBasicMaterial({ color: 0xd0208a }));
+        view.main.add(lines);
+        view.marks.push(lines);
+      }
+      guidePoints = guide.length;
       if (state.mode === 'regions') {
         // x takes the colour of the region g(x) lies in; the copy beside shows the regions.
         const map = decode(data.map);
@@ -368,10 +412,11 @@ async function update() {
           rgb[0] = base[3 * w]; rgb[1] = base[3 * w + 1]; rgb[2] = base[3 * w + 2];
         });
         caption.textContent = `${symmetryName(k)}: x has the colour of g(x)` + (state.compare ? ' (left: the shape\'s own colours)' : '') +
-          (curveSegments ? '; black: the fixed curve' : '') + ((s.fixed_points || []).length ? '; black: the fixed points' : '');
+          (curveSegments ? '; black: the fixed curve' : '') + ((s.fixed_points || []).length ? '; black: the fixed points' : '') +
+          (guidePoints ? '; white: where the guide pairs send its landmarks, magenta: where this symmetry does' : '');
         colorbar.replaceChildren(h('div', { class: 'note',
           text: `Mean distortion ${fmt(s.distortion_mean)}, max ${fmt(s.distortion_max)} (fractions of the diameter). ` +
-            'Points of matching colour correspond under the selected symmetry.' + halvesNote(s.fixed_curve) }));
+            'Points of matching colour correspond under the selected symmetry.' + halvesNote(s.fixed_curve) + guideNote(s) }));
       } else if (state.mode === 'area') {
         // Signed: red where the part is larger than its image, blue where smaller, light at 0.
         const a = data.area ? decode(data.area) : new Float32Array(view.n);
@@ -462,6 +507,7 @@ async function update() {
   document.body.dataset.mode = state.mode;
   document.body.dataset.curveSegments = String(curveSegments);
   document.body.dataset.fixedPoints = String(view.poles.length);
+  document.body.dataset.guidePoints = String(guidePoints);
   document.body.dataset.region = state.region === null ? '' : String(state.region);
 }
 
