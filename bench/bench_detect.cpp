@@ -10,6 +10,8 @@
 // `asymmetry/*` times the measures detect adds after the detection (the signed area asymmetry,
 // the rigid fits with their surface steps and surface distances, the stray mending, the fixed curve), each with its
 // ratio to the default detection of the same shape timed in the same process.
+// `detect_guided/pairs:N` runs the default detection guided by N of the shape's ground-truth
+// pairs (every 1000th; detect --pairs), beside `pairs:0`, unguided, in the same process.
 // Run: ./build/bench_detect [--shape michael0] [--benchmark_filter=subdivided]
 #include "isosym/baselines.hpp"
 #include "isosym/eval.hpp"
@@ -88,6 +90,20 @@ void BM_Detect(benchmark::State& state, const std::string& method) {
   state.counters["paper_d_C"] = 0.009;
   state.SetLabel(g_shape + " " + method + ", paper: d_C 0.009 (samples only) in " +
                  std::to_string(static_cast<int>(paper_s)) + " s");
+}
+
+void BM_DetectGuided(benchmark::State& state) {
+  const GroundTruthPairs& gt = loaded().truth;
+  MethodOptions mo;
+  for (size_t k = 0; k < gt.src.size() && static_cast<int>(mo.isosym.guide.pairs.size()) < state.range(0); k += 1000)
+    mo.isosym.guide.pairs.push_back({gt.src[k], gt.dst[k]});
+  SymmetryResult r;
+  for (auto _ : state) r = detect_symmetries_with("isosym", loaded().mesh, mo);
+  state.counters["d_C"] = reflection_dc(r, loaded().mesh);
+  state.counters["symmetries"] = static_cast<double>(r.symmetries.size());
+  if (r.symmetries.size() > 1 && r.symmetries[1].guide_error_max >= 0)
+    state.counters["guide_error_max"] = r.symmetries[1].guide_error_max / r.diameter;
+  state.SetLabel(g_shape + ", " + std::to_string(mo.isosym.guide.pairs.size()) + " guide pairs");
 }
 
 void BM_DetectSubdivided(benchmark::State& state, bool simplify, int levels) {
@@ -180,6 +196,10 @@ int main(int argc, char** argv) {
         ->Arg(64)->Arg(128)->Arg(256)
         ->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3)
         ->ReportAggregatesOnly(true)->UseRealTime();
+  benchmark::RegisterBenchmark("detect_guided", BM_DetectGuided)
+      ->ArgName("pairs")->Arg(0)->Arg(5)
+      ->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(5)
+      ->ReportAggregatesOnly(true)->UseRealTime();
   for (const bool simplify : {true, false})
     benchmark::RegisterBenchmark(simplify ? "detect_subdivided/simplified" : "detect_subdivided/full_resolution",
                                  BM_DetectSubdivided, simplify, 1)

@@ -144,9 +144,11 @@ struct SymmetryOptions {
   /// maps come first (TOSCA dog0's 20k-vertex copy: its reflection ranked 162nd of 286).
   double rank_tolerance_factor = 1.0;
   /// Guided detection (empty: none): only maps that respect the guide are refined and kept.
-  /// Every coarse map is then extended and checked before the local-minimum filter (a map
-  /// near the guided one may be less distorted and would hide it), at the guide's tolerance
-  /// plus 2 R (a coarse image snaps to a sample, and the source to its nearest sample).
+  /// The branch and bound takes each anchor's candidate images first among the samples whose
+  /// distances to the guide's targets match the anchor's to its sources (to within ε), and the
+  /// coarse maps are checked before the local-minimum filter (a map near the guided one may be
+  /// less distorted and would hide it), at the guide's tolerance plus 2 R (a coarse image
+  /// snaps to a sample, and the source to its nearest sample).
   SymmetryGuide guide;
 };
 

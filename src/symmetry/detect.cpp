@@ -197,7 +197,8 @@ Built build_symmetry(Context& c, const std::vector<int>& image_vertices, double 
 // The image extend_to_all_samples first gives sample j, from the anchors alone: the sample
 // whose distances to the anchors' images best match j's to the anchors (max form). Cheap
 // beside a full extension, it lets a guided search drop coarse maps far from the guide before
-// extending the rest (SHREC'07 table 143: 8535 coarse maps, 1919 near the guide).
+// the local-minimum filter without extending them all (michael0 with five pairs: 489 of 1744
+// kept; extending every one first cost 0.25 s of its 2 s).
 int anchor_placed_image(const CoarseMap& m, const Eigen::MatrixXd& D, int anchors, int j) {
   const int A = std::min(anchors, static_cast<int>(D.rows()));
   if (j < A) return m.images[j];
@@ -397,17 +398,18 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
   // Guided, an anchor's candidate images are first those consistent with the guide: s is a
   // candidate image of sample i when |d(i, a) - d(s, b)| <= ε for every constraint (a, b) (an
   // isometry keeps the distances to the landmarks), by descriptor among them. The descriptors
-  // alone may not rank the guided map's images among the k candidates (SHREC'07 octopus 128:
-  // no coarse map near its reflection s6).
+  // alone may not rank the guided map's images among the k candidates (SHREC'07 octopus 128
+  // guided by three leg pairs of its reflection s6: no coarse map respected them, three do).
   const auto guided_descriptor_distances = [&] {
     Eigen::MatrixXd guided_E = E;
     const int M = static_cast<int>(fps.samples.size());
+    const double after_all = 1 + E.maxCoeff();
     for (int i = 0; i < M; ++i)
       for (int j = 0; j < M; ++j) {
         double worst = 0;
         for (size_t k = 0; k < c.guide.size() && worst <= result.epsilon; ++k)
           worst = std::max(worst, std::abs(double(fps.maps(i, c.guide[k][0])) - fps.maps(j, c.guide[k][1])));
-        if (worst > result.epsilon) guided_E(i, j) += 1 + E.maxCoeff();  // after every consistent image
+        if (worst > result.epsilon) guided_E(i, j) += after_all;  // after every consistent image
       }
     return guided_E;
   };
@@ -432,26 +434,27 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
   result.coarse_candidates = static_cast<int>(coarse.size());
   logf(options.log, "branch and bound: %zu anchor maps (epsilon %.4f = %.2f R)", coarse.size(), result.epsilon,
        result.epsilon / R);
-  // Guided, the maps are checked first: the local-minimum filter would otherwise keep a less
-  // distorted neighbour of the guided map that misses the guide.
+  // Guided, the maps are checked first (with the images the anchors give): the local-minimum
+  // filter would otherwise keep a less distorted neighbour of the guided map that misses the
+  // guide. Extended, they are checked again.
   const size_t all_coarse = coarse.size();
   if (guided) std::erase_if(coarse, [&](const CoarseMap& m) { return !coarse_respects_guide(m, false); });
-  if (!guided) coarse = local_minima(std::move(coarse), fps.D, 2 * R);
+  const size_t placed = coarse.size();
+  coarse = local_minima(std::move(coarse), fps.D, 2 * R);
   // Each extension is O(M³) and independent of the others (a disc-like face crop: ~1000 maps).
   std::vector<CoarseMap> extended(coarse.size());
 #pragma omp parallel for schedule(dynamic, 4)
   for (int m = 0; m < static_cast<int>(coarse.size()); ++m)
     extended[m] = extend_to_all_samples(coarse[m], fps.D, bo.anchors);
+  logf(options.log, "local minima: %zu", extended.size());
   if (guided) {
-    const size_t placed = extended.size();
+    const size_t minima = extended.size();
     std::erase_if(extended, [&](const CoarseMap& m) { return !coarse_respects_guide(m, true); });
     logf(options.log,
-         "guide: %zu of %zu coarse maps send every guide point within %.4f of the diameter of its partner (%zu placed "
-         "from the anchors)",
-         extended.size(), all_coarse, (guide_tolerance + 2 * R) / result.diameter, placed);
-    extended = local_minima(std::move(extended), fps.D, 2 * R);
+         "guide: %zu of %zu coarse maps place every guide point within %.4f of the diameter of its partner from the "
+         "anchors, %zu of their %zu local minima once extended",
+         placed, all_coarse, (guide_tolerance + 2 * R) / result.diameter, extended.size(), minima);
   }
-  logf(options.log, "local minima: %zu", extended.size());
   // Best first by mean distortion over all sample pairs beyond the snapping tolerance (a
   // steadier ranking than the max; see SymmetryOptions::rank_tolerance_factor).
   {
