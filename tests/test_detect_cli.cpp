@@ -336,9 +336,34 @@ TEST(AsymmetryCli, TablesTheStretchedArmAgainstTheSymmetricHumanoid) {
   const std::string table = iotest::read_raw(dir.file("t.csv"));
   EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 3) << table;
   EXPECT_EQ(table.rfind("mesh,vertices,group,found,symmetry,kind,", 0), 0u) << table;
-  EXPECT_NE(table.find(",halves_imbalance,rigid_rms,rigid_max,surface_rms,surface_max,seconds\n"), std::string::npos)
+  EXPECT_NE(table.find(",halves_imbalance,rigid_rms,rigid_max,surface_rms,surface_max,guide_error_max,guide_error_mean,"
+                       "seconds\n"),
+            std::string::npos)
       << table;
   EXPECT_NE(table.find(b + ","), std::string::npos) << table;
+  // Landmarks (the same vertex ids on both meshes): the right hand's tip and its mirror partner,
+  // the left hand's. The stretched arm puts the left tip 0.3 of an arm beyond where the mirror
+  // sends the right one; a tolerance of 0.5 of the diameter keeps that map (the guide measures).
+  Eigen::Index hand = 0;
+  plain.V.col(0).maxCoeff(&hand);
+  const std::string pairs = iotest::write_raw(dir.file("hands.txt"), std::to_string(hand) + " " +
+                                                                        std::to_string(plain.symmetries[1][hand]) + "\n");
+  const CliRun guided = run_cli("asymmetry " + a + " " + b + " --pairs " + pairs + " --pairs-tolerance 0.5 -q --csv " +
+                                    dir.file("g.csv"), dir);
+  ASSERT_EQ(guided.code, 0) << guided.err;
+  const nlohmann::json g = nlohmann::json::parse(guided.out);
+  const double plain_error = g["shapes"][0]["guide_error_max"].get<double>(),
+               arm_error = g["shapes"][1]["guide_error_max"].get<double>();
+  std::printf("hand landmarks: plain %.4f, stretched %.4f of the diameter\n", plain_error, arm_error);
+  EXPECT_LT(plain_error, 0.01);
+  EXPECT_GT(arm_error, 0.05);
+  EXPECT_EQ(g["shapes"][1]["guide_points"].size(), 2u);
+  EXPECT_EQ(g["parameters"]["guide"]["tolerance_over_diameter"], 0.5);
+  EXPECT_GT(g["summary"]["median_guide_error_mean"].get<double>(), 0);
+  EXPECT_NE(iotest::read_raw(dir.file("g.csv")).find(",guide_error_max,guide_error_mean,seconds\n"), std::string::npos);
+  // At the default tolerance the stretched arm's mirror misses the guide: no reflection found.
+  const nlohmann::json strict = nlohmann::json::parse(run_cli("asymmetry " + b + " --pairs " + pairs + " -q", dir).out);
+  EXPECT_EQ(strict["shapes"][0]["found"], false);
   // Without the surface steps the partners stay at the vertices: the rigid residual reads the
   // rounding, the surface distance does not need the steps.
   const CliRun rounded = run_cli("asymmetry " + a + " --rigid-steps 0 -q", dir);

@@ -38,6 +38,8 @@ const char* const kColumns[] = {"mesh",
                                 "rigid_max",
                                 "surface_rms",
                                 "surface_max",
+                                "guide_error_max",
+                                "guide_error_mean",
                                 "seconds"};
 
 std::string csv_cell(const nlohmann::json& v) {
@@ -88,18 +90,24 @@ void add_asymmetry_command(CLI::App& app) {
       ->capture_default_str();
   add_symmetry_options(*cmd, *opts);
   add_simplify_options(*cmd, mo->simplify_above, mo->simplified_vertices);
-  cmd->callback([meshes, in, csv, kind, method, opts, mo, area_options, rigid_options] {
+  // Landmark pairs with the same vertex ids on every mesh (registered scans): they guide each
+  // detection, and each row gives where the symmetry puts every landmark against its partner.
+  auto guide = std::make_shared<GuideFileOptions>();
+  guide->add_to(*cmd);
+  cmd->callback([meshes, in, csv, kind, method, opts, mo, area_options, rigid_options, guide] {
     // Every mesh is read and checked before any work, so a bad file stops the run at once and
     // nothing is written.
     std::vector<TriMesh> loaded;
+    std::vector<SymmetryGuide> guides;
     for (const std::string& path : *meshes) {
       MeshInputOptions one = *in;
       one.path = path;
       loaded.push_back(load_mesh(one));
+      guides.push_back(guide->read(loaded.back().num_vertices()));
     }
     use_detection_options(*mo, *opts);
     nlohmann::json rows = nlohmann::json::array();
-    std::vector<double> global, area_mean, rigid_rms, surface_rms;
+    std::vector<double> global, area_mean, rigid_rms, surface_rms, guide_mean;
     std::string most_asymmetric;
     double most = -1;
     for (size_t i = 0; i < loaded.size(); ++i) {
@@ -107,6 +115,7 @@ void add_asymmetry_command(CLI::App& app) {
       if (!in->quiet) std::fprintf(stderr, "[%zu/%zu] %s\n", i + 1, loaded.size(), path.c_str());
       const auto start = std::chrono::steady_clock::now();
       const TriMesh& mesh = loaded[i];
+      mo->isosym.guide = guides[i];
       const SymmetryResult r = detect_symmetries_with(*method, mesh, *mo);
       nlohmann::json row = {{"mesh", path},
                             {"vertices", mesh.num_vertices()},
@@ -134,6 +143,21 @@ void add_asymmetry_command(CLI::App& app) {
         row["rigid_max"] = s.rigid_max;
         row["surface_rms"] = s.surface_rms;
         row["surface_max"] = s.surface_max;
+        if (!guides[i].empty()) {
+          const Symmetry& g = r.symmetries[k];
+          row["guide_error_max"] = g.guide_error_max / r.diameter;
+          row["guide_error_mean"] = g.guide_error_mean / r.diameter;
+          guide_mean.push_back(g.guide_error_mean / r.diameter);
+          const auto constraints = guide_constraints(guides[i]);
+          const std::vector<double> errors = guide_errors(solver, guides[i], {g.map}).front();
+          nlohmann::json points = nlohmann::json::array();
+          for (size_t c = 0; c < constraints.size(); ++c)
+            points.push_back({{"source", constraints[c][0]},
+                              {"target", constraints[c][1]},
+                              {"image", g.map[constraints[c][0]]},
+                              {"error_over_diameter", errors[c] / r.diameter}});
+          row["guide_points"] = points;
+        }
         global.push_back(s.global_asymmetry);
         area_mean.push_back(s.area.mean_abs);
         rigid_rms.push_back(s.rigid_rms);
@@ -151,7 +175,8 @@ void add_asymmetry_command(CLI::App& app) {
                          {"method", *method},
                          {"samples", opts->samples},
                          {"area_radius_over_R", area_options->radius_factor},
-                         {"rigid_steps", rigid_options->surface_steps}};
+                         {"rigid_steps", rigid_options->surface_steps},
+                         {"guide", guide->json()}};
     out["shapes"] = rows;
     out["summary"] = {{"shapes", rows.size()},
                       {"found", global.size()},
@@ -159,6 +184,7 @@ void add_asymmetry_command(CLI::App& app) {
                       {"median_area_asymmetry_mean_abs", median(area_mean)},
                       {"median_rigid_rms", median(rigid_rms)},
                       {"median_surface_rms", median(surface_rms)},
+                      {"median_guide_error_mean", guide_mean.empty() ? nlohmann::json() : nlohmann::json(median(guide_mean))},
                       {"most_asymmetric", most_asymmetric.empty() ? nlohmann::json() : nlohmann::json(most_asymmetric)}};
     if (!csv->empty()) {
       std::ostringstream text;
