@@ -170,10 +170,9 @@ TEST(GuidedDetection, PentapusTipsPickTheReflectionBetweenThemOrAlsoTheTurn) {
 // plane) and swaps 15 and 17.
 TEST(GuidedDetectionRealData, TableCornersExchangedPickTheirReflection) {
   ISOSYM_REQUIRE_SHARED(shrec07(143));
-  const std::string dir = shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/");
   const TriMesh mesh = read_mesh(shrec07(143));
   const GeodesicSolver solver(mesh);
-  const LandmarkOrbits orbits = read_landmark_orbits(dir + "Corrs/143.vts", dir + "Corrs/8.sym.info", mesh.num_vertices());
+  const LandmarkOrbits orbits = shrec07_orbits(143, 8, mesh.num_vertices());
   MethodOptions options;
   options.isosym.guide.pairs = {{orbits.landmarks[0], orbits.landmarks[1]}};
   const SymmetryResult r = detect_symmetries_with("isosym", mesh, options);

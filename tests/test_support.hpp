@@ -29,6 +29,13 @@ inline std::string shrec07(int id) {
   return shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/Meshes/" +
                      std::to_string(id) + ".off");
 }
+/// A SHREC'07 mesh's landmarks (Corrs/<id>.vts) and its class's orbits (Corrs/<class>.sym.info:
+/// 1 human, 7 octopus, 8 table). Call after ISOSYM_REQUIRE_SHARED(shrec07(id)).
+inline LandmarkOrbits shrec07_orbits(int id, int shape_class, int num_vertices) {
+  const std::string corrs = shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/Corrs/");
+  return read_landmark_orbits(corrs + std::to_string(id) + ".vts", corrs + std::to_string(shape_class) + ".sym.info",
+                              num_vertices);
+}
 /// TOSCA's non-isometric gorillas ("8_gorilla_01", "8_gorilla_02").
 inline std::string tosca_gorilla(const std::string& name) {
   return shared_data("tosca_r_bcicp/Dataset/TOSCA_nonIsometric/vtx_5k/" + name + ".off");

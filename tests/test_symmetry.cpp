@@ -330,10 +330,9 @@ TEST(SymmetryRealData, CatFallbackIsTheMapThatTearsNothing) {
 // keeps no patch in place, and sends each leg landmark to its partner.
 TEST(SymmetryRealData, HumanWithOnlyItsLegsSwappedIsNoSymmetry) {
   ISOSYM_REQUIRE_SHARED(shrec07(9));
-  const std::string dir = shared_data("shrec07_watertight_bim/Trilateral/Mesh/SCB/Data/watertight_shrec07/");
   const TriMesh mesh = read_mesh(shrec07(9));
   const GeodesicSolver solver(mesh);
-  const LandmarkOrbits orbits = read_landmark_orbits(dir + "Corrs/9.vts", dir + "Corrs/1.sym.info", mesh.num_vertices());
+  const LandmarkOrbits orbits = shrec07_orbits(9, 1, mesh.num_vertices());
   MethodOptions options;
   options.isosym.max_fixed_patch = 2;  // never: the rule off, in the detection
   options.zoomout.max_fixed_patch = 2;  // and in the polish
