@@ -59,29 +59,23 @@ void keep_maps_respecting_guide(const TriMesh& mesh, const MethodOptions& option
   const GeodesicSolver solver(mesh);
   measure_guide_errors(solver, guide, r);
   const double limit = guide.tolerance * r.diameter;
-  std::vector<std::vector<int>> kept;
-  std::vector<std::string> warnings;
-  for (size_t k = 1; k < r.symmetries.size(); ++k) {
-    const Symmetry& s = r.symmetries[k];
-    if (s.guide_error_max <= limit) {
-      kept.push_back(s.map);
-      continue;
-    }
+  const auto misses = [limit](const Symmetry& s) { return s.guide_error_max > limit; };
+  if (std::none_of(r.symmetries.begin() + 1, r.symmetries.end(), misses)) return;
+  const SymmetryResult detected = r;  // its record (ε, counts, warnings, timings) outlives the re-measure
+  const FarthestPointSamples fps =
+      farthest_point_samples(solver, std::min(options.zoomout.measure.samples, mesh.num_vertices()));
+  const double diameter = r.diameter;
+  const std::vector<Symmetry> dropped = detail::drop_maps_where(solver, fps, r, misses, options.zoomout.measure);
+  detail::keep_detection_record(detected, r);
+  for (const Symmetry& s : dropped) {
     char line[240];
     std::snprintf(line, sizeof line,
                   "a %s (mean distortion %.4f of the diameter) sends a guide point %.4f of the diameter from its "
                   "partner (tolerance %.4f) and was dropped",
-                  s.kind.c_str(), s.distortion_mean / r.diameter, s.guide_error_max / r.diameter, guide.tolerance);
-    warnings.push_back(line);
+                  s.kind.c_str(), s.distortion_mean / diameter, s.guide_error_max / diameter, guide.tolerance);
+    r.warnings.push_back(line);
     detail::logf(options.isosym.log, "guide: %s", line);
   }
-  if (warnings.empty()) return;
-  SymmetryResult m = measure_symmetries(
-      solver, farthest_point_samples(solver, std::min(options.zoomout.measure.samples, mesh.num_vertices())), kept,
-      options.zoomout.measure);
-  detail::keep_detection_record(r, m);
-  m.warnings.insert(m.warnings.end(), warnings.begin(), warnings.end());
-  r = std::move(m);
   measure_guide_errors(solver, guide, r);
 }
 
