@@ -827,6 +827,9 @@ TEST(BaselineHybridRealData, MapTornOnlyByTheOrientationRepairIsKeptAsPolished) 
   SymmetryOptions wider;
   wider.epsilon_retry_factor = 3.5;
   wider.accept_relative = 1.7;
+  // The map is one of two of its reflection; the products single out the other, and the
+  // consistent-group rule would drop it before the polish this test is about.
+  wider.consistent_group = false;
   const SymmetryResult detected = detect_symmetries(mesh, wider);
   LoggedPolish p;
   ASSERT_NO_THROW(p = polish_logged(mesh, detected));

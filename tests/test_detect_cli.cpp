@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "io_test_helpers.hpp"
@@ -336,8 +337,8 @@ TEST(AsymmetryCli, TablesTheStretchedArmAgainstTheSymmetricHumanoid) {
   const std::string table = iotest::read_raw(dir.file("t.csv"));
   EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 3) << table;
   EXPECT_EQ(table.rfind("mesh,vertices,group,found,symmetry,kind,", 0), 0u) << table;
-  EXPECT_NE(table.find(",halves_imbalance,rigid_rms,rigid_max,surface_rms,surface_max,guide_error_max,guide_error_mean,"
-                       "seconds\n"),
+  EXPECT_NE(table.find(",halves_imbalance,rigid_rms,rigid_max,surface_rms,surface_max,pairs_file,guide_error_max,"
+                       "guide_error_mean,seconds\n"),
             std::string::npos)
       << table;
   EXPECT_NE(table.find(b + ","), std::string::npos) << table;
@@ -379,4 +380,70 @@ TEST(AsymmetryCli, TablesTheStretchedArmAgainstTheSymmetricHumanoid) {
   EXPECT_NE(bad.err.find("bad.off"), std::string::npos) << bad.err;
   EXPECT_TRUE(bad.out.empty()) << bad.out;
   EXPECT_FALSE(std::filesystem::exists(dir.file("u.csv")));
+}
+
+// Scans not in vertex correspondence: the humanoid and a copy with its vertices renumbered, so
+// the first mesh's landmark ids name other points on the second. One pairs file for both then
+// guides the copy with the wrong points, and no reflection respects them; one file per mesh, each
+// in its own ids, finds the reflection on both with the landmarks exchanged. A wrong number of
+// files is refused before any work.
+TEST(AsymmetryCli, OnePairsFilePerMeshForScansWithTheirOwnVertexIds) {
+  if (std::string(ISOSYM_CLI_PATH).empty()) GTEST_SKIP() << "CLI not built";
+  TempDir dir;
+  const GeneratedShape plain = make_humanoid();
+  const int n = static_cast<int>(plain.V.rows());
+  std::vector<int> renumber(n);  // old id -> new id, a fixed shuffle
+  for (int v = 0; v < n; ++v) renumber[v] = static_cast<int>((7919LL * v + 13) % n);
+  ASSERT_EQ(std::set<int>(renumber.begin(), renumber.end()).size(), size_t(n));
+  MatrixV V(n, 3);
+  MatrixF F = plain.F;
+  for (int v = 0; v < n; ++v) V.row(renumber[v]) = plain.V.row(v);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) F(f, c) = renumber[F(f, c)];
+  const std::string a = dir.file("plain.off"), b = dir.file("renumbered.off");
+  write_mesh(a, plain.V, plain.F);
+  write_mesh(b, V, F);
+  Eigen::Index hand = 0;
+  plain.V.col(0).maxCoeff(&hand);
+  const int mirror = plain.symmetries[1][hand];
+  const std::string own = iotest::write_raw(dir.file("plain_pairs.txt"),
+                                            std::to_string(hand) + " " + std::to_string(mirror) + "\n");
+  const std::string theirs = iotest::write_raw(
+      dir.file("renumbered_pairs.txt"), std::to_string(renumber[hand]) + " " + std::to_string(renumber[mirror]) + "\n");
+
+  const CliRun each = run_cli("asymmetry " + a + " " + b + " --pairs " + own + " --pairs " + theirs + " -q --csv " +
+                                  dir.file("each.csv"), dir);
+  ASSERT_EQ(each.code, 0) << each.err;
+  const nlohmann::json e = nlohmann::json::parse(each.out);
+  ASSERT_EQ(e["shapes"].size(), 2u);
+  EXPECT_EQ(e["shapes"][0]["pairs_file"], own);
+  EXPECT_EQ(e["shapes"][1]["pairs_file"], theirs);
+  EXPECT_EQ(e["parameters"]["guide"]["files"], nlohmann::json({own, theirs}));
+  EXPECT_EQ(e["parameters"]["guide"]["one_per_mesh"], true);
+  for (const auto& row : e["shapes"]) {
+    EXPECT_EQ(row["found"], true) << row.dump();
+    EXPECT_LT(row["guide_error_max"].get<double>(), 0.01) << row.dump();
+  }
+  EXPECT_EQ(e["shapes"][1]["guide_points"][0]["source"], renumber[hand]);
+  EXPECT_EQ(e["shapes"][1]["guide_points"][0]["target"], renumber[mirror]);
+  EXPECT_NE(iotest::read_raw(dir.file("each.csv")).find("," + theirs + ","), std::string::npos);
+
+  // The first mesh's file on the renumbered copy names two unrelated points: nothing respects it.
+  Eigen::Vector3d x = V.row(hand), y = V.row(mirror);
+  ASSERT_GT(std::abs(std::abs(x(0)) - std::abs(y(0))) + (x.tail<2>() - y.tail<2>()).norm(), 0.2);
+  const CliRun one = run_cli("asymmetry " + a + " " + b + " --pairs " + own + " -q", dir);
+  ASSERT_EQ(one.code, 0) << one.err;
+  const nlohmann::json o = nlohmann::json::parse(one.out);
+  EXPECT_EQ(o["shapes"][0]["found"], true);
+  EXPECT_EQ(o["shapes"][1]["found"], false) << o["shapes"][1].dump();
+  EXPECT_EQ(o["shapes"][1]["pairs_file"], own);
+  EXPECT_EQ(o["parameters"]["guide"]["file"], own);
+  EXPECT_EQ(o["parameters"]["guide"]["one_per_mesh"], false);
+
+  const CliRun three = run_cli("asymmetry " + a + " " + b + " --pairs " + own + " --pairs " + theirs + " --pairs " +
+                                   own + " -q --csv " + dir.file("bad.csv"), dir);
+  EXPECT_EQ(three.code, 2);
+  EXPECT_NE(three.err.find("--pairs given 3 times for 2 meshes"), std::string::npos) << three.err;
+  EXPECT_TRUE(three.out.empty()) << three.out;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("bad.csv")));
 }

@@ -127,7 +127,8 @@ GroupStructure classify(const TestGroup& t) {
 TEST(GroupNames, CyclicGroups) {
   for (int n : {1, 2, 3, 5, 8}) {
     const GroupStructure g = classify(cyclic(n));
-    EXPECT_EQ(g.name, "C" + std::to_string(n));
+    // "C" + std::to_string(n) trips GCC 12's -Wrestrict false positive at -O3; append instead.
+    EXPECT_EQ(g.name, std::string("C").append(std::to_string(n)));
     EXPECT_TRUE(g.abelian);
     EXPECT_EQ(g.generators.size(), n == 1 ? 0u : 1u);
     if (n > 1) {
@@ -139,7 +140,7 @@ TEST(GroupNames, CyclicGroups) {
 TEST(GroupNames, DihedralGroups) {
   for (int n : {3, 4, 5, 8}) {
     const GroupStructure g = classify(dihedral(n));
-    EXPECT_EQ(g.name, "D" + std::to_string(n));
+    EXPECT_EQ(g.name, std::string("D").append(std::to_string(n)));
     EXPECT_FALSE(g.abelian);
     EXPECT_EQ(g.generators.size(), 2u);
   }
@@ -295,4 +296,107 @@ TEST(GroupInput, RejectsMalformedTables) {
   const GroupStructure c1 = classify_group({{0}}, 0);
   EXPECT_EQ(c1.name, "C1");
   EXPECT_TRUE(c1.generators.empty());
+}
+
+namespace {
+
+// residual[a][b][k]: the fraction of points where maps[a] ∘ maps[b] and maps[k] differ.
+CompositionResiduals permutation_residuals(const std::vector<Perm>& maps) {
+  const size_t n = maps.size();
+  CompositionResiduals r(n, std::vector<std::vector<double>>(n, std::vector<double>(n)));
+  for (size_t a = 0; a < n; ++a)
+    for (size_t b = 0; b < n; ++b) {
+      const Perm ab = compose(maps[a], maps[b]);
+      for (size_t k = 0; k < n; ++k) {
+        int differ = 0;
+        for (size_t x = 0; x < ab.size(); ++x) differ += ab[x] != maps[k][x];
+        r[a][b][k] = double(differ) / double(ab.size());
+      }
+    }
+  return r;
+}
+
+}  // namespace
+
+// C2xC2 on the corners of a rectangle (points 0-3, eight idle points 4-11), plus a second map of
+// the half turn that also turns three idle points: it is within the tolerance of the half turn,
+// so the five maps' table is closed but no group. The four exact maps are the group kept, in
+// whichever order the maps come and even when the twisted map is the cheaper; a true group is
+// kept whole.
+TEST(GroupConsistency, KeepsTheRepresentativesTheProductsAgreeWith) {
+  const int points = 12;
+  const Perm e = cycle(points, {});
+  const Perm a = product({cycle(points, {0, 1}), cycle(points, {2, 3})});
+  const Perm b = product({cycle(points, {0, 2}), cycle(points, {1, 3})});
+  const Perm ab = compose(a, b);
+  const Perm twisted = compose(ab, cycle(points, {4, 5, 6}));
+  const double same = 0.1, tolerance = 0.3;
+  for (bool twisted_first : {true, false}) {
+    std::vector<Perm> maps{e, a, b};
+    if (twisted_first) maps.push_back(twisted);
+    maps.push_back(ab);
+    if (!twisted_first) maps.push_back(twisted);
+    const int twisted_at = twisted_first ? 3 : 4;
+    std::vector<double> cost(5, 1.0);
+    cost[0] = 0;
+    cost[twisted_at] = 0.5;
+    const CompositionResiduals r = permutation_residuals(maps);
+    const GroupStructure all = classify_group(cayley_from_residuals(r, tolerance), 0);
+    EXPECT_EQ(all.name, "inconsistent");
+    const ConsistentGroup g = most_consistent_group(r, cost, 0, same, tolerance);
+    const std::vector<int>& keep = g.members;
+    ASSERT_EQ(keep.size(), 4u);
+    EXPECT_EQ(g.exact_sets, 1);  // {e, a, b, twisted} is a group too, but a ∘ b lands 0.25 off
+    EXPECT_DOUBLE_EQ(g.worst_residual, 0);
+    EXPECT_FALSE(std::binary_search(keep.begin(), keep.end(), twisted_at));
+    const GroupStructure kept = classify_group(cayley_from_residuals(r, tolerance, keep), 0);
+    EXPECT_EQ(kept.name, "C2xC2");
+    EXPECT_TRUE(kept.is_group);
+  }
+  const std::vector<double> no_cost(4, 0.0);
+  // Without the exact half turn, the twisted one is the half turn the other two compose to.
+  const CompositionResiduals r3 = permutation_residuals({e, a, b, twisted});
+  const ConsistentGroup loose = most_consistent_group(r3, no_cost, 0, same, tolerance);
+  EXPECT_EQ(loose.members, (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_EQ(loose.exact_sets, 0);
+  EXPECT_DOUBLE_EQ(loose.worst_residual, 0.25);
+  // At a tolerance below its error it is no product of a and b (nor its own inverse): the
+  // largest groups are the C2s of a and of b, each exact.
+  const ConsistentGroup c2 = most_consistent_group(r3, no_cost, 0, same, 0.1);
+  EXPECT_EQ(c2.members.size(), 2u);
+  EXPECT_EQ(c2.exact_sets, 2);
+  // D4 on a square is kept whole.
+  const TestGroup d4 = dihedral(4);
+  const CompositionResiduals rd = permutation_residuals(d4.elements);
+  const ConsistentGroup whole = most_consistent_group(rd, std::vector<double>(8, 0.0), d4.identity, 0.01, 0.01);
+  EXPECT_EQ(whole.members.size(), 8u);
+  EXPECT_EQ(whole.exact_sets, 1);
+  // Beyond max_exhaustive nothing is dropped; malformed input is refused.
+  EXPECT_EQ(most_consistent_group(permutation_residuals({e, a, b, twisted, ab}), std::vector<double>(5, 0.0), 0,
+                                  same, tolerance, 3)
+                .members.size(),
+            5u);
+  EXPECT_THROW(most_consistent_group(r3, no_cost, 4, same, tolerance), InvalidInput);
+  EXPECT_THROW(most_consistent_group(r3, {0, 0}, 0, same, tolerance), InvalidInput);
+  CompositionResiduals ragged = r3;
+  ragged[1][2].pop_back();
+  EXPECT_THROW(most_consistent_group(ragged, no_cost, 0, same, tolerance), InvalidInput);
+}
+
+// Two involutions a and a' that differ on two idle points: each with the identity is a C2 whose
+// products land exactly, and a ∘ a' lands near the identity too, so the three are no group.
+// Both sets agree with their products (exact_sets 2: the detection then keeps both maps), and
+// the less distorted is the one chosen (TOSCA victoria1: its reflection and a half-reflection,
+// each its own inverse to 0.016 and 0.014 of the diameter).
+TEST(GroupConsistency, WhereBothRepresentativesAgreeTheLessDistortedIsKept) {
+  const int points = 12;
+  const Perm e = cycle(points, {});
+  const Perm a = product({cycle(points, {0, 1}), cycle(points, {2, 3})});
+  const Perm a2 = compose(a, cycle(points, {4, 5}));
+  const CompositionResiduals r = permutation_residuals({e, a, a2});
+  EXPECT_EQ(classify_group(cayley_from_residuals(r, 0.3), 0).name, "inconsistent");
+  const ConsistentGroup cheaper_a = most_consistent_group(r, {0, 1.0, 2.0}, 0, 0.1, 0.3);
+  EXPECT_EQ(cheaper_a.members, (std::vector<int>{0, 1}));
+  EXPECT_EQ(cheaper_a.exact_sets, 2);
+  EXPECT_EQ(most_consistent_group(r, {0, 2.0, 1.0}, 0, 0.1, 0.3).members, (std::vector<int>{0, 2}));
 }

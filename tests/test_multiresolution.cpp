@@ -513,17 +513,10 @@ TEST(MultiresolutionRealData, OctopusWhoseReflectionTearsIsCompletedByCompositio
   no_completion.zoomout.polish_complete_group = false;
   const SymmetryResult without = detect_symmetries_with("isosym", fine, no_completion);
 
-  const GeodesicSolver solver(fine);
   const LandmarkOrbits orbits = read_landmark_orbits(dir + "Corrs/124.vts", dir + "Corrs/7.sym.info", fine.num_vertices());
-  const std::vector<LandmarkPermutationFit> fits =
-      fit_landmark_permutations(solver, orbits, shrec07_symmetry_permutations(7, orbits), r.diameter);
-  int supported = 0;
-  for (const auto& f : fits) supported += f.supported;
-  const auto realised = [&](const SymmetryResult& x) {
-    std::vector<std::vector<int>> maps;
-    for (const Symmetry& s : x.symmetries) maps.push_back(s.map);
-    return score_landmark_maps(solver, maps, orbits, fits, r.diameter).supported_found;
-  };
+  const test::LandmarkElements elements(fine, orbits, 7, r.diameter);
+  const int supported = elements.supported;
+  const auto realised = [&](const SymmetryResult& x) { return elements.score(x).supported_found; };
   std::printf("octopus 124 at %d vertices (detected on %d): %s with %zu maps, %d of %d supported elements; "
               "without the completion %s, %d\n",
               fine.num_vertices(), r.detected_on_vertices, r.group.name.c_str(), r.symmetries.size(), realised(r),

@@ -36,6 +36,26 @@ inline LandmarkOrbits shrec07_orbits(int id, int shape_class, int num_vertices) 
   return read_landmark_orbits(corrs + std::to_string(id) + ".vts", corrs + std::to_string(shape_class) + ".sym.info",
                               num_vertices);
 }
+/// A SHREC'07 shape's group as landmark permutations, fitted to its landmarks: how many
+/// elements it supports, and how many of those a detection's maps realise (eval-dataset's
+/// found / supported).
+struct LandmarkElements {
+  LandmarkElements(const TriMesh& mesh, const LandmarkOrbits& landmarks, int shape_class, double diameter_)
+      : solver(mesh), orbits(landmarks), diameter(diameter_),
+        fits(fit_landmark_permutations(solver, orbits, shrec07_symmetry_permutations(shape_class, orbits), diameter)) {
+    for (const auto& f : fits) supported += f.supported;
+  }
+  LandmarkMapsScore score(const SymmetryResult& r) const {
+    std::vector<std::vector<int>> maps;
+    for (const Symmetry& s : r.symmetries) maps.push_back(s.map);
+    return score_landmark_maps(solver, maps, orbits, fits, diameter);
+  }
+  GeodesicSolver solver;
+  LandmarkOrbits orbits;
+  double diameter;
+  std::vector<LandmarkPermutationFit> fits;
+  int supported = 0;
+};
 /// TOSCA's non-isometric gorillas ("8_gorilla_01", "8_gorilla_02").
 inline std::string tosca_gorilla(const std::string& name) {
   return shared_data("tosca_r_bcicp/Dataset/TOSCA_nonIsometric/vtx_5k/" + name + ".off");

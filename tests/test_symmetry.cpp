@@ -408,6 +408,57 @@ TEST(SymmetryRealData, OctopusWithUnequalLegsIsSearchedAgainWithAWiderEpsilon) {
   EXPECT_EQ(polished.symmetries.size(), 4u);
 }
 
+// SHREC'07 octopus 124 at 5k: the search keeps two maps of the half turn and two of one
+// reflection (6 maps), one of each pair swapping two legs of unequal length the wrong way, so
+// each product lands near both and the table is no group ("inconsistent"). Of the six, the four
+// whose products agree with them are kept: C2xC2, every element the landmarks support realised
+// once, by the paper's pipeline and by the default one (its polish then tears one reflection,
+// and the composition of the other two takes its place).
+TEST(SymmetryRealData, OctopusKeepsTheMapsItsProductsAgreeWith) {
+  const std::string path = shrec07(124);
+  ISOSYM_REQUIRE_SHARED(path);
+  const TriMesh mesh = read_mesh(path);
+  SymmetryOptions o;
+  std::string log;
+  o.log = [&log](const std::string& line) { log += line + "\n"; };
+  const SymmetryResult r = detect_symmetries(mesh, o);
+  SymmetryOptions every_map;
+  every_map.consistent_group = false;
+  const SymmetryResult all = detect_symmetries(mesh, every_map);
+  MethodOptions mo;
+  const SymmetryResult polished = detect_symmetries_with("isosym", mesh, mo);
+
+  const LandmarkElements elements(mesh, shrec07_orbits(124, 7, mesh.num_vertices()), 7, r.diameter);
+  const int supported = elements.supported;
+  const LandmarkMapsScore kept = elements.score(r), every = elements.score(all), final_maps = elements.score(polished);
+  std::printf("octopus 124: every map %s (%zu maps, %d of %d supported elements), consistent %s (%zu, %d), "
+              "polished %s (%zu, %d)\n",
+              all.group.name.c_str(), all.symmetries.size(), every.supported_found, supported, r.group.name.c_str(),
+              r.symmetries.size(), kept.supported_found, polished.group.name.c_str(), polished.symmetries.size(),
+              final_maps.supported_found);
+  EXPECT_EQ(supported, 4);
+  EXPECT_EQ(all.group.name, "inconsistent");
+  EXPECT_GT(all.symmetries.size(), 4u);
+  EXPECT_EQ(r.group.name, "C2xC2") << log;
+  EXPECT_TRUE(r.group.is_group);
+  ASSERT_EQ(r.symmetries.size(), 4u);
+  EXPECT_NE(log.find("duplicates an element the others compose to: dropped"), std::string::npos) << log;
+  // Each kept map realises its own supported element; every dropped one realised none.
+  EXPECT_EQ(kept.supported_found, 4);
+  for (size_t k = 0; k < kept.matches.size(); ++k) EXPECT_GE(kept.matches[k].element, 0) << k;
+  int realising_none = 0;
+  for (const auto& m : every.matches) realising_none += m.element < 0;
+  EXPECT_EQ(realising_none, static_cast<int>(all.symmetries.size()) - 4);
+  // Every kept map is one of the maps found without the rule.
+  for (const Symmetry& s : r.symmetries) {
+    bool among = false;
+    for (const Symmetry& t : all.symmetries) among |= s.map == t.map;
+    EXPECT_TRUE(among);
+  }
+  EXPECT_EQ(polished.group.name, "C2xC2");
+  EXPECT_EQ(final_maps.supported_found, 4);
+}
+
 namespace {
 
 // The SHREC'07 octopus 121 and what each found map does to its 18 landmarks (8 legs of two

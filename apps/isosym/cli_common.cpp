@@ -170,11 +170,18 @@ void use_detection_options(MethodOptions& mo, const SymmetryOptions& options) {
   mo.ovsjanikov.log = mo.canonical.log = mo.zoomout.log = options.log;
 }
 
-void GuideFileOptions::add_to(CLI::App& cmd) {
-  cmd.add_option("--pairs", path,
-                 "Guided detection: landmark pairs 'a b' (vertex ids, one pair per line; 'a a' for a point on the "
-                 "mid-line); only symmetries that exchange every pair are sought and kept")
-      ->check(CLI::ExistingFile);
+void GuideFileOptions::add_to(CLI::App& cmd, bool per_mesh) {
+  const std::string what =
+      "Guided detection: landmark pairs 'a b' (vertex ids, one pair per line; 'a a' for a point on the "
+      "mid-line); only symmetries that exchange every pair are sought and kept";
+  if (per_mesh)
+    cmd.add_option("--pairs", paths,
+                   what + ". One file for all meshes (the same vertex ids on each: registered scans), or repeated, "
+                          "one per mesh in the order of the meshes")
+        ->check(CLI::ExistingFile)
+        ->allow_extra_args(false);
+  else
+    cmd.add_option("--pairs", path, what)->check(CLI::ExistingFile);
   cmd.add_option("--pairs-base", index_base, "Index base of --pairs (1 for 1-based ids)")->capture_default_str();
   cmd.add_flag("--pairs-forward", [this](int64_t) { guide.exchange = false; },
                "--pairs names images, T(a) = b, not exchanged pairs (a rotation of order above 2)");
@@ -190,7 +197,33 @@ const SymmetryGuide& GuideFileOptions::read(int num_vertices) {
   return guide;
 }
 
+const std::string& GuideFileOptions::file_for(size_t mesh, size_t meshes) const {
+  static const std::string none;
+  if (paths.empty()) return none;
+  if (paths.size() != 1 && paths.size() != meshes)
+    throw InvalidInput("--pairs given " + std::to_string(paths.size()) + " times for " + std::to_string(meshes) +
+                       " meshes: give one file for all of them, or one per mesh");
+  return paths.size() == 1 ? paths.front() : paths[mesh];
+}
+
+SymmetryGuide GuideFileOptions::read_for(size_t mesh, size_t meshes, int num_vertices) {
+  if (!(guide.tolerance > 0)) throw InvalidInput("--pairs-tolerance must be > 0, got " + format_number(guide.tolerance));
+  SymmetryGuide g = guide;
+  const std::string& file = file_for(mesh, meshes);
+  g.pairs.clear();
+  if (!file.empty()) g.pairs = read_vertex_pairs(file, num_vertices, index_base);
+  return g;
+}
+
 nlohmann::json GuideFileOptions::json() const {
+  if (!paths.empty()) {
+    nlohmann::json j = {{"files", paths},
+                        {"one_per_mesh", paths.size() > 1},
+                        {"exchange", guide.exchange},
+                        {"tolerance_over_diameter", guide.tolerance}};
+    if (paths.size() == 1) j["file"] = paths.front();
+    return j;
+  }
   if (path.empty()) return nullptr;
   return {{"file", path},
           {"pairs", guide.pairs.size()},
@@ -279,6 +312,9 @@ void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
   cmd.add_flag("--no-refine", [&options](int64_t) { options.refine = false; }, "Skip GMDS refinement");
   cmd.add_flag("--no-completion", [&options](int64_t) { options.complete = false; },
                 "Skip group completion by composition");
+  cmd.add_flag("--no-consistent-group", [&options](int64_t) { options.consistent_group = false; },
+                "Keep every accepted map when their table is no group (by default, of two maps of one symmetry "
+                "the one the products disagree with is dropped)");
 }
 
 }  // namespace isosym::cli

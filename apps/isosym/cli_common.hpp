@@ -81,11 +81,19 @@ void add_simplify_options(CLI::App& cmd, int& simplify_above, int& simplified_ve
 /// --pairs FILE and the options that go with it (guided detection, SymmetryOptions::guide).
 struct GuideFileOptions {
   std::string path;
+  /// With add_to(cmd, true) (`asymmetry`): the files given, one for every mesh or one for all.
+  std::vector<std::string> paths;
   int index_base = 0;
   isosym::SymmetryGuide guide;  ///< exchange and tolerance from the options; pairs from the file
-  void add_to(CLI::App& cmd);
+  /// per_mesh: --pairs may be repeated, once per input mesh (scans not in vertex correspondence).
+  void add_to(CLI::App& cmd, bool per_mesh = false);
   /// Reads the file (if one was given) into guide.pairs and returns the guide.
   const isosym::SymmetryGuide& read(int num_vertices);
+  /// Per-mesh form: the file for mesh `mesh` of `meshes` (the only one if one was given; "" if
+  /// none). \throws InvalidInput when the count is neither 1 nor `meshes`.
+  const std::string& file_for(size_t mesh, size_t meshes) const;
+  /// Per-mesh form: reads file_for(mesh, meshes) and returns the guide (no pairs without one).
+  isosym::SymmetryGuide read_for(size_t mesh, size_t meshes, int num_vertices);
   /// report.json's parameters.guide (null without a file).
   nlohmann::json json() const;
 };

@@ -38,6 +38,7 @@ const char* const kColumns[] = {"mesh",
                                 "rigid_max",
                                 "surface_rms",
                                 "surface_max",
+                                "pairs_file",
                                 "guide_error_max",
                                 "guide_error_mean",
                                 "seconds"};
@@ -90,20 +91,22 @@ void add_asymmetry_command(CLI::App& app) {
       ->capture_default_str();
   add_symmetry_options(*cmd, *opts);
   add_simplify_options(*cmd, mo->simplify_above, mo->simplified_vertices);
-  // Landmark pairs with the same vertex ids on every mesh (registered scans): they guide each
-  // detection, and each row gives where the symmetry puts every landmark against its partner.
+  // Landmark pairs, one file for every mesh (registered scans: the same vertex ids) or one per
+  // mesh: they guide each detection, and each row gives where the symmetry puts every landmark
+  // against its partner.
   auto guide = std::make_shared<GuideFileOptions>();
-  guide->add_to(*cmd);
+  guide->add_to(*cmd, true);
   cmd->callback([meshes, in, csv, kind, method, opts, mo, area_options, rigid_options, guide] {
     // Every mesh is read and checked before any work, so a bad file stops the run at once and
     // nothing is written.
     std::vector<TriMesh> loaded;
     std::vector<SymmetryGuide> guides;
+    guide->file_for(0, meshes->size());  // a wrong number of --pairs files stops the run before any reading
     for (const std::string& path : *meshes) {
       MeshInputOptions one = *in;
       one.path = path;
       loaded.push_back(load_mesh(one));
-      guides.push_back(guide->read(loaded.back().num_vertices()));
+      guides.push_back(guide->read_for(guides.size(), meshes->size(), loaded.back().num_vertices()));
     }
     use_detection_options(*mo, *opts);
     nlohmann::json rows = nlohmann::json::array();
@@ -121,6 +124,7 @@ void add_asymmetry_command(CLI::App& app) {
                             {"vertices", mesh.num_vertices()},
                             {"group", r.group.name},
                             {"symmetries", r.symmetries.size()}};
+      if (!guide->paths.empty()) row["pairs_file"] = guide->file_for(i, loaded.size());
       const int k = least_distorted_symmetry(r, *kind == "any" ? "" : *kind);
       row["found"] = k > 0;
       if (k > 0) {

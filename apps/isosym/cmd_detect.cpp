@@ -248,6 +248,7 @@ void add_detect_commands(CLI::App& app) {
         {"gmds_weight_sigma_over_diameter", opts->gmds_weight_sigma},
         {"complete", opts->complete},
         {"reseed_factor", opts->reseed_factor},
+        {"consistent_group", opts->consistent_group},
         {"dense_neighbors", opts->dense_neighbors},
         {"seed", opts->seed},
         {"simplify_above", mo->simplify_above},

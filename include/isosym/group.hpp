@@ -52,4 +52,35 @@ GroupStructure classify_group(const std::vector<std::vector<int>>& cayley, int i
 /// shapes we know (D8 for an octopus) stay well below both. Returns whether it renamed.
 bool name_continuous_family(GroupStructure& group, int maps, int many, int max_finite_order);
 
+/// residual[a][b][k]: how far the composition g_a ∘ g_b lies from map g_k (any distance, e.g.
+/// the mean d_Π at the samples). N by N by N.
+using CompositionResiduals = std::vector<std::vector<std::vector<double>>>;
+
+/// The Cayley table of the maps in `members` (sorted indices; empty = all): each product of two
+/// members matched to the nearest member, -1 when that lies farther than `tolerance`. Indexed
+/// like `members` (entry values are positions in it).
+std::vector<std::vector<int>> cayley_from_residuals(const CompositionResiduals& residual, double tolerance,
+                                                    const std::vector<int>& members = {});
+
+/// What most_consistent_group chose: the members (sorted indices), the farthest any of their
+/// products lies from its match, and how many subsets of that size form a group whose every
+/// product lies within `same` of its match (0: none does; 1: the products single the set out).
+struct ConsistentGroup {
+  std::vector<int> members;
+  double worst_residual = 0;
+  int exact_sets = 0;
+};
+
+/// The subset of maps, `identity` included, whose table (cayley_from_residuals restricted to
+/// it, within `tolerance`) is a group: the largest such. Among those of that size, first the
+/// ones whose every product lies within `same` of its match (the same map, as δ says in the
+/// detection), of them the least total `cost` (the maps' distortions); if none, the one whose
+/// worst product lies nearest its match. A set with two maps of one symmetry (each product near
+/// both) is no group; this keeps the representatives the products agree with. All maps when
+/// N > `max_exhaustive` (2^(N-1) subsets are tried).
+/// \throws InvalidInput when `residual` is not N by N by N, `cost` not of size N or `identity`
+///   out of range.
+ConsistentGroup most_consistent_group(const CompositionResiduals& residual, const std::vector<double>& cost,
+                                      int identity, double same, double tolerance, int max_exhaustive = 13);
+
 }  // namespace isosym

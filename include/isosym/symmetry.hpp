@@ -88,6 +88,14 @@ struct SymmetryOptions {
   /// and kept if less distorted: a GMDS local minimum (three of the pentapus's turns and
   /// reflections settled at 0.0007-0.0012 of the diameter, the other six at 0.0002); 0: never.
   double reseed_factor = 3.0;
+  /// When the kept maps' table is no group because two maps stand for one symmetry (each
+  /// product lands near both), keep the largest subset that is a group if it is the only one
+  /// whose products all land within δ of their match (most_consistent_group); where several
+  /// are, all maps stay and the polish's rules choose. Not for a continuous family. Octopus 124 kept two maps of each of two elements (6 maps, "inconsistent"); one
+  /// of each pair swaps two legs of unequal length the wrong way (0.074-0.078 of the diameter
+  /// from its element at the landmarks), and the pairs' products miss by up to 0.073, against
+  /// 0.009 for the other four, which read C2xC2 with all 4 elements the shape supports.
+  bool consistent_group = true;
   int histogram_bins = 64;     ///< descriptor bins
   int dense_neighbors = 0;     ///< samples used to place each vertex's image; 0 = all M
   double gmds_weight_sigma = 0.5;  ///< GMDS stress weights exp(-(d_ij/σ)²), σ as a fraction

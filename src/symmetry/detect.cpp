@@ -718,14 +718,42 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
   // Classification: Cayley table by nearest detected map within δ.
   t = Clock::now();
   const size_t N = syms.size();
-  std::vector<std::vector<int>> cayley(N, std::vector<int>(N, -1));
+  CompositionResiduals residual(N, std::vector<std::vector<double>>(N, std::vector<double>(N)));
   for (size_t a = 0; a < N; ++a)
     for (size_t b = 0; b < N; ++b) {
-      double dist;
-      const int k = nearest_symmetry(c, compose_on_samples(c, syms[a], syms[b]), syms, dist);
-      if (dist <= 2 * result.delta) cayley[a][b] = k;
+      const std::vector<int> imgs = compose_on_samples(c, syms[a], syms[b]);
+      for (size_t k = 0; k < N; ++k) residual[a][b][k] = pi_distance(c, imgs, syms[k]);
     }
-  result.group = classify_group(cayley, 0);
+  result.group = classify_group(cayley_from_residuals(residual, 2 * result.delta), 0);
+  // Two kept maps of one symmetry (each product lands near both; octopus 124 keeps two of its
+  // reflection, 0.078 of the diameter apart) make the table no group. Of a finite group's
+  // maps, keep the largest set that is one when its products single it out: the only such set
+  // whose products all land within δ of their match. Where several do, the representatives
+  // are equally good by the table, and the polish's rules choose (octopus 125 at 60 GMDS steps:
+  // the less distorted of two reflections polishes into a fold, the other into the reflection).
+  const int many = std::max(2, options.max_symmetries / 4);
+  GroupStructure as_family = result.group;
+  if (options.consistent_group && result.group.name == "inconsistent" &&
+      !name_continuous_family(as_family, static_cast<int>(N), many, options.max_finite_order)) {
+    std::vector<double> distortion;
+    for (const Symmetry& s : syms) distortion.push_back(s.distortion_mean);
+    const ConsistentGroup g = most_consistent_group(residual, distortion, 0, result.delta, 2 * result.delta);
+    const std::vector<int>& keep = g.members;
+    if (keep.size() > 1 && keep.size() < N && g.exact_sets == 1) {
+      std::vector<Symmetry> kept;
+      for (size_t k = 0; k < N; ++k)
+        if (std::binary_search(keep.begin(), keep.end(), static_cast<int>(k)))
+          kept.push_back(std::move(syms[k]));
+        else
+          logf(options.log, "symmetry %zu (%.5f of the diameter) duplicates an element the others compose to: dropped",
+               k, syms[k].distortion_mean / result.diameter);
+      syms = std::move(kept);
+      result.group = classify_group(cayley_from_residuals(residual, 2 * result.delta, keep), 0);
+    } else {
+      logf(options.log, "the maps form no group; %d sets of %zu agree with their products within delta: all kept",
+           g.exact_sets, keep.size());
+    }
+  }
   // The fallback map is a symmetry only if it and what completion added form a group with the
   // identity (a bumpy sphere's least distorted map, at 0.013 of the diameter, does not).
   if (use_fallback && (result.group.name == "inconsistent" || result.group.name == "incomplete")) {

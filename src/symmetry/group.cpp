@@ -4,6 +4,7 @@
 #include "isosym/group.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -366,6 +367,87 @@ bool name_continuous_family(GroupStructure& group, int maps, int many, int max_f
     return true;
   }
   return false;
+}
+
+std::vector<std::vector<int>> cayley_from_residuals(const CompositionResiduals& residual, double tolerance,
+                                                    const std::vector<int>& members) {
+  std::vector<int> S = members;
+  if (S.empty()) {
+    S.resize(residual.size());
+    std::iota(S.begin(), S.end(), 0);
+  }
+  Table t(S.size(), std::vector<int>(S.size(), -1));
+  for (size_t i = 0; i < S.size(); ++i)
+    for (size_t j = 0; j < S.size(); ++j) {
+      const std::vector<double>& r = residual[S[i]][S[j]];
+      double best = std::numeric_limits<double>::infinity();
+      for (size_t k = 0; k < S.size(); ++k)
+        if (r[S[k]] < best) {
+          best = r[S[k]];
+          t[i][j] = static_cast<int>(k);
+        }
+      if (!(best <= tolerance)) t[i][j] = -1;
+    }
+  return t;
+}
+
+ConsistentGroup most_consistent_group(const CompositionResiduals& residual, const std::vector<double>& cost,
+                                      int identity, double same, double tolerance, int max_exhaustive) {
+  const int n = static_cast<int>(residual.size());
+  if (static_cast<int>(cost.size()) != n)
+    throw InvalidInput("most_consistent_group: " + std::to_string(cost.size()) + " costs for " + std::to_string(n) +
+                       " maps");
+  if (identity < 0 || identity >= n)
+    throw InvalidInput("most_consistent_group: identity " + std::to_string(identity) + " out of range [0, " +
+                       std::to_string(n) + ")");
+  for (const auto& row : residual) {
+    bool square = static_cast<int>(row.size()) == n;
+    for (const auto& r : row) square &= static_cast<int>(r.size()) == n;
+    if (!square)
+      throw InvalidInput("most_consistent_group: residuals are not " + std::to_string(n) + " by " +
+                         std::to_string(n) + " by " + std::to_string(n));
+  }
+  ConsistentGroup best;
+  best.members.resize(n);
+  std::iota(best.members.begin(), best.members.end(), 0);
+  if (n > max_exhaustive) return best;
+  std::vector<int> others;
+  for (int x = 0; x < n; ++x)
+    if (x != identity) others.push_back(x);
+  best = {{identity}, 0, 1};
+  double best_cost = cost[identity];
+  for (unsigned mask = 1; mask < (1u << others.size()); ++mask) {
+    std::vector<int> S{identity};
+    for (size_t b = 0; b < others.size(); ++b)
+      if (mask & (1u << b)) S.push_back(others[b]);
+    if (S.size() < best.members.size()) continue;
+    std::sort(S.begin(), S.end());
+    const Table t = cayley_from_residuals(residual, tolerance, S);
+    const int local_e = static_cast<int>(std::find(S.begin(), S.end(), identity) - S.begin());
+    std::vector<int> local(S.size());
+    std::iota(local.begin(), local.end(), 0);
+    bool complete = true;
+    for (const auto& row : t)
+      for (int k : row) complete &= k >= 0;
+    if (!complete || !is_group_on(t, local_e, local)) continue;
+    double worst = 0, total = 0;
+    for (size_t i = 0; i < S.size(); ++i)
+      for (size_t j = 0; j < S.size(); ++j) worst = std::max(worst, residual[S[i]][S[j]][S[t[i][j]]]);
+    for (int x : S) total += cost[x];
+    const bool exact = worst <= same;
+    if (S.size() > best.members.size()) best.exact_sets = 0;
+    const bool best_exact = S.size() == best.members.size() && best.worst_residual <= same;
+    best.exact_sets += exact;
+    const bool better = S.size() > best.members.size() || (exact && !best_exact) ||
+                        (exact && best_exact && total < best_cost) ||
+                        (!exact && !best_exact && worst < best.worst_residual);
+    if (better) {
+      best.members = S;
+      best.worst_residual = worst;
+      best_cost = total;
+    }
+  }
+  return best;
 }
 
 }  // namespace isosym
