@@ -246,7 +246,7 @@ PYBIND11_MODULE(isosym, m) {
                      int gmds_settle_iterations, int larger_copy_vertices, const std::vector<int>& regions,
                      const std::vector<int>& region_seeds, bool pair_seeds, double area_radius, int rigid_steps,
                      bool symmetrize, const std::vector<std::array<int, 2>>& pairs, bool pairs_exchange,
-                     double pairs_tolerance) {
+                     double pairs_tolerance, bool consistent_group) {
     const TriMesh mesh = mesh_of(V, F);
     MethodOptions mo;
     mo.isosym.guide.pairs = pairs;
@@ -264,6 +264,7 @@ PYBIND11_MODULE(isosym, m) {
     mo.isosym.seed = seed;
     if (gmds_settle_iterations < 0) throw InvalidInput("detect: gmds_settle_iterations must be >= 0");
     mo.isosym.gmds_settle_iterations = gmds_settle_iterations;
+    mo.isosym.consistent_group = consistent_group;
     PairedRegionsOptions po;
     po.labels = regions;
     po.seeds = region_seeds;
@@ -324,6 +325,7 @@ PYBIND11_MODULE(isosym, m) {
         py::arg("rigid_steps") = RigidSymmetryOptions{}.surface_steps, py::arg("symmetrize") = false,
         py::arg("pairs") = std::vector<std::array<int, 2>>{}, py::arg("pairs_exchange") = SymmetryGuide{}.exchange,
         py::arg("pairs_tolerance") = SymmetryGuide{}.tolerance,
+        py::arg("consistent_group") = SymmetryOptions{}.consistent_group,
         "Finds the intrinsic symmetries and their group, as `isosym detect`: a dict with "
         "'symmetries' (identity first; kind, order, distortions / diameter, dense 'map', "
         "'local_asymmetry', the signed 'area_asymmetry' at area_radius × R: > 0 where the part is the "

@@ -381,6 +381,8 @@ TEST(GroupConsistency, KeepsTheRepresentativesTheProductsAgreeWith) {
   CompositionResiduals ragged = r3;
   ragged[1][2].pop_back();
   EXPECT_THROW(most_consistent_group(ragged, no_cost, 0, same, tolerance), InvalidInput);
+  EXPECT_THROW(cayley_from_residuals(ragged, tolerance), InvalidInput);
+  EXPECT_THROW(cayley_from_residuals(r3, tolerance, {0, 7}), InvalidInput);
 }
 
 // Two involutions a and a' that differ on two idle points: each with the identity is a C2 whose

@@ -59,6 +59,7 @@ using CompositionResiduals = std::vector<std::vector<std::vector<double>>>;
 /// The Cayley table of the maps in `members` (sorted indices; empty = all): each product of two
 /// members matched to the nearest member, -1 when that lies farther than `tolerance`. Indexed
 /// like `members` (entry values are positions in it).
+/// \throws InvalidInput when `residual` is not N by N by N or a member is out of range.
 std::vector<std::vector<int>> cayley_from_residuals(const CompositionResiduals& residual, double tolerance,
                                                     const std::vector<int>& members = {});
 

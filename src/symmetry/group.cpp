@@ -371,9 +371,21 @@ bool name_continuous_family(GroupStructure& group, int maps, int many, int max_f
 
 std::vector<std::vector<int>> cayley_from_residuals(const CompositionResiduals& residual, double tolerance,
                                                     const std::vector<int>& members) {
+  const size_t n = residual.size();
+  for (const auto& row : residual) {
+    bool square = row.size() == n;
+    for (const auto& r : row) square &= r.size() == n;
+    if (!square)
+      throw InvalidInput("cayley_from_residuals: residuals are not " + std::to_string(n) + " by " +
+                         std::to_string(n) + " by " + std::to_string(n));
+  }
+  for (int m : members)
+    if (m < 0 || static_cast<size_t>(m) >= n)
+      throw InvalidInput("cayley_from_residuals: member " + std::to_string(m) + " out of range [0, " +
+                         std::to_string(n) + ")");
   std::vector<int> S = members;
   if (S.empty()) {
-    S.resize(residual.size());
+    S.resize(n);
     std::iota(S.begin(), S.end(), 0);
   }
   Table t(S.size(), std::vector<int>(S.size(), -1));

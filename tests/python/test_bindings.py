@@ -384,6 +384,18 @@ if args.shared and os.path.exists(off):
         check(False, "a map of the wrong size raises")
     except ValueError as err:
         check("entries" in str(err), "a map of the wrong size raises ValueError: %s" % err)
+    # SHREC'07 octopus 124, the paper's pipeline: two maps each of two elements make the table no
+    # group; by default the products single out one of each, and all 4 supported elements show.
+    V, F = isosym.read_mesh(shrec + "/Meshes/124.off")
+    every = isosym.detect(V, F, method="isosym-gmds", consistent_group=False)
+    one_each = isosym.detect(V, F, method="isosym-gmds")
+    check(every["group"]["name"] == "inconsistent" and len(every["symmetries"]) > 4,
+          "octopus 124, every map: %s with %d maps" % (every["group"]["name"], len(every["symmetries"])))
+    L = isosym.evaluate_landmarks(V, F, [s["map"] for s in one_each["symmetries"]], shrec + "/Corrs/124.vts",
+                                  shrec + "/Corrs/7.sym.info", 7, one_each["diameter"])
+    check(one_each["group"]["name"] == "C2xC2" and len(one_each["symmetries"]) == 4 and L["supported_found"] == 4,
+          "octopus 124, one map per element: %s, %d of 4 supported elements" %
+          (one_each["group"]["name"], L["supported_found"]))
     # cone3: D3, its turns and mirrors (planes that keep the surface) each realised by a map.
     cone = os.path.join(args.shared, "data/iglict_cone3/data/demo/objs/cone3.obj")
     V, F = isosym.read_mesh(cone)
