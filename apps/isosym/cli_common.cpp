@@ -239,6 +239,25 @@ void add_guide_errors(nlohmann::json& symmetry, const Symmetry& s, double diamet
   symmetry["guide_error_mean_raw"] = s.guide_error_mean;
 }
 
+nlohmann::json guide_points_json(const TriMesh& mesh, const std::vector<std::array<int, 2>>& constraints,
+                                 const std::vector<int>& map, const std::vector<double>& errors, double diameter) {
+  const auto position = [&mesh](int v) {
+    return std::vector<double>{mesh.V()(v, 0), mesh.V()(v, 1), mesh.V()(v, 2)};
+  };
+  nlohmann::json points = nlohmann::json::array();
+  for (size_t c = 0; c < constraints.size(); ++c) {
+    const auto [a, b] = constraints[c];
+    points.push_back({{"source", a},
+                      {"target", b},
+                      {"image", map[a]},
+                      {"error_over_diameter", errors[c] / diameter},
+                      {"error_raw", errors[c]},
+                      {"target_position", position(b)},
+                      {"image_position", position(map[a])}});
+  }
+  return points;
+}
+
 void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
   cmd.add_option("-m,--samples", options.samples, "Farthest-point samples M")->capture_default_str();
   cmd.add_option("--epsilon", options.epsilon_relative,

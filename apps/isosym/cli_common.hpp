@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <chrono>
 #include <string>
 
@@ -99,6 +100,11 @@ struct GuideFileOptions {
 };
 /// Each symmetry's guide errors for report.json (as fractions of the diameter, and raw).
 void add_guide_errors(nlohmann::json& symmetry, const isosym::Symmetry& s, double diameter);
+/// Each guide constraint (source, target) under `map`: its image, the error (over the diameter
+/// and raw; `errors` as guide_errors gives them for this map) and the positions, for
+/// report.json's and `asymmetry`'s guide_points.
+nlohmann::json guide_points_json(const isosym::TriMesh& mesh, const std::vector<std::array<int, 2>>& constraints,
+                                 const std::vector<int>& map, const std::vector<double>& errors, double diameter);
 /// --no-even-copy, --larger-copy-vertices (MethodOptions::even_copy_retry, larger_copy_vertices).
 void add_copy_retry_options(CLI::App& cmd, bool& even_copy_retry, int& larger_copy_vertices);
 /// Registers `detect` (full symmetry detection with report files).

@@ -152,15 +152,8 @@ void add_asymmetry_command(CLI::App& app) {
           row["guide_error_max"] = g.guide_error_max / r.diameter;
           row["guide_error_mean"] = g.guide_error_mean / r.diameter;
           guide_mean.push_back(g.guide_error_mean / r.diameter);
-          const auto constraints = guide_constraints(guides[i]);
-          const std::vector<double> errors = guide_errors(solver, guides[i], {g.map}).front();
-          nlohmann::json points = nlohmann::json::array();
-          for (size_t c = 0; c < constraints.size(); ++c)
-            points.push_back({{"source", constraints[c][0]},
-                              {"target", constraints[c][1]},
-                              {"image", g.map[constraints[c][0]]},
-                              {"error_over_diameter", errors[c] / r.diameter}});
-          row["guide_points"] = points;
+          row["guide_points"] = guide_points_json(mesh, guide_constraints(guides[i]), g.map,
+                                                  guide_errors(solver, guides[i], {g.map}).front(), r.diameter);
         }
         global.push_back(s.global_asymmetry);
         area_mean.push_back(s.area.mean_abs);

@@ -328,20 +328,7 @@ void add_detect_commands(CLI::App& app) {
                       {"ply", ply_file},
                       {"area_asymmetry", area_asymmetry_json(mesh, area[k], area_file)}});
       add_guide_errors(list.back(), s, r.diameter);
-      if (!constraints.empty()) {
-        nlohmann::json points = nlohmann::json::array();
-        for (size_t c = 0; c < constraints.size(); ++c) {
-          const auto [a, b] = constraints[c];
-          points.push_back({{"source", a},
-                            {"target", b},
-                            {"image", s.map[a]},
-                            {"error_over_diameter", errors[k][c] / r.diameter},
-                            {"error_raw", errors[k][c]},
-                            {"target_position", position_of(mesh, b)},
-                            {"image_position", position_of(mesh, s.map[a])}});
-        }
-        list.back()["guide_points"] = points;
-      }
+      if (!constraints.empty()) list.back()["guide_points"] = guide_points_json(mesh, constraints, s.map, errors[k], r.diameter);
       if (k > 0) {
         const std::string rigid_file = "mirror_distance_" + std::to_string(k) + ".txt";
         write_value_file((fs::path(*out) / rigid_file).string(), rigid[k].mirror_distance);

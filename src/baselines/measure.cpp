@@ -187,25 +187,17 @@ SymmetryResult measure_symmetries(const GeodesicSolver& solver, const FarthestPo
     image_maps.push_back(std::move(I));
   }
 
-  // Cayley table: a ∘ b on the samples, matched to the nearest kept map within 2δ.
+  // Cayley table: a ∘ b on the samples, matched to the nearest kept map within 2δ (as the
+  // detection builds it).
   const size_t N = syms.size();
-  std::vector<std::vector<int>> cayley(N, std::vector<int>(N, -1));
+  CompositionResiduals residual(N, std::vector<std::vector<double>>(N, std::vector<double>(N)));
   for (size_t a = 0; a < N; ++a)
     for (size_t b = 0; b < N; ++b) {
       std::vector<int> imgs;
       for (int x : fps.samples) imgs.push_back(syms[a].map[syms[b].map[x]]);
-      double best = std::numeric_limits<double>::infinity();
-      int k = -1;
-      for (size_t s = 0; s < N; ++s) {
-        const double d = pi_distance(image_maps[s], imgs);
-        if (d < best) {
-          best = d;
-          k = static_cast<int>(s);
-        }
-      }
-      if (best <= 2 * result.delta) cayley[a][b] = k;
+      for (size_t s = 0; s < N; ++s) residual[a][b][s] = pi_distance(image_maps[s], imgs);
     }
-  result.group = classify_group(cayley, 0);
+  result.group = classify_group(cayley_from_residuals(residual, 2 * result.delta), 0);
   // The detector's rule, so a polished torus stays "continuous" (it read "incomplete").
   name_continuous_family(result.group, static_cast<int>(N), std::max(2, options.max_symmetries / 4),
                          options.max_finite_order);
