@@ -16,6 +16,7 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 using namespace isosym;
 using namespace isosym::test;
@@ -54,6 +55,48 @@ int count_kind(const SymmetryResult& r, const std::string& kind) {
   int n = 0;
   for (const auto& s : r.symmetries) n += s.kind == kind;
   return n;
+}
+
+// A detection with its log kept.
+struct LoggedDetection {
+  SymmetryResult result;
+  std::string log;
+};
+LoggedDetection detect_logged(const TriMesh& mesh, SymmetryOptions o = {}) {
+  LoggedDetection d;
+  o.log = [&d](const std::string& line) { d.log += line + "\n"; };
+  d.result = detect_symmetries(mesh, o);
+  return d;
+}
+
+// d_C of a map of TOSCA shape `name` (5k) against its reflection's ground-truth pairs.
+double tosca_reflection_d_c(const std::string& name, const TriMesh& mesh, const std::vector<int>& map,
+                            double diameter) {
+  const std::string corres = shared_data("tosca_r_bcicp/Dataset/TOSCA_Isometric/vtx_5k/corres");
+  const GroundTruthPairs gt =
+      read_ground_truth_pairs(corres + "/" + name + ".vts", corres + "/" + name + ".sym.vts", mesh.num_vertices());
+  return evaluate_map(GeodesicSolver(mesh), map, gt, diameter).d_c;
+}
+
+// The "candidate K: refined, mean distortion D of the diameter, ..." lines of a detection log.
+struct RefinedCandidate {
+  double distortion = 0;  ///< over the diameter
+  std::string rest;       ///< what follows the distortion: torn edges and fixed area, or why unmeasured
+};
+std::vector<RefinedCandidate> refined_candidates_in(const std::string& log) {
+  std::vector<RefinedCandidate> out;
+  std::istringstream lines(log);
+  for (std::string line; std::getline(lines, line);) {
+    int id = 0;
+    RefinedCandidate c;
+    char rest[96] = "";
+    if (std::sscanf(line.c_str(), "candidate %d: refined, mean distortion %lf of the diameter, %95[^\n]", &id,
+                    &c.distortion, rest) == 3) {
+      c.rest = rest;
+      out.push_back(c);
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -296,31 +339,50 @@ TEST(SymmetryRealData, CatFallbackIsTheMapThatTearsNothing) {
   const std::string path = tosca("cat2");
   ISOSYM_REQUIRE_SHARED(path);
   const TriMesh mesh = read_mesh(path);
-  SymmetryOptions o;
-  std::string log;
-  o.log = [&log](const std::string& line) { log += line + "\n"; };
-  const SymmetryResult r = detect_symmetries(mesh, o);
+  const auto [r, log] = detect_logged(mesh);
   ASSERT_EQ(r.symmetries.size(), 2u) << log;
   EXPECT_EQ(r.group.name, "C2");
   EXPECT_EQ(r.symmetries[1].seam_edges, 0);
   // A refined candidate less distorted than the one taken, but torn, was passed over.
   bool passed_over = false;
-  std::istringstream lines(log);
-  for (std::string line; std::getline(lines, line);) {
-    double distortion = 0;
-    int id = 0, torn = 0;
-    if (std::sscanf(line.c_str(), "candidate %d: refined, mean distortion %lf of the diameter, %d torn edges", &id,
-                    &distortion, &torn) == 3)
-      passed_over = passed_over || (torn > 0 && distortion * r.diameter < r.symmetries[1].distortion_mean);
+  for (const RefinedCandidate& c : refined_candidates_in(log)) {
+    int torn = 0;
+    if (std::sscanf(c.rest.c_str(), "%d torn edges", &torn) == 1)
+      passed_over = passed_over || (torn > 0 && c.distortion * r.diameter < r.symmetries[1].distortion_mean);
   }
   EXPECT_TRUE(passed_over) << log;
-  const std::string corres = shared_data("tosca_r_bcicp/Dataset/TOSCA_Isometric/vtx_5k/corres");
-  const GroundTruthPairs gt =
-      read_ground_truth_pairs(corres + "/cat2.vts", corres + "/cat2.sym.vts", mesh.num_vertices());
-  const double d_c = evaluate_map(GeodesicSolver(mesh), r.symmetries[1].map, gt, r.diameter).d_c;
+  const double d_c = tosca_reflection_d_c("cat2", mesh, r.symmetries[1].map, r.diameter);
   std::printf("cat2: fallback map at %.4f of the diameter, d_C %.4f\n", r.symmetries[1].distortion_mean / r.diameter,
               d_c);
   EXPECT_LT(d_c, 0.035);  // 0.027 measured; the fold scores 0.047
+}
+
+// TOSCA david0's search refines a dozen piecewise maps after its reflection (0.012-0.015 of
+// the diameter): above the cap, with a map already under it, none can be kept or be the
+// fallback, and they are measured on the samples only.
+TEST(SymmetryRealData, MapsAboveTheCapGetNoDenseMapOnceOneIsUnderIt) {
+  const std::string path = tosca("david0");
+  ISOSYM_REQUIRE_SHARED(path);
+  const TriMesh mesh = read_mesh(path);
+  const SymmetryOptions o;
+  const auto [r, log] = detect_logged(mesh, o);
+  ASSERT_EQ(r.symmetries.size(), 2u) << log;
+  int unmeasured = 0, measured = 0;
+  bool under_cap_seen = false;
+  for (const RefinedCandidate& c : refined_candidates_in(log)) {
+    if (c.rest.find("no dense map") != std::string::npos) {
+      ++unmeasured;
+      EXPECT_GT(c.distortion, o.accept_cap) << c.rest;
+      EXPECT_TRUE(under_cap_seen) << "skipped before any map was under the cap, at " << c.distortion;
+    } else {
+      ++measured;
+      under_cap_seen = under_cap_seen || c.distortion <= o.accept_cap;
+    }
+  }
+  std::printf("david0: %d refined candidates without a dense map, %d with\n", unmeasured, measured);
+  EXPECT_GE(unmeasured, 5) << log;
+  // 0.0043 as detected (0.0015 after the default pipeline's polish).
+  EXPECT_LT(tosca_reflection_d_c("david0", mesh, r.symmetries[1].map, r.diameter), 0.009);
 }
 
 // SHREC'07 human 9 is far from isometric at the arms (its arm landmarks' distortion under the

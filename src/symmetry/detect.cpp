@@ -159,18 +159,21 @@ bool reverses_orientation(const Context& c, const std::vector<SurfacePoint>& ima
   return votes > 0;
 }
 
-enum class Built { kRefined, kRejectedByProbe, kDuplicate };
+// kTooDistorted: refined, but above the distortion that could still make it a symmetry or the
+// fallback; measured on the samples only.
+enum class Built { kRefined, kTooDistorted, kRejectedByProbe, kDuplicate };
 
-void measure_refined(Context& c, const std::vector<SurfacePoint>& images, Symmetry& s);
+bool measure_refined(Context& c, const std::vector<SurfacePoint>& images, Symmetry& s,
+                     double dense_above = std::numeric_limits<double>::infinity());
 
 // From initial sample images (vertices) to a refined, dense, measured symmetry. A short GMDS
 // probe comes first: a candidate whose distortion stays above `reject_above` after it, or
 // that `is_duplicate` recognises as a map already found, is dropped before the full
 // refinement and the dense map are paid for; `s` then holds the probe's images and mean
-// distortion.
+// distortion. A refined map above `dense_above` gets no dense map (nothing would read it).
 Built build_symmetry(Context& c, const std::vector<int>& image_vertices, double reject_above,
                      const std::function<bool(const std::vector<SurfacePoint>&)>& is_duplicate,
-                     Symmetry& s) {
+                     double dense_above, Symmetry& s) {
   std::vector<SurfacePoint> images;
   for (int v : image_vertices) images.push_back(vertex_point(c.mesh, v));
   // Stress weights exp(-(d_ij / σ)²): long-range pairs change most under the non-isometric
@@ -190,8 +193,7 @@ Built build_symmetry(Context& c, const std::vector<int>& image_vertices, double 
     go.max_iterations = c.options.gmds_iterations - go.max_iterations;
     if (go.max_iterations > 0) images = refine_gmds(c.cache, c.fps.D, images, W, go).images;
   }
-  measure_refined(c, images, s);
-  return Built::kRefined;
+  return measure_refined(c, images, s, dense_above) ? Built::kRefined : Built::kTooDistorted;
 }
 
 // The image extend_to_all_samples first gives sample j, from the anchors alone: the sample
@@ -232,19 +234,22 @@ size_t measure_guide(Context& c, Symmetry& s) {
   return worst;
 }
 
-// Dense map, distortion, asymmetry, orientation and tears of refined sample images.
-void measure_refined(Context& c, const std::vector<SurfacePoint>& images, Symmetry& s) {
+// Distortion of refined sample images, then (unless the mean distortion is above dense_above:
+// false) the dense map, asymmetry, orientation and tears.
+bool measure_refined(Context& c, const std::vector<SurfacePoint>& images, Symmetry& s, double dense_above) {
   const MatrixXfR I = image_maps(c.cache, images);
   s.sample_images = images;
+  sample_distortion(c.mesh, c.fps.D, I, images, s.distortion_max, s.distortion_mean);
+  if (s.distortion_mean > dense_above) return false;
   const int K = c.options.dense_neighbors > 0 ? c.options.dense_neighbors : static_cast<int>(images.size());
   s.map = dense_map(c.fps.maps, I, K, 0.5 * c.R);
   mend_isolated_images(c.mesh, s.map, c.options.isolated_image_jump);
-  sample_distortion(c.mesh, c.fps.D, I, images, s.distortion_max, s.distortion_mean);
   s.local_asymmetry = local_asymmetry(c.fps.maps, I, s.map, &s.global_asymmetry);
   s.orientation_reversing = reverses_orientation(c, images);
   s.seam_edges = map_seam_edges(c.mesh, s.map);
   s.fixed_patch = map_fixed_patch_fraction(c.mesh, c.fps.maps, s.map, 0.5 * c.R, c.vertex_normals);
   measure_guide(c, s);
+  return true;
 }
 
 // d_Π between a map given by sample images (vertices) and a symmetry (Sec. 3), in its mean
@@ -531,19 +536,27 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
     }
     return false;
   };
+  bool searching = true;  // the search, not yet the completion
   const auto refine_candidate = [&](const std::vector<int>& imgs, Symmetry& s) {
     if (near_any(imgs, syms, result.delta) || near_any(imgs, pool, 0.25 * result.delta) ||
         near_any(imgs, rejected, 0.25 * result.delta) || copies_any(imgs, syms) || copies_any(imgs, pool))
       return false;
     ++refined_count;
-    const Built built = build_symmetry(c, imgs, options.probe_factor * cap, is_duplicate, s);
+    // Above the cap a map is rejected, and only the search's fallback (while nothing is under
+    // the cap) reads its dense map: the others skip it (david0: 12 of its 18 candidates).
+    const bool fallback_open = searching && pool.empty() && fallback_cap > cap;
+    const Built built =
+        build_symmetry(c, imgs, options.probe_factor * cap, is_duplicate, fallback_open ? fallback_cap : cap, s);
     const bool probe_ok = built == Built::kRefined;
     char measured[96] = "";
     if (probe_ok)
       std::snprintf(measured, sizeof measured, ", %d torn edges, %.3f of the area kept in place", s.seam_edges,
                     s.fixed_patch);
+    if (built == Built::kTooDistorted) std::snprintf(measured, sizeof measured, ", above the cap (no dense map)");
     logf(options.log, "candidate %d: %s, mean distortion %.5f of the diameter%s", refined_count,
-         probe_ok ? "refined" : built == Built::kDuplicate ? "a copy after the probe" : "rejected by the probe",
+         probe_ok || built == Built::kTooDistorted ? "refined"
+         : built == Built::kDuplicate              ? "a copy after the probe"
+                                                   : "rejected by the probe",
          s.distortion_mean / result.diameter, measured);
     // A map that keeps a patch of the surface in place is piecewise, no isometry (SHREC'07
     // human 9: its legs swapped, the rest kept, 0.011 of the diameter, under the cap).
@@ -593,6 +606,7 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
       ++rejections_in_a_row;
     }
   }
+  searching = false;
   // Acceptance is relative to the best map found (poses differ in how far from isometric their
   // symmetry is), floored at accept_distortion and capped at accept_cap.
   double best = std::numeric_limits<double>::infinity();
