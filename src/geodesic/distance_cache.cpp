@@ -24,7 +24,7 @@ void DistanceMapCache::prefetch(const std::vector<int>& vertices) {
 #pragma omp parallel
   {
     std::vector<double> d(n);
-#pragma omp for schedule(dynamic, 4)
+#pragma omp for schedule(dynamic, 1)
     for (int i = 0; i < static_cast<int>(missing.size()); ++i) {
       solver_->distances_from({missing[i]}, d.data());
       maps_[base + i].assign(d.begin(), d.end());

@@ -77,6 +77,12 @@ std::vector<int> dense_map_at(const MatrixXfR& sample_maps, const MatrixXfR& I, 
     for (int w = 0; w < n; ++w) sorted[i][w] = {I(i, w), w};
     std::sort(sorted[i].begin(), sorted[i].end());
   }
+  // The image maps by vertex (n by M): the inner loop reads all M distances of one candidate,
+  // contiguous here, strided by n in I.
+  std::vector<float> by_vertex(static_cast<size_t>(n) * M);
+#pragma omp parallel for schedule(static)
+  for (int w = 0; w < n; ++w)
+    for (int i = 0; i < M; ++i) by_vertex[static_cast<size_t>(w) * M + i] = I(i, w);
   std::vector<int> map(count, 0);
 #pragma omp parallel
   {
@@ -94,9 +100,10 @@ std::vector<int> dense_map_at(const MatrixXfR& sample_maps, const MatrixXfR& I, 
         auto it = std::lower_bound(sorted[i0].begin(), sorted[i0].end(), std::make_pair(lo, -1));
         for (; it != sorted[i0].end() && it->first <= hi; ++it) {
           const int w = it->second;
+          const float* at_w = by_vertex.data() + static_cast<size_t>(w) * M;
           double e = 0;
           for (int k = 0; k < K && e < best; ++k) {
-            const double r = near[k].first - I(near[k].second, w);
+            const double r = near[k].first - at_w[near[k].second];
             e += r * r;
           }
           if (e < best) {
