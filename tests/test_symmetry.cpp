@@ -385,6 +385,39 @@ TEST(SymmetryRealData, MapsAboveTheCapGetNoDenseMapOnceOneIsUnderIt) {
   EXPECT_LT(tosca_reflection_d_c("david0", mesh, r.symmetries[1].map, r.diameter), 0.009);
 }
 
+// michael0's search ranks 12 coarse copies of its reflection after it. Each agrees with the
+// refined reflection within 2R at >= 0.95 of the samples, and is refused without the GMDS
+// probe that would have found it a copy: the same candidates, refused alike, and the same map,
+// for a third fewer vertex distance maps.
+TEST(SymmetryRealData, CopiesNearAMapFoundAreRefusedUnprobed) {
+  const std::string path = tosca("michael0");
+  ISOSYM_REQUIRE_SHARED(path);
+  const TriMesh mesh = read_mesh(path);
+  SymmetryOptions probed;
+  probed.near_copy_agreement = 0;
+  const LoggedDetection with = detect_logged(mesh), without = detect_logged(mesh, probed);
+  const auto count = [](const std::string& log, const std::string& what) {
+    size_t n = 0;
+    for (size_t at = log.find(what); at != std::string::npos; at = log.find(what, at + 1)) ++n;
+    return n;
+  };
+  const auto maps_cached = [](const std::string& log) {
+    const size_t at = log.find("vertex distance maps cached");
+    const size_t from = log.rfind("; ", at);
+    return at == std::string::npos || from == std::string::npos ? 0 : std::stoul(log.substr(from + 2));
+  };
+  EXPECT_GE(count(with.log, "not probed"), 10u) << with.log;
+  EXPECT_EQ(count(without.log, "not probed"), 0u);
+  EXPECT_EQ(count(with.log, "not probed"), count(without.log, "a copy after the probe")) << with.log << without.log;
+  EXPECT_EQ(with.result.refined_candidates, without.result.refined_candidates);
+  ASSERT_EQ(with.result.symmetries.size(), 2u);
+  ASSERT_EQ(without.result.symmetries.size(), 2u);
+  EXPECT_EQ(with.result.symmetries[1].map, without.result.symmetries[1].map);
+  std::printf("michael0: %lu vertex distance maps with the rule, %lu with every copy probed\n",
+              maps_cached(with.log), maps_cached(without.log));
+  EXPECT_LT(maps_cached(with.log), 0.8 * maps_cached(without.log));
+}
+
 // SHREC'07 human 9 is far from isometric at the arms (its arm landmarks' distortion under the
 // left-right swap is 0.027 of the diameter). Its least distorted refined maps (0.011) swap the
 // legs and keep the rest of the body in place: piecewise, no isometry, and until the
@@ -754,9 +787,12 @@ TEST(SymmetryRealData, ConeIsDihedralAndCompletionAddsTheSecondTurn) {
   const std::string path = shared_data("iglict_cone3/data/demo/objs/cone3.obj");
   ISOSYM_REQUIRE_SHARED(path);
   const TriMesh mesh = read_mesh(path);
-  const SymmetryResult found = detect_symmetries(mesh, SymmetryOptions{});
+  const auto [found, log] = detect_logged(mesh);
   EXPECT_EQ(found.group.name, "D3");
-  EXPECT_GT(found.refined_candidates, SymmetryOptions{}.max_refined);  // completion went past the search's budget
+  // Completion refined (and kept) a composition: a refined candidate after the acceptance.
+  const size_t accepted = log.find("accepted ");
+  ASSERT_NE(accepted, std::string::npos);
+  EXPECT_NE(log.find(": refined, mean distortion", accepted), std::string::npos) << log;
   // Without completion's own budget the 120° turn is missing and the maps form no group.
   SymmetryOptions shared_budget;
   shared_budget.max_completion_refined = 0;

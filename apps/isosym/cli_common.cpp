@@ -306,6 +306,14 @@ void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
                   "A coarse map whose sample images lie within R of a kept or refined map's at this "
                   "fraction of the samples is a copy and is skipped unprobed (<= 0: never)")
       ->capture_default_str();
+  cmd.add_option("--near-copy-agreement", options.near_copy_agreement,
+                 "A coarse map whose sample images lie within --near-copy-radius of a kept or refined map's at "
+                 "this fraction of the samples is refused unprobed, counted as a refusal (<= 0: never)")
+      ->capture_default_str();
+  cmd.add_option("--near-copy-radius", options.near_copy_radius_factor,
+                 "The radius of --near-copy-agreement, in units of R")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd.add_option("--gmds-sigma", options.gmds_weight_sigma,
                   "GMDS stress weights exp(-(d_ij / sigma)^2), sigma as a fraction of the diameter "
                   "(<= 0: unweighted)")

@@ -145,6 +145,17 @@ struct SymmetryOptions {
   /// so the search reaches symmetries that rank behind many copies of another (142's second
   /// reflection and its rotation came after 17 and 27 copies of its first).
   double copy_agreement = 0.9;
+  /// A coarse map (not skipped by copy_agreement) whose sample images lie within
+  /// near_copy_radius_factor × R of a kept or refined map's at at least near_copy_agreement of
+  /// the samples is refused unprobed as a copy of it (<= 0: never). It counts as refused, as
+  /// the probe's copies do (but leaves no probed images behind for the near-copy test, so the
+  /// search may end a little sooner: cone3 after 23 candidates, not 32). With every coarse map probed
+  /// (copy_agreement 0) over the 5k TOSCA/FAUST, SHREC'07 and cone shapes, 221 of the 237 the
+  /// probe found to be copies agreed at >= 0.95 within 2 R, and no map the probe kept apart
+  /// above 0.883 (none of the probe's rejections above 0.844). michael0: 12 probes and 546
+  /// vertex distance maps saved; every row of eval-dataset unchanged.
+  double near_copy_agreement = 0.95;
+  double near_copy_radius_factor = 2.0;
   /// Coarse maps are refined best first by their mean distortion over sample pairs less a
   /// tolerance of rank_tolerance_factor × R per pair (mean_excess_distortion). Sample images
   /// snap to samples, so a true symmetry errs by about R on every pair while a near-identity

@@ -531,17 +531,19 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
     logf(options.log, "  probe: d_Pi to kept %.3f R, to refined %.3f R", d_kept / R, d_pool / R);
     return d_kept <= result.delta || d_pool <= 0.5 * result.delta;
   };
-  // Whether the images lie within R of some map's in `set` at copy_agreement of the samples.
+  // Whether the images lie within `radius` of g's at at least `agreement` of the samples.
+  const auto agrees_with = [&](const std::vector<int>& imgs, const Symmetry& g, double agreement, double radius) {
+    if (agreement <= 0) return false;
+    const size_t needed = static_cast<size_t>(std::ceil(agreement * imgs.size()));
+    size_t agree = 0;
+    for (size_t i = 0; i < imgs.size() && agree + (imgs.size() - i) >= needed; ++i)
+      agree += c.cache.to_vertex(g.sample_images[i], imgs[i]) <= radius;
+    return agree >= needed;
+  };
+  // ... within R of some map's in `set` at copy_agreement of the samples.
   const auto copies_any = [&](const std::vector<int>& imgs, const std::vector<Symmetry>& set) {
-    if (options.copy_agreement <= 0) return false;
-    const size_t needed = static_cast<size_t>(std::ceil(options.copy_agreement * imgs.size()));
-    for (const Symmetry& g : set) {
-      size_t agree = 0;
-      for (size_t i = 0; i < imgs.size() && agree + (imgs.size() - i) >= needed; ++i)
-        agree += c.cache.to_vertex(g.sample_images[i], imgs[i]) <= R;
-      if (agree >= needed) return true;
-    }
-    return false;
+    return std::any_of(set.begin(), set.end(),
+                       [&](const Symmetry& g) { return agrees_with(imgs, g, options.copy_agreement, R); });
   };
   bool searching = true;  // the search, not yet the completion
   const auto refine_candidate = [&](const std::vector<int>& imgs, Symmetry& s) {
@@ -549,6 +551,16 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
         near_any(imgs, rejected, 0.25 * result.delta) || copies_any(imgs, syms) || copies_any(imgs, pool))
       return false;
     ++refined_count;
+    // A copy the probe would find (michael0: 12 of its 13 candidates), refused unprobed; it
+    // counts as refused all the same, so the search ends where it did.
+    const double near_radius = options.near_copy_radius_factor * R;
+    const auto near = [&](const Symmetry& g) { return agrees_with(imgs, g, options.near_copy_agreement, near_radius); };
+    const bool near_copy = std::any_of(pool.begin(), pool.end(), near) || std::any_of(syms.begin() + 1, syms.end(), near);
+    if (near_copy) {
+      logf(options.log, "candidate %d: a copy (within %.1f R of a map found at %.2f of the samples), not probed",
+           refined_count, options.near_copy_radius_factor, options.near_copy_agreement);
+      return false;
+    }
     // Above the cap a map is rejected, and only the search's fallback (while nothing is under
     // the cap) reads its dense map: the others skip it (david0: 12 of its 18 candidates).
     const bool fallback_open = searching && pool.empty() && fallback_cap > cap;
