@@ -552,7 +552,7 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
       return false;
     ++refined_count;
     // A copy the probe would find (michael0: 12 of its 13 candidates), refused unprobed; it
-    // counts as refused all the same, so the search ends where it did.
+    // counts as refused all the same, so the search ends about where it did.
     const double near_radius = options.near_copy_radius_factor * R;
     const auto near = [&](const Symmetry& g) { return agrees_with(imgs, g, options.near_copy_agreement, near_radius); };
     const bool near_copy = std::any_of(pool.begin(), pool.end(), near) || std::any_of(syms.begin() + 1, syms.end(), near);
