@@ -129,10 +129,7 @@ TEST(Symmetry, PentapusElementInALocalMinimumIsReseededFromItsFactors) {
   SymmetryOptions plain;
   plain.reseed_factor = 0;
   const SymmetryResult before = detect_symmetries(mesh, plain);
-  SymmetryOptions o;
-  std::string log;
-  o.log = [&log](const std::string& line) { log += line + "\n"; };
-  const SymmetryResult r = detect_symmetries(mesh, o);
+  const auto [r, log] = detect_logged(mesh);
   std::printf("pentapus: worst element %.1f x the median without re-seeding, %.1f x with\n", worst_over_median(before),
               worst_over_median(r));
   ASSERT_EQ(before.symmetries.size(), 10u);
@@ -513,10 +510,7 @@ TEST(SymmetryRealData, OctopusKeepsTheMapsItsProductsAgreeWith) {
   const std::string path = shrec07(124);
   ISOSYM_REQUIRE_SHARED(path);
   const TriMesh mesh = read_mesh(path);
-  SymmetryOptions o;
-  std::string log;
-  o.log = [&log](const std::string& line) { log += line + "\n"; };
-  const SymmetryResult r = detect_symmetries(mesh, o);
+  const auto [r, log] = detect_logged(mesh);
   SymmetryOptions every_map;
   every_map.consistent_group = false;
   const SymmetryResult all = detect_symmetries(mesh, every_map);

@@ -307,7 +307,8 @@ void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
                   "fraction of the samples is a copy and is skipped unprobed (<= 0: never)")
       ->capture_default_str();
   cmd.add_option("--near-copy-agreement", options.near_copy_agreement,
-                 "A coarse map whose sample images lie within --near-copy-radius of a kept or refined map's at "
+                 "A coarse map whose sample images lie within --near-copy-radius of a kept (not the identity) or "
+                 "refined map's at "
                  "this fraction of the samples is refused unprobed, counted as a refusal (<= 0: never)")
       ->capture_default_str();
   cmd.add_option("--near-copy-radius", options.near_copy_radius_factor,

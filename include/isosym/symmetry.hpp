@@ -146,9 +146,9 @@ struct SymmetryOptions {
   /// reflection and its rotation came after 17 and 27 copies of its first).
   double copy_agreement = 0.9;
   /// A coarse map (not skipped by copy_agreement) whose sample images lie within
-  /// near_copy_radius_factor × R of a kept or refined map's at at least near_copy_agreement of
-  /// the samples is refused unprobed as a copy of it (<= 0: never). It counts as refused, as
-  /// the probe's copies do (but leaves no probed images behind for the near-copy test, so the
+  /// near_copy_radius_factor × R of a kept map's (not the identity's) or a refined one's at
+  /// at least near_copy_agreement of the samples is refused unprobed as a copy of it (<= 0:
+  /// never). It counts as refused, as the probe's copies do (but leaves no probed images behind for the near-copy test, so the
   /// search may end a little sooner: cone3 after 23 candidates, not 32). With every coarse map probed
   /// (copy_agreement 0) over the 5k TOSCA/FAUST, SHREC'07 and cone shapes, 221 of the 237 the
   /// probe found to be copies agreed at >= 0.95 within 2 R, and no map the probe kept apart
