@@ -69,6 +69,20 @@ LoggedDetection detect_logged(const TriMesh& mesh, SymmetryOptions o = {}) {
   return d;
 }
 
+// How often `what` occurs in `log`.
+size_t count(const std::string& log, const std::string& what) {
+  size_t n = 0;
+  for (size_t at = log.find(what); at != std::string::npos; at = log.find(what, at + 1)) ++n;
+  return n;
+}
+
+// The vertex distance maps the search had cached when it ended, from its log.
+unsigned long maps_cached(const std::string& log) {
+  const size_t at = log.find("vertex distance maps cached");
+  const size_t from = log.rfind("; ", at);
+  return at == std::string::npos || from == std::string::npos ? 0 : std::stoul(log.substr(from + 2));
+}
+
 // d_C of a map of TOSCA shape `name` (5k) against its reflection's ground-truth pairs.
 double tosca_reflection_d_c(const std::string& name, const TriMesh& mesh, const std::vector<int>& map,
                             double diameter) {
@@ -393,16 +407,6 @@ TEST(SymmetryRealData, CopiesNearAMapFoundAreRefusedUnprobed) {
   SymmetryOptions probed;
   probed.near_copy_agreement = 0;
   const LoggedDetection with = detect_logged(mesh), without = detect_logged(mesh, probed);
-  const auto count = [](const std::string& log, const std::string& what) {
-    size_t n = 0;
-    for (size_t at = log.find(what); at != std::string::npos; at = log.find(what, at + 1)) ++n;
-    return n;
-  };
-  const auto maps_cached = [](const std::string& log) {
-    const size_t at = log.find("vertex distance maps cached");
-    const size_t from = log.rfind("; ", at);
-    return at == std::string::npos || from == std::string::npos ? 0 : std::stoul(log.substr(from + 2));
-  };
   EXPECT_GE(count(with.log, "not probed"), 10u) << with.log;
   EXPECT_EQ(count(without.log, "not probed"), 0u);
   EXPECT_EQ(count(with.log, "not probed"), count(without.log, "a copy after the probe")) << with.log << without.log;
@@ -413,6 +417,28 @@ TEST(SymmetryRealData, CopiesNearAMapFoundAreRefusedUnprobed) {
   std::printf("michael0: %lu vertex distance maps with the rule, %lu with every copy probed\n",
               maps_cached(with.log), maps_cached(without.log));
   EXPECT_LT(maps_cached(with.log), 0.8 * maps_cached(without.log));
+}
+
+// david1 refines four copies of one fold and two of another before its reflection, all above
+// the cap; copies of a map refined and rejected are refused unprobed, and the reflection found
+// is the same map.
+TEST(SymmetryRealData, CopiesOfARejectedMapAreRefusedUnprobed) {
+  const std::string path = tosca("david1");
+  ISOSYM_REQUIRE_SHARED(path);
+  const TriMesh mesh = read_mesh(path);
+  SymmetryOptions refined;
+  refined.rejected_copy_agreement = 0;
+  const LoggedDetection with = detect_logged(mesh), without = detect_logged(mesh, refined);
+  const std::string refused = "of a map refined and rejected";
+  EXPECT_GE(count(with.log, refused), 3u) << with.log;
+  EXPECT_EQ(count(without.log, refused), 0u);
+  EXPECT_EQ(with.result.refined_candidates, without.result.refined_candidates) << with.log << without.log;
+  ASSERT_EQ(with.result.symmetries.size(), 2u);
+  ASSERT_EQ(without.result.symmetries.size(), 2u);
+  EXPECT_EQ(with.result.symmetries[1].map, without.result.symmetries[1].map);
+  std::printf("david1: %lu vertex distance maps with the rule, %lu with every copy refined\n",
+              maps_cached(with.log), maps_cached(without.log));
+  EXPECT_LT(maps_cached(with.log), maps_cached(without.log));
 }
 
 // SHREC'07 human 9 is far from isometric at the arms (its arm landmarks' distortion under the
