@@ -69,6 +69,14 @@ LoggedDetection detect_logged(const TriMesh& mesh, SymmetryOptions o = {}) {
   return d;
 }
 
+// A rule that refuses copies unprobed leaves the search as long and its one map the same.
+void expect_same_search_and_reflection(const LoggedDetection& with, const LoggedDetection& without) {
+  EXPECT_EQ(with.result.refined_candidates, without.result.refined_candidates) << with.log << without.log;
+  ASSERT_EQ(with.result.symmetries.size(), 2u);
+  ASSERT_EQ(without.result.symmetries.size(), 2u);
+  EXPECT_EQ(with.result.symmetries[1].map, without.result.symmetries[1].map);
+}
+
 // How often `what` occurs in `log`.
 size_t count(const std::string& log, const std::string& what) {
   size_t n = 0;
@@ -410,18 +418,15 @@ TEST(SymmetryRealData, CopiesNearAMapFoundAreRefusedUnprobed) {
   EXPECT_GE(count(with.log, "not probed"), 10u) << with.log;
   EXPECT_EQ(count(without.log, "not probed"), 0u);
   EXPECT_EQ(count(with.log, "not probed"), count(without.log, "a copy after the probe")) << with.log << without.log;
-  EXPECT_EQ(with.result.refined_candidates, without.result.refined_candidates);
-  ASSERT_EQ(with.result.symmetries.size(), 2u);
-  ASSERT_EQ(without.result.symmetries.size(), 2u);
-  EXPECT_EQ(with.result.symmetries[1].map, without.result.symmetries[1].map);
+  expect_same_search_and_reflection(with, without);
   std::printf("michael0: %lu vertex distance maps with the rule, %lu with every copy probed\n",
               maps_cached(with.log), maps_cached(without.log));
   EXPECT_LT(maps_cached(with.log), 0.8 * maps_cached(without.log));
 }
 
-// david1 refines four copies of one fold and two of another before its reflection, all above
-// the cap; copies of a map refined and rejected are refused unprobed, and the reflection found
-// is the same map.
+// Before its reflection, david1 refines one fold four times and two other maps twice each, all
+// above the cap; the copies of a map refined and rejected are refused unprobed, and the
+// reflection found is the same map.
 TEST(SymmetryRealData, CopiesOfARejectedMapAreRefusedUnprobed) {
   const std::string path = tosca("david1");
   ISOSYM_REQUIRE_SHARED(path);
@@ -432,10 +437,7 @@ TEST(SymmetryRealData, CopiesOfARejectedMapAreRefusedUnprobed) {
   const std::string refused = "of a map refined and rejected";
   EXPECT_GE(count(with.log, refused), 3u) << with.log;
   EXPECT_EQ(count(without.log, refused), 0u);
-  EXPECT_EQ(with.result.refined_candidates, without.result.refined_candidates) << with.log << without.log;
-  ASSERT_EQ(with.result.symmetries.size(), 2u);
-  ASSERT_EQ(without.result.symmetries.size(), 2u);
-  EXPECT_EQ(with.result.symmetries[1].map, without.result.symmetries[1].map);
+  expect_same_search_and_reflection(with, without);
   std::printf("david1: %lu vertex distance maps with the rule, %lu with every copy refined\n",
               maps_cached(with.log), maps_cached(without.log));
   EXPECT_LT(maps_cached(with.log), maps_cached(without.log));
