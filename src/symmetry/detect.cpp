@@ -546,8 +546,8 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
                        [&](const Symmetry& g) { return agrees_with(imgs, g, options.copy_agreement, R); });
   };
   std::vector<size_t> refined_rejected;  // indices in `rejected` of maps refined in full
-  bool searching = true;                 // the search, not yet the completion
-  const auto refine_candidate = [&](const std::vector<int>& imgs, Symmetry& s) {
+  // `searching`: the search, where a fallback may be taken, not the completion.
+  const auto refine_candidate = [&](const std::vector<int>& imgs, Symmetry& s, bool searching) {
     if (near_any(imgs, syms, result.delta) || near_any(imgs, pool, 0.25 * result.delta) ||
         near_any(imgs, rejected, 0.25 * result.delta) || copies_any(imgs, syms) || copies_any(imgs, pool))
       return false;
@@ -629,14 +629,13 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
     for (int s : extended[m].images) imgs.push_back(fps.samples[s]);
     const int before = refined_count;
     Symmetry s;
-    if (refine_candidate(imgs, s)) {
+    if (refine_candidate(imgs, s, true)) {
       pool.push_back(std::move(s));
       rejections_in_a_row = 0;
     } else if (refined_count > before) {
       ++rejections_in_a_row;
     }
   }
-  searching = false;
   // Acceptance is relative to the best map found (poses differ in how far from isometric their
   // symmetry is), floored at accept_distortion and capped at accept_cap.
   double best = std::numeric_limits<double>::infinity();
@@ -693,7 +692,7 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
         for (size_t b = 1; b < N && completion_room(); ++b) {
           report_progress(progress, "completion", double(a * N + b) / double(N * N));
           Symmetry s;
-          if (refine_candidate(compose_on_samples(c, syms[a], syms[b]), s) &&
+          if (refine_candidate(compose_on_samples(c, syms[a], syms[b]), s, false) &&
               s.distortion_mean <= accept) {
             syms.push_back(std::move(s));
             added = true;
