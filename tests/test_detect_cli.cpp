@@ -76,7 +76,6 @@ TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
   EXPECT_EQ(p["gmds_weight_sigma_over_diameter"].get<double>(), 0.5);
   EXPECT_EQ(p["copy_agreement"].get<double>(), 0.9);
   EXPECT_EQ(p["near_copy_agreement"].get<double>(), 0.95);
-  EXPECT_EQ(p["rejected_copy_agreement"].get<double>(), 0.98);
   EXPECT_NEAR(p["near_copy_radius"].get<double>(), 2.0 * p["covering_radius"].get<double>(), 1e-9);
   EXPECT_EQ(p["zoomout"]["retry_turned_the_other_way"].get<bool>(), true);
   EXPECT_EQ(p["zoomout"]["keep_seamless_detected"].get<bool>(), true);

@@ -424,25 +424,6 @@ TEST(SymmetryRealData, CopiesNearAMapFoundAreRefusedUnprobed) {
   EXPECT_LT(maps_cached(with.log), 0.8 * maps_cached(without.log));
 }
 
-// Before its reflection, david1 refines one fold four times and two other maps twice each, all
-// above the cap; the copies of a map refined and rejected are refused unprobed, and the
-// reflection found is the same map.
-TEST(SymmetryRealData, CopiesOfARejectedMapAreRefusedUnprobed) {
-  const std::string path = tosca("david1");
-  ISOSYM_REQUIRE_SHARED(path);
-  const TriMesh mesh = read_mesh(path);
-  SymmetryOptions refined;
-  refined.rejected_copy_agreement = 0;
-  const LoggedDetection with = detect_logged(mesh), without = detect_logged(mesh, refined);
-  const std::string refused = "of a map refined and rejected";
-  EXPECT_GE(count(with.log, refused), 3u) << with.log;
-  EXPECT_EQ(count(without.log, refused), 0u);
-  expect_same_search_and_reflection(with, without);
-  std::printf("david1: %lu vertex distance maps with the rule, %lu with every copy refined\n",
-              maps_cached(with.log), maps_cached(without.log));
-  EXPECT_LT(maps_cached(with.log), maps_cached(without.log));
-}
-
 // SHREC'07 human 9 is far from isometric at the arms (its arm landmarks' distortion under the
 // left-right swap is 0.027 of the diameter). Its least distorted refined maps (0.011) swap the
 // legs and keep the rest of the body in place: piecewise, no isometry, and until the

@@ -311,10 +311,6 @@ void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
                  "refined map's at "
                  "this fraction of the samples is refused unprobed, counted as a refusal (<= 0: never)")
       ->capture_default_str();
-  cmd.add_option("--rejected-copy-agreement", options.rejected_copy_agreement,
-                 "The same refusal for copies of maps refined in full and rejected, at this fraction of the "
-                 "samples (<= 0: never)")
-      ->capture_default_str();
   cmd.add_option("--near-copy-radius", options.near_copy_radius_factor,
                  "The radius of --near-copy-agreement, in units of R")
       ->capture_default_str()

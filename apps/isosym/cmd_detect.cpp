@@ -236,7 +236,6 @@ void add_detect_commands(CLI::App& app) {
         {"copy_agreement", opts->copy_agreement},
         {"near_copy_agreement", opts->near_copy_agreement},
         {"near_copy_radius_factor", opts->near_copy_radius_factor},
-        {"rejected_copy_agreement", opts->rejected_copy_agreement},
         {"near_copy_radius", opts->near_copy_radius_factor * r.covering_radius},
         {"max_symmetries", opts->max_symmetries},
         {"max_refined", opts->max_refined},

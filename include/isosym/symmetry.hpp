@@ -156,14 +156,6 @@ struct SymmetryOptions {
   /// vertex distance maps saved; every row of eval-dataset unchanged.
   double near_copy_agreement = 0.95;
   double near_copy_radius_factor = 2.0;
-  /// The same test against maps the search refined in full and rejected (above the cap,
-  /// piecewise, or off the guide), at this stricter fraction (<= 0: never): a copy of a rejected
-  /// map is rejected too, and refining it costs a full GMDS run. A fold agrees with the
-  /// reflection on most of the body, so the bar is higher than near_copy_agreement: over the
-  /// 5k TOSCA/FAUST, SHREC'07 and cone rows, maps later kept (or the fallback's own) agreed with
-  /// a rejected one at 0.93 at most (david1's reflection with a fold), copies at 0.98-1.00
-  /// (cat2: 5 of its 7 refinements, david1: 5 of the 9 before its reflection).
-  double rejected_copy_agreement = 0.98;
   /// Coarse maps are refined best first by their mean distortion over sample pairs less a
   /// tolerance of rank_tolerance_factor × R per pair (mean_excess_distortion). Sample images
   /// snap to samples, so a true symmetry errs by about R on every pair while a near-identity

@@ -545,7 +545,6 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
     return std::any_of(set.begin(), set.end(),
                        [&](const Symmetry& g) { return agrees_with(imgs, g, options.copy_agreement, R); });
   };
-  std::vector<size_t> refined_rejected;  // indices in `rejected` of maps refined in full
   // `searching`: the search, where a fallback may be taken, not the completion.
   const auto refine_candidate = [&](const std::vector<int>& imgs, Symmetry& s, bool searching) {
     if (near_any(imgs, syms, result.delta) || near_any(imgs, pool, 0.25 * result.delta) ||
@@ -560,15 +559,6 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
     if (near_copy) {
       logf(options.log, "candidate %d: a copy (within %.1f R of a map found at %.2f of the samples), not probed",
            refined_count, options.near_copy_radius_factor, options.near_copy_agreement);
-      return false;
-    }
-    const bool rejected_copy = std::any_of(refined_rejected.begin(), refined_rejected.end(), [&](size_t k) {
-      return agrees_with(imgs, rejected[k], options.rejected_copy_agreement, near_radius);
-    });
-    if (rejected_copy) {
-      logf(options.log,
-           "candidate %d: a copy (within %.1f R of a map refined and rejected at %.2f of the samples), not probed",
-           refined_count, options.near_copy_radius_factor, options.rejected_copy_agreement);
       return false;
     }
     // Above the cap a map is rejected, and only the search's fallback (while nothing is under
@@ -612,7 +602,6 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
         better_fallback())
       fallback = s;
     if (!probe_ok || unfit || s.distortion_mean > cap || !far_from_found) {
-      if (probe_ok || built == Built::kTooDistorted) refined_rejected.push_back(rejected.size());
       rejected.push_back(std::move(s));
       return false;
     }
