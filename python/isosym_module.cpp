@@ -16,13 +16,102 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <array>
+#include <limits>
 #include <optional>
+#include <type_traits>
+#include <variant>
 
 namespace py = pybind11;
 using namespace isosym;
 
 namespace {
+
+// detect(options={...}): any SymmetryOptions field by its C++ name (the names report.json's
+// "parameters" use), so that Python reaches every option the library has.
+void set_symmetry_options(SymmetryOptions& o, const py::dict& options) {
+  using Member = std::variant<int SymmetryOptions::*, double SymmetryOptions::*, bool SymmetryOptions::*,
+                              unsigned SymmetryOptions::*>;
+  static const std::vector<std::pair<std::string, Member>> fields = {
+      {"samples", &SymmetryOptions::samples},
+      {"anchors", &SymmetryOptions::anchors},
+      {"candidates", &SymmetryOptions::candidates},
+      {"epsilon", &SymmetryOptions::epsilon},
+      {"epsilon_relative", &SymmetryOptions::epsilon_relative},
+      {"epsilon_factor", &SymmetryOptions::epsilon_factor},
+      {"epsilon_retry_factor", &SymmetryOptions::epsilon_retry_factor},
+      {"retry_accept_relative", &SymmetryOptions::retry_accept_relative},
+      {"delta_factor", &SymmetryOptions::delta_factor},
+      {"max_symmetries", &SymmetryOptions::max_symmetries},
+      {"seed", &SymmetryOptions::seed},
+      {"refine", &SymmetryOptions::refine},
+      {"gmds_iterations", &SymmetryOptions::gmds_iterations},
+      {"gmds_probe_iterations", &SymmetryOptions::gmds_probe_iterations},
+      {"gmds_settle_iterations", &SymmetryOptions::gmds_settle_iterations},
+      {"gmds_settle_tolerance", &SymmetryOptions::gmds_settle_tolerance},
+      {"gmds_settle_step_scale", &SymmetryOptions::gmds_settle_step_scale},
+      {"complete", &SymmetryOptions::complete},
+      {"reseed_factor", &SymmetryOptions::reseed_factor},
+      {"consistent_group", &SymmetryOptions::consistent_group},
+      {"histogram_bins", &SymmetryOptions::histogram_bins},
+      {"dense_neighbors", &SymmetryOptions::dense_neighbors},
+      {"gmds_weight_sigma", &SymmetryOptions::gmds_weight_sigma},
+      {"accept_distortion", &SymmetryOptions::accept_distortion},
+      {"accept_relative", &SymmetryOptions::accept_relative},
+      {"accept_cap", &SymmetryOptions::accept_cap},
+      {"accept_fallback_cap", &SymmetryOptions::accept_fallback_cap},
+      {"max_fixed_patch", &SymmetryOptions::max_fixed_patch},
+      {"isolated_image_jump", &SymmetryOptions::isolated_image_jump},
+      {"probe_factor", &SymmetryOptions::probe_factor},
+      {"max_refined", &SymmetryOptions::max_refined},
+      {"max_completion_refined", &SymmetryOptions::max_completion_refined},
+      {"max_rejections", &SymmetryOptions::max_rejections},
+      {"max_finite_order", &SymmetryOptions::max_finite_order},
+      {"copy_agreement", &SymmetryOptions::copy_agreement},
+      {"near_copy_agreement", &SymmetryOptions::near_copy_agreement},
+      {"near_copy_radius_factor", &SymmetryOptions::near_copy_radius_factor},
+      {"rank_tolerance_factor", &SymmetryOptions::rank_tolerance_factor},
+  };
+  // Counts below which the detection has nothing to work with.
+  static const std::vector<std::pair<std::string, int>> at_least = {
+      {"samples", 3}, {"anchors", 1}, {"candidates", 1}, {"max_symmetries", 1}, {"histogram_bins", 1},
+      {"dense_neighbors", 1}};
+  for (const auto& [key, value] : options) {
+    const std::string name = py::str(key);
+    const auto field = std::find_if(fields.begin(), fields.end(), [&](const auto& f) { return f.first == name; });
+    if (field == fields.end()) {
+      std::string known;
+      for (const auto& f : fields) known += (known.empty() ? "" : ", ") + f.first;
+      throw InvalidInput("detect: unknown option '" + name + "' (known: " + known + ")");
+    }
+    const py::handle v = value;
+    std::visit(
+        [&](auto member) {
+          using T = std::remove_reference_t<decltype(o.*member)>;
+          const bool ok = std::is_same_v<T, bool>     ? py::isinstance<py::bool_>(v)
+                          : std::is_same_v<T, double> ? (py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v)) &&
+                                                            !py::isinstance<py::bool_>(v)
+                                                      : py::isinstance<py::int_>(v) && !py::isinstance<py::bool_>(v);
+          if (!ok)
+            throw InvalidInput("detect: option '" + name + "' must be " +
+                               (std::is_same_v<T, bool> ? "a bool" : std::is_same_v<T, double> ? "a number" : "an int"));
+          if constexpr (std::is_same_v<T, bool> || std::is_same_v<T, double>) {
+            o.*member = v.cast<T>();
+          } else {
+            const long long x = v.cast<long long>();
+            int least = 0;
+            for (const auto& [n, l] : at_least)
+              if (n == name) least = l;
+            if (x < least || x > std::numeric_limits<int>::max())
+              throw InvalidInput("detect: option '" + name + "' must be >= " + std::to_string(least) + ", not " +
+                                 std::to_string(x));
+            o.*member = static_cast<T>(x);
+          }
+        },
+        field->second);
+  }
+}
 
 TriMesh mesh_of(const MatrixV& V, const MatrixF& F) { return TriMesh(V, F); }
 
@@ -246,7 +335,7 @@ PYBIND11_MODULE(isosym, m) {
                      int gmds_settle_iterations, int larger_copy_vertices, const std::vector<int>& regions,
                      const std::vector<int>& region_seeds, bool pair_seeds, double area_radius, int rigid_steps,
                      bool symmetrize, const std::vector<std::array<int, 2>>& pairs, bool pairs_exchange,
-                     double pairs_tolerance, bool consistent_group) {
+                     double pairs_tolerance, bool consistent_group, const py::dict& options) {
     const TriMesh mesh = mesh_of(V, F);
     MethodOptions mo;
     mo.isosym.guide.pairs = pairs;
@@ -265,6 +354,7 @@ PYBIND11_MODULE(isosym, m) {
     if (gmds_settle_iterations < 0) throw InvalidInput("detect: gmds_settle_iterations must be >= 0");
     mo.isosym.gmds_settle_iterations = gmds_settle_iterations;
     mo.isosym.consistent_group = consistent_group;
+    set_symmetry_options(mo.isosym, options);  // after the arguments above: it overrides them
     PairedRegionsOptions po;
     po.labels = regions;
     po.seeds = region_seeds;
@@ -325,7 +415,7 @@ PYBIND11_MODULE(isosym, m) {
         py::arg("rigid_steps") = RigidSymmetryOptions{}.surface_steps, py::arg("symmetrize") = false,
         py::arg("pairs") = std::vector<std::array<int, 2>>{}, py::arg("pairs_exchange") = SymmetryGuide{}.exchange,
         py::arg("pairs_tolerance") = SymmetryGuide{}.tolerance,
-        py::arg("consistent_group") = SymmetryOptions{}.consistent_group,
+        py::arg("consistent_group") = SymmetryOptions{}.consistent_group, py::arg("options") = py::dict(),
         "Finds the intrinsic symmetries and their group, as `isosym detect`: a dict with "
         "'symmetries' (identity first; kind, order, distortions / diameter, dense 'map', "
         "'local_asymmetry', the signed 'area_asymmetry' at area_radius × R: > 0 where the part is the "
@@ -345,7 +435,9 @@ PYBIND11_MODULE(isosym, m) {
         "shape's symmetric part under the group (detect --symmetrize). pairs= (landmark vertex pairs "
         "(a, b), detect --pairs) seeks only the symmetries that exchange each pair (pairs_exchange=False: "
         "send a to b) to within pairs_tolerance of the diameter; each symmetry then has 'guide_error_max' "
-        "and 'guide_error_mean' / diameter.");
+        "and 'guide_error_mean' / diameter. options= sets any field of the C++ SymmetryOptions by its name "
+        "(as in report.json's 'parameters', e.g. {'max_rejections': 6, 'near_copy_agreement': 0.9}); it "
+        "overrides the arguments above, and an unknown name or a value of the wrong type raises ValueError.");
 
   m.def("rigid_symmetry", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& map, bool orientation_reversing,
                              bool mirror_plane, int surface_steps) {

@@ -92,6 +92,20 @@ mean_settled = np.mean([s["distortion_mean"] for s in g_settled["symmetries"][1:
 mean_plain = np.mean([s["distortion_mean"] for s in g_plain["symmetries"][1:]])
 check(g_plain["group"]["name"] == "D5" and mean_settled < mean_plain,
       "settled maps less distorted: %.5f against %.5f" % (mean_settled, mean_plain))
+# options= reaches every SymmetryOptions field by name, and overrides the arguments.
+o_settled = isosym.detect(V, F, method="isosym-gmds", gmds_settle_iterations=0,
+                          options={"gmds_settle_iterations": 30})  # the default
+check(all(np.array_equal(a["map"], b["map"]) for a, b in zip(o_settled["symmetries"], g_settled["symmetries"])),
+      "options={'gmds_settle_iterations': ...} overrides the argument")
+two = isosym.detect(V, F, method="isosym-gmds", options={"max_symmetries": 2, "complete": False})
+check(len(two["symmetries"]) == 2, "options={'max_symmetries': 2} keeps 2 maps (got %d)" % len(two["symmetries"]))
+for bad, says in [({"nope": 1}, "nope"), ({"samples": "x"}, "must be an int"), ({"samples": 1}, ">= 3"),
+                  ({"refine": 1}, "must be a bool"), ({"accept_cap": "0.1"}, "must be a number")]:
+    try:
+        isosym.detect(V, F, options=bad)
+        check(False, "bad options %s rejected" % bad)
+    except ValueError as e:
+        check(says in str(e), "bad options %s rejected: %s" % (bad, e))
 try:
     isosym.detect(V, F, gmds_settle_iterations=-1)
     check(False, "negative gmds_settle_iterations rejected")
