@@ -28,8 +28,8 @@ using namespace isosym;
 
 namespace {
 
-// detect(options={...}): any SymmetryOptions field by its C++ name (the names report.json's
-// "parameters" use), so that Python reaches every option the library has.
+// detect(options={...}): any SymmetryOptions field by its C++ name (most of them as report.json's
+// "parameters" name them), so that Python reaches every option the library has.
 void set_symmetry_options(SymmetryOptions& o, const py::dict& options) {
   using Member = std::variant<int SymmetryOptions::*, double SymmetryOptions::*, bool SymmetryOptions::*,
                               unsigned SymmetryOptions::*>;
@@ -436,7 +436,7 @@ PYBIND11_MODULE(isosym, m) {
         "(a, b), detect --pairs) seeks only the symmetries that exchange each pair (pairs_exchange=False: "
         "send a to b) to within pairs_tolerance of the diameter; each symmetry then has 'guide_error_max' "
         "and 'guide_error_mean' / diameter. options= sets any field of the C++ SymmetryOptions by its name "
-        "(as in report.json's 'parameters', e.g. {'max_rejections': 6, 'near_copy_agreement': 0.9}); it "
+        "(most as report.json's 'parameters' name them, e.g. {'max_rejections': 6, 'near_copy_agreement': 0.9}); it "
         "overrides the arguments above, and an unknown name or a value of the wrong type raises ValueError.");
 
   m.def("rigid_symmetry", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& map, bool orientation_reversing,

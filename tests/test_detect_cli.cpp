@@ -171,6 +171,31 @@ TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
   EXPECT_TRUE(r["warnings"].is_array() && r["warnings"].empty()) << r["warnings"];
 }
 
+// The search's budgets reach the detection (the pentapus's ten maps need more than one
+// refinement) and the report, and a budget of no rejections is refused.
+TEST(DetectCli, SearchBudgetFlags) {
+  if (std::string(ISOSYM_CLI_PATH).empty()) GTEST_SKIP() << "CLI not built";
+  TempDir dir;
+  const GeneratedShape shape = make_shape("pentapus");
+  const std::string off = dir.file("p.off");
+  write_mesh(off, shape.V, shape.F);
+  const CliRun run = run_cli("detect " + off + " --out " + dir.file("d") + " -q --method isosym-gmds --max-refined 1 " +
+                                 "--max-completion-refined 0 --max-rejections 3 --gmds-probe-iterations 4",
+                             dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  const nlohmann::json r = nlohmann::json::parse(iotest::read_raw(dir.file("d/report.json")));
+  const nlohmann::json& p = r["parameters"];
+  EXPECT_EQ(p["max_refined"].get<int>(), 1);
+  EXPECT_EQ(p["max_completion_refined"].get<int>(), 0);
+  EXPECT_EQ(p["max_rejections"].get<int>(), 3);
+  EXPECT_EQ(p["gmds_probe_iterations"].get<int>(), 4);
+  EXPECT_EQ(r["refined_candidates"].get<int>(), 1);
+  EXPECT_EQ(r["symmetries"].size(), 2u);  // the identity and the one map refined
+  const CliRun none = run_cli("detect " + off + " --out " + dir.file("d2") + " -q --max-rejections 0", dir);
+  EXPECT_NE(none.code, 0);
+  EXPECT_NE(none.err.find("--max-rejections"), std::string::npos) << none.err;
+}
+
 TEST(DetectCli, RequireSymmetryAndBadInput) {
   if (std::string(ISOSYM_CLI_PATH).empty()) GTEST_SKIP() << "CLI not built";
   TempDir dir;

@@ -323,6 +323,22 @@ void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
                  "GMDS steps per refined candidate (the first 6 of them a probe)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd.add_option("--gmds-probe-iterations", options.gmds_probe_iterations,
+                 "GMDS steps of the probe, after which a candidate above --probe-factor x --accept-cap is dropped")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd.add_option("--max-refined", options.max_refined,
+                 "At most this many coarse candidates of the search go through GMDS (refused copies count)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd.add_option("--max-completion-refined", options.max_completion_refined,
+                 "At most this many compositions refined by the group completion")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd.add_option("--max-rejections", options.max_rejections,
+                 "The search stops after this many candidates in a row are rejected or refused")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd.add_option("--reseed-factor", options.reseed_factor,
                  "A kept map more distorted than this many times the median kept map is re-seeded from the "
                  "composition of two at or under the median, and kept if less distorted (0 = never)")
