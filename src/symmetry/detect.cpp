@@ -70,9 +70,23 @@ std::vector<int> dense_map_at(const MatrixXfR& sample_maps, const MatrixXfR& I, 
   const int M = static_cast<int>(sample_maps.rows()), n = static_cast<int>(sample_maps.cols());
   const int count = static_cast<int>(vertices.size());
   K = std::min(K, M);
-  std::vector<std::vector<std::pair<float, int>>> sorted(M);
+  // Only the image maps of samples nearest to some vertex asked for are searched, hence sorted
+  // (orientation repair asks for small regions, a few samples each).
+  std::vector<char> searched(M, 0);
+  {
+    std::vector<int> nearest(count, 0);
 #pragma omp parallel for schedule(static)
+    for (int q = 0; q < count; ++q) {
+      const int v = vertices[q];
+      for (int i = 1; i < M; ++i)  // the least (distance, index), as the partial sort below
+        if (sample_maps(i, v) < sample_maps(nearest[q], v)) nearest[q] = i;
+    }
+    for (int i : nearest) searched[i] = 1;
+  }
+  std::vector<std::vector<std::pair<float, int>>> sorted(M);
+#pragma omp parallel for schedule(dynamic, 4)
   for (int i = 0; i < M; ++i) {
+    if (!searched[i]) continue;
     sorted[i].resize(n);
     for (int w = 0; w < n; ++w) sorted[i][w] = {I(i, w), w};
     std::sort(sorted[i].begin(), sorted[i].end());
