@@ -76,7 +76,7 @@ void set_symmetry_options(SymmetryOptions& o, const py::dict& options) {
   // Counts below which the detection has nothing to work with.
   static const std::vector<std::pair<std::string, int>> at_least = {
       {"samples", 3}, {"anchors", 1}, {"candidates", 1}, {"max_symmetries", 1}, {"histogram_bins", 1},
-      {"dense_neighbors", 1}};
+      {"dense_neighbors", 1}, {"max_rejections", 1}};
   for (const auto& [key, value] : options) {
     const std::string name = py::str(key);
     const auto field = std::find_if(fields.begin(), fields.end(), [&](const auto& f) { return f.first == name; });
@@ -196,13 +196,14 @@ struct PartialRun {
 // solve(start) gives the points from the chosen start (its solver, solve_options and result).
 template <typename Solve>
 PartialRun run_partial(const TriMesh& mesh, int symmetry, int starts, int simplify_above, int simplified_vertices,
-                       const PartialOptions& solve_options, Solve solve) {
-  py::gil_scoped_release release;
+                       const py::dict& detect_options, const PartialOptions& solve_options, Solve solve) {
   PartialStartOptions so;
   so.symmetry = symmetry;
   so.starts = starts;
   so.simplify_above = simplify_above;
   so.simplified_vertices = simplified_vertices;
+  set_symmetry_options(so.detect, detect_options);  // over partial_start_options()
+  py::gil_scoped_release release;
   const PartialStart start = start_partial_symmetry(mesh, so, {}, solve_options);
   if (!start.solver) throw InvalidInput("partial: no full-symmetry candidate besides the identity");
   PartialRun run;
@@ -568,11 +569,12 @@ PYBIND11_MODULE(isosym, m) {
         "(V, F, new_to_old), so ground truth transfers to the cut mesh.");
 
   m.def("partial", [](const MatrixV& V, const MatrixF& F, double partiality, double eta, int symmetry, int starts,
-                      int simplify_above, int simplified_vertices) {
+                      int simplify_above, int simplified_vertices, const py::dict& detect_options) {
     PartialOptions po;
     po.partiality = partiality;
     po.eta = eta;
-    const PartialRun run = run_partial(mesh_of(V, F), symmetry, starts, simplify_above, simplified_vertices, po,
+    const PartialRun run = run_partial(mesh_of(V, F), symmetry, starts, simplify_above, simplified_vertices,
+                                       detect_options, po,
                                        [&](const PartialStart& start) {
                                          PartialSweepPoint p;
                                          p.partiality = partiality;
@@ -586,19 +588,22 @@ PYBIND11_MODULE(isosym, m) {
         py::arg("eta") = PartialOptions{}.eta, py::arg("symmetry") = -1,
         py::arg("starts") = PartialStartOptions{}.starts,
         py::arg("simplify_above") = MethodOptions{}.simplify_above,
-        py::arg("simplified_vertices") = MethodOptions{}.simplified_vertices,
+        py::arg("simplified_vertices") = MethodOptions{}.simplified_vertices, py::arg("detect_options") = py::dict(),
         "Partial intrinsic symmetry, as `isosym partial`: the full candidate `symmetry` (default: of the "
         "`starts` least distorted, the one whose part has the least objective) starts the alternating minimisation; a dict with 'membership' (u per "
         "vertex), 'map' (-1 outside the part), 'area_fraction', 'boundary_length_relative', "
         "distortions / diameter (the part's and the full map's), 'tolerance', 'objective', "
         "'detected_on_vertices' (a mesh above simplify_above vertices is solved on a simplified copy of "
-        "simplified_vertices and the results carried back; 0: solved on the mesh itself).");
+        "simplified_vertices and the results carried back; 0: solved on the mesh itself). detect_options= sets "
+        "fields of the candidates' detection as detect(options=) does, over partial's own defaults "
+        "(accept_cap 0.05, max_rejections 4, no settling).");
 
   m.def("partial_sweep", [](const MatrixV& V, const MatrixF& F, const std::vector<double>& partialities,
                             const std::vector<double>& etas, int symmetry, int starts, int simplify_above,
-                            int simplified_vertices) {
+                            int simplified_vertices, const py::dict& detect_options) {
     if (partialities.empty() || etas.empty()) throw InvalidInput("partial_sweep: empty partialities or etas");
-    const PartialRun run = run_partial(mesh_of(V, F), symmetry, starts, simplify_above, simplified_vertices, {},
+    const PartialRun run = run_partial(mesh_of(V, F), symmetry, starts, simplify_above, simplified_vertices,
+                                       detect_options, {},
                                        [&](const PartialStart& start) {
                                          return partial_symmetry_sweep(*start.solver, partialities, etas,
                                                                        start.solve_options);
@@ -616,10 +621,11 @@ PYBIND11_MODULE(isosym, m) {
         py::arg("etas") = std::vector<double>{0, 0.02, 0.1, 0.5}, py::arg("symmetry") = -1,
         py::arg("starts") = PartialStartOptions{}.starts,
         py::arg("simplify_above") = MethodOptions{}.simplify_above,
-        py::arg("simplified_vertices") = MethodOptions{}.simplified_vertices,
+        py::arg("simplified_vertices") = MethodOptions{}.simplified_vertices, py::arg("detect_options") = py::dict(),
         "The (λ0, η) sweep, as `isosym partial --sweep` (same default grids): one detection and solver, "
         "one partial() dict per pair (partialities outer, etas inner) with 'partiality', 'eta' and "
-        "'pareto' (no other point drops less area with a lower mean distortion of the part).");
+        "'pareto' (no other point drops less area with a lower mean distortion of the part); "
+        "detect_options= as in partial().");
 
   m.def("map_seam_edges", [](const MatrixV& V, const MatrixF& F, const std::vector<int>& map, double jump) {
     return map_seam_edges(mesh_of(V, F), map, jump);

@@ -348,6 +348,15 @@ try:
     check(False, "starts=0 rejected")
 except ValueError as err:
     check("starts" in str(err), "starts=0 raises ValueError: %s" % err)
+# The candidates' detection takes options too, over partial's own defaults (max_rejections 4).
+p4 = isosym.partial(Vc, Fc, detect_options={"max_rejections": 4})
+check(np.array_equal(p4["membership"], p["membership"]), "partial(detect_options=) at partial's default is partial()")
+for bad, says in [({"nope": 1}, "nope"), ({"max_rejections": 0.5}, "must be an int")]:
+    try:
+        isosym.partial(Vc, Fc, detect_options=bad)
+        check(False, "bad detect_options %s rejected" % bad)
+    except ValueError as err:
+        check(says in str(err), "bad detect_options %s rejected: %s" % (bad, err))
 # Forced onto a simplified copy: the results still come on the mesh given.
 q = isosym.partial(Vc, Fc, simplify_above=1000, simplified_vertices=2000)
 check(1500 < q["detected_on_vertices"] < 2500, "partial: solved on a copy of %d vertices" % q["detected_on_vertices"])
