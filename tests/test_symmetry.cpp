@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numeric>
 #include <set>
 #include <sstream>
 #include <string>
@@ -261,6 +262,25 @@ TEST(Symmetry, LocalAsymmetryIsZeroForTheIdentityAndChecksSizes) {
   EXPECT_THROW(local_asymmetry(S, S.topRows(3), identity), InvalidInput);
   EXPECT_THROW(local_asymmetry(S, S, {0, 1, 2}), InvalidInput);
   EXPECT_THROW(local_asymmetry(S, S, {0, 1, 2, 3, 4, 6}), InvalidInput);
+}
+
+// The identity's images (image maps = sample maps) give back every vertex, in full and for a
+// subset; maps of other sizes and vertices out of range are refused.
+TEST(Symmetry, DenseMapOfTheIdentityIsTheIdentityAndChecksSizes) {
+  // Distances on a line: vertex w at position w, samples at 0, 3 and 7.
+  const int n = 9;
+  MatrixXfR S(3, n);
+  const int at[3] = {0, 3, 7};
+  for (int i = 0; i < 3; ++i)
+    for (int w = 0; w < n; ++w) S(i, w) = static_cast<float>(std::abs(w - at[i]));
+  std::vector<int> identity(n);
+  std::iota(identity.begin(), identity.end(), 0);
+  EXPECT_EQ(dense_map(S, S, 3, 0.5), identity);
+  EXPECT_EQ(dense_map_at(S, S, 2, 0.5, {8, 1, 5}), (std::vector<int>{8, 1, 5}));
+  EXPECT_TRUE(dense_map_at(S, S, 2, 0.5, {}).empty());
+  EXPECT_THROW(dense_map(S, S.topRows(2), 3, 0.5), InvalidInput);
+  EXPECT_THROW(dense_map_at(S, S, 3, 0.5, {0, n}), InvalidInput);
+  EXPECT_THROW(dense_map_at(MatrixXfR(0, n), MatrixXfR(0, n), 3, 0.5, {0}), InvalidInput);
 }
 
 TEST(Symmetry, TorusIsContinuous) {

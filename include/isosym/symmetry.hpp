@@ -282,6 +282,8 @@ MatrixXfR image_maps(DistanceMapCache& cache, const std::vector<SurfacePoint>& i
 std::vector<int> dense_map(const MatrixXfR& sample_maps, const MatrixXfR& image_maps, int K,
                            double margin);
 /// The same for the listed vertices only: entry q is the image of vertices[q].
+/// \throws InvalidInput when image_maps is not the size of sample_maps, there are no samples,
+/// or a vertex is out of range.
 std::vector<int> dense_map_at(const MatrixXfR& sample_maps, const MatrixXfR& image_maps, int K,
                               double margin, const std::vector<int>& vertices);
 

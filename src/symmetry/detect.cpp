@@ -17,6 +17,7 @@
 #include <cmath>
 #include <numeric>
 #include <optional>
+#include <string>
 
 namespace isosym {
 namespace {
@@ -69,6 +70,12 @@ std::vector<int> dense_map_at(const MatrixXfR& sample_maps, const MatrixXfR& I, 
                               const std::vector<int>& vertices) {
   const int M = static_cast<int>(sample_maps.rows()), n = static_cast<int>(sample_maps.cols());
   const int count = static_cast<int>(vertices.size());
+  if (M == 0 && count > 0) throw InvalidInput("dense map: no sample maps");
+  if (I.rows() != M || I.cols() != n)
+    throw InvalidInput("dense map: " + std::to_string(I.rows()) + " by " + std::to_string(I.cols()) +
+                       " image maps for " + std::to_string(M) + " by " + std::to_string(n) + " sample maps");
+  for (int v : vertices)
+    if (v < 0 || v >= n) throw InvalidInput("dense map: vertex " + std::to_string(v) + " out of range");
   K = std::min(K, M);
   // Only the image maps of samples nearest to some vertex asked for are searched, hence sorted
   // (orientation repair asks for small regions, a few samples each).
