@@ -60,6 +60,20 @@ MatrixXfR image_maps(DistanceMapCache& cache, const std::vector<SurfacePoint>& i
 // to the samples x_i, in least squares over v's K nearest samples (local, so bending far away
 // does not bias it). Candidates lie in the annulus around g(x_i0) (i0 = v's nearest sample)
 // at radius d(v, x_i0) ± margin, found by binary search in the sorted image map.
+namespace {
+// Sample and image maps of one size (M by #V, M > 0), and every listed vertex in [0, #V).
+void check_maps_and_vertices(const char* who, const MatrixXfR& sample_maps, const MatrixXfR& image_maps,
+                             const std::vector<int>& vertices, const char* what) {
+  const Eigen::Index M = sample_maps.rows(), n = sample_maps.cols();
+  if (M == 0 || image_maps.rows() != M || image_maps.cols() != n)
+    throw InvalidInput(std::string(who) + ": " + std::to_string(M) + " by " + std::to_string(n) + " sample maps, " +
+                       std::to_string(image_maps.rows()) + " by " + std::to_string(image_maps.cols()) +
+                       " image maps");
+  for (int v : vertices)
+    if (v < 0 || v >= n) throw InvalidInput(std::string(who) + ": " + what + " " + std::to_string(v) + " out of range");
+}
+}  // namespace
+
 std::vector<int> dense_map(const MatrixXfR& sample_maps, const MatrixXfR& I, int K, double margin) {
   std::vector<int> all(sample_maps.cols());
   std::iota(all.begin(), all.end(), 0);
@@ -70,12 +84,7 @@ std::vector<int> dense_map_at(const MatrixXfR& sample_maps, const MatrixXfR& I, 
                               const std::vector<int>& vertices) {
   const int M = static_cast<int>(sample_maps.rows()), n = static_cast<int>(sample_maps.cols());
   const int count = static_cast<int>(vertices.size());
-  if (M == 0 && count > 0) throw InvalidInput("dense map: no sample maps");
-  if (I.rows() != M || I.cols() != n)
-    throw InvalidInput("dense map: " + std::to_string(I.rows()) + " by " + std::to_string(I.cols()) +
-                       " image maps for " + std::to_string(M) + " by " + std::to_string(n) + " sample maps");
-  for (int v : vertices)
-    if (v < 0 || v >= n) throw InvalidInput("dense map: vertex " + std::to_string(v) + " out of range");
+  if (count > 0) check_maps_and_vertices("dense map", sample_maps, I, vertices, "vertex");
   K = std::min(K, M);
   // Only the image maps of samples nearest to some vertex asked for are searched, hence sorted
   // (orientation repair asks for small regions, a few samples each).
@@ -831,12 +840,10 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
 Eigen::VectorXd local_asymmetry(const MatrixXfR& sample_maps, const MatrixXfR& image_maps,
                                 const std::vector<int>& map, double* global) {
   const Eigen::Index M = sample_maps.rows(), n = sample_maps.cols();
-  if (image_maps.rows() != M || image_maps.cols() != n || static_cast<Eigen::Index>(map.size()) != n || M == 0)
-    throw InvalidInput("local_asymmetry: " + std::to_string(M) + " by " + std::to_string(n) + " sample maps, " +
-                       std::to_string(image_maps.rows()) + " by " + std::to_string(image_maps.cols()) +
-                       " image maps, " + std::to_string(map.size()) + " images");
-  for (int g : map)
-    if (g < 0 || g >= n) throw InvalidInput("local_asymmetry: image " + std::to_string(g) + " out of range");
+  if (static_cast<Eigen::Index>(map.size()) != n)
+    throw InvalidInput("local_asymmetry: " + std::to_string(map.size()) + " images for " + std::to_string(n) +
+                       " vertices");
+  check_maps_and_vertices("local_asymmetry", sample_maps, image_maps, map, "image");
   Eigen::VectorXd a(n);
   double worst = 0;
 #pragma omp parallel for schedule(static) reduction(max : worst)
