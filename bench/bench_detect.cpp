@@ -12,6 +12,9 @@
 // ratio to the default detection of the same shape timed in the same process.
 // `detect_guided/pairs:N` runs the default detection guided by N of the shape's ground-truth
 // pairs (every 1000th; detect --pairs), beside `pairs:0`, unguided, in the same process.
+// `dense_map/bucketed` times one dense map of the detected reflection (the library's bucket
+// index of the annulus, SIMD residuals), `dense_map/sorted_reference` the same by the earlier
+// sort-and-binary-search version kept here as the baseline; `same_images` is their agreement.
 // Run: ./build/bench_detect [--shape michael0] [--benchmark_filter=subdivided]
 #include "isosym/baselines.hpp"
 #include "isosym/eval.hpp"
@@ -20,9 +23,11 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -175,6 +180,81 @@ void BM_Asymmetry(benchmark::State& state, const std::string& measure) {
   state.SetLabel(g_shape + ", " + std::to_string(r.symmetries.size()) + " symmetries");
 }
 
+// The dense map as it was searched before (up to commit 15ffa4f): each searched image
+// map sorted, the annulus found by binary search, residuals summed over the K nearest samples
+// in order of nearness with an early exit. The baseline for `dense_map/*`, same results.
+std::vector<int> dense_map_sorted_reference(const MatrixXfR& S, const MatrixXfR& I, int K, double margin) {
+  const int M = static_cast<int>(S.rows()), n = static_cast<int>(S.cols());
+  K = std::min(K, M);
+  std::vector<std::vector<std::pair<float, int>>> sorted(M);
+#pragma omp parallel for schedule(dynamic, 4)
+  for (int i = 0; i < M; ++i) {
+    sorted[i].resize(n);
+    for (int w = 0; w < n; ++w) sorted[i][w] = {I(i, w), w};
+    std::sort(sorted[i].begin(), sorted[i].end());
+  }
+  std::vector<float> by_vertex(static_cast<size_t>(n) * M);
+  for (int w = 0; w < n; ++w)
+    for (int i = 0; i < M; ++i) by_vertex[static_cast<size_t>(w) * M + i] = I(i, w);
+  std::vector<int> map(n, 0);
+#pragma omp parallel
+  {
+    std::vector<std::pair<float, int>> near(M);
+#pragma omp for schedule(dynamic, 64)
+    for (int v = 0; v < n; ++v) {
+      for (int i = 0; i < M; ++i) near[i] = {S(i, v), i};
+      std::partial_sort(near.begin(), near.begin() + K, near.end());
+      const int i0 = near[0].second;
+      double best = std::numeric_limits<double>::infinity();
+      for (double widen = 1; best == std::numeric_limits<double>::infinity() && widen < 1e3; widen *= 2) {
+        const float lo = near[0].first - float(margin * widen), hi = near[0].first + float(margin * widen);
+        for (auto it = std::lower_bound(sorted[i0].begin(), sorted[i0].end(), std::make_pair(lo, -1));
+             it != sorted[i0].end() && it->first <= hi; ++it) {
+          const float* at_w = by_vertex.data() + static_cast<size_t>(it->second) * M;
+          double e = 0;
+          for (int k = 0; k < K && e < best; ++k) {
+            const double r = near[k].first - at_w[near[k].second];
+            e += r * r;
+          }
+          if (e < best) {
+            best = e;
+            map[v] = it->second;
+          }
+        }
+      }
+    }
+  }
+  return map;
+}
+
+// One dense map of the detected reflection from its sample images (all M samples, margin R/2
+// as in the detection), by the library and by the reference above.
+void BM_DenseMap(benchmark::State& state, bool reference) {
+  const Detected& d = detected();
+  const SymmetryResult& r = d.result;
+  if (r.symmetries.size() < 2 || r.sample_maps.rows() == 0) {
+    state.SkipWithError("no symmetry detected");
+    return;
+  }
+  const GeodesicSolver solver(loaded().mesh);
+  std::vector<int> images;
+  for (int x : r.samples) images.push_back(r.symmetries[1].map[x]);
+  const MatrixXfR I = solver.distance_matrix(images);
+  const int M = static_cast<int>(r.samples.size());
+  const double margin = 0.5 * r.covering_radius;
+  std::vector<int> map;
+  for (auto _ : state) {
+    map = reference ? dense_map_sorted_reference(r.sample_maps, I, M, margin) : dense_map(r.sample_maps, I, M, margin);
+    benchmark::DoNotOptimize(map.data());
+  }
+  const std::vector<int> other =
+      reference ? dense_map(r.sample_maps, I, M, margin) : dense_map_sorted_reference(r.sample_maps, I, M, margin);
+  int same = 0;
+  for (size_t v = 0; v < map.size(); ++v) same += map[v] == other[v];
+  state.counters["same_images"] = double(same) / static_cast<double>(map.size());
+  state.SetLabel(g_shape + ", M = " + std::to_string(M));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -213,6 +293,9 @@ int main(int argc, char** argv) {
   for (const std::string measure : {"area", "rigid", "rigid_without_surface_distance", "rigid_at_vertices", "mend_strays",
                                    "fixed_curve"})
     benchmark::RegisterBenchmark(("asymmetry/" + measure).c_str(), BM_Asymmetry, measure)
+        ->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
+  for (const bool reference : {true, false})
+    benchmark::RegisterBenchmark(reference ? "dense_map/sorted_reference" : "dense_map/bucketed", BM_DenseMap, reference)
         ->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

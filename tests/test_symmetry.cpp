@@ -283,6 +283,58 @@ TEST(Symmetry, DenseMapOfTheIdentityIsTheIdentityAndChecksSizes) {
   EXPECT_THROW(dense_map_at(MatrixXfR(0, n), MatrixXfR(0, n), 3, 0.5, {0}), InvalidInput);
 }
 
+TEST(Symmetry, DenseMapIsTheLeastSquaresFitInTheAnnulus) {
+  // Against an exhaustive search written out here: for every vertex v, the candidates are the
+  // vertices w with |d(g(x_i0), w) - d(v, x_i0)| <= margin (i0 = v's nearest sample; the
+  // margin doubled while none is), and the image is one of least residual over v's K nearest
+  // samples. The image maps are those of a pentapus rotation, one sample image nudged.
+  const GeneratedShape shape = make_pentapus();
+  const TriMesh mesh(shape.V, shape.F);
+  const GeodesicSolver solver(mesh);
+  const FarthestPointSamples fps = farthest_point_samples(solver, 24);
+  const SymmetryResult r = detect_symmetries(mesh);
+  ASSERT_GE(r.symmetries.size(), 2u);
+  std::vector<int> images;
+  for (int x : fps.samples) images.push_back(r.symmetries[1].map[x]);
+  images[3] = mesh.vertex_neighbors()[mesh.vv_offsets()[images[3]]];
+  const MatrixXfR I = solver.distance_matrix(images);
+  const int n = mesh.num_vertices(), M = static_cast<int>(fps.samples.size());
+  std::vector<int> all(n);
+  std::iota(all.begin(), all.end(), 0);
+  const double R = fps.covering_radius;
+  for (const int K : {M, 5}) {
+    for (const double margin : {0.5 * R, 0.001 * R, std::numeric_limits<double>::infinity()}) {
+      SCOPED_TRACE("K " + std::to_string(K) + ", margin " + std::to_string(margin / R) + " R");
+      const std::vector<int> map = dense_map_at(fps.maps, I, K, margin, all);
+      ASSERT_EQ(static_cast<int>(map.size()), n);
+      int widened = 0;
+      for (int v = 0; v < n; ++v) {
+        std::vector<std::pair<float, int>> near;
+        for (int i = 0; i < M; ++i) near.push_back({fps.maps(i, v), i});
+        std::sort(near.begin(), near.end());
+        const int i0 = near[0].second;
+        const auto residual = [&](int w) {
+          double e = 0;
+          for (int k = 0; k < K; ++k) e += std::pow(double(near[k].first) - double(I(near[k].second, w)), 2);
+          return e;
+        };
+        double least = std::numeric_limits<double>::infinity(), reach = margin;
+        for (; least == std::numeric_limits<double>::infinity(); reach *= 2) {
+          for (int w = 0; w < n; ++w)
+            if (std::abs(double(I(i0, w)) - near[0].first) <= reach * (1 + 1e-6)) least = std::min(least, residual(w));
+        }
+        reach /= 2;
+        widened += reach > margin;
+        ASSERT_LE(std::abs(double(I(i0, map[v])) - near[0].first), reach * (1 + 1e-6) + 1e-6) << "vertex " << v;
+        ASSERT_LE(residual(map[v]), least * (1 + 1e-9) + 1e-12) << "vertex " << v;
+      }
+      if (margin < 0.1 * R) {
+        EXPECT_GT(widened, 0);  // the narrow annulus was empty somewhere
+      }
+    }
+  }
+}
+
 TEST(Symmetry, TorusIsContinuous) {
   const GeneratedShape shape = make_torus();
   const TriMesh mesh(shape.V, shape.F);

@@ -59,7 +59,7 @@ MatrixXfR image_maps(DistanceMapCache& cache, const std::vector<SurfacePoint>& i
 // SPEC §5: g(v) is the vertex whose distances to the images g(x_i) best match v's distances
 // to the samples x_i, in least squares over v's K nearest samples (local, so bending far away
 // does not bias it). Candidates lie in the annulus around g(x_i0) (i0 = v's nearest sample)
-// at radius d(v, x_i0) ± margin, found by binary search in the sorted image map.
+// at radius d(v, x_i0) ± margin (widened while empty), from a bucket index of the image map.
 namespace {
 // Sample and image maps of one size (M by #V, M > 0), and every listed vertex in [0, #V).
 void check_maps_and_vertices(const char* who, const MatrixXfR& sample_maps, const MatrixXfR& image_maps,
@@ -86,29 +86,44 @@ std::vector<int> dense_map_at(const MatrixXfR& sample_maps, const MatrixXfR& I, 
   const int count = static_cast<int>(vertices.size());
   if (count > 0) check_maps_and_vertices("dense map", sample_maps, I, vertices, "vertex");
   K = std::min(K, M);
-  // Only the image maps of samples nearest to some vertex asked for are searched, hence sorted
-  // (orientation repair asks for small regions, a few samples each).
-  std::vector<char> searched(M, 0);
-  {
-    std::vector<int> nearest(count, 0);
+  // Each vertex's nearest sample x_i0: the least (distance, index).
+  std::vector<int> nearest(count, 0);
 #pragma omp parallel for schedule(static)
-    for (int q = 0; q < count; ++q) {
-      const int v = vertices[q];
-      for (int i = 1; i < M; ++i)  // the least (distance, index), as the partial sort below
-        if (sample_maps(i, v) < sample_maps(nearest[q], v)) nearest[q] = i;
-    }
-    for (int i : nearest) searched[i] = 1;
+  for (int q = 0; q < count; ++q) {
+    const int v = vertices[q];
+    for (int i = 1; i < M; ++i)
+      if (sample_maps(i, v) < sample_maps(nearest[q], v)) nearest[q] = i;
   }
-  std::vector<std::vector<std::pair<float, int>>> sorted(M);
+  // The annulus around g(x_i0) is found in a bucket index of d(g(x_i0), ·), buckets one margin
+  // wide, built only for the samples some vertex asked for is nearest to (orientation repair
+  // asks for small regions, a few samples each, and with no margin needs none).
+  const bool bounded = std::isfinite(margin);
+  float top = 0;
+  if (bounded)
+    for (Eigen::Index k = 0; k < I.size(); ++k)
+      if (std::isfinite(I.data()[k])) top = std::max(top, I.data()[k]);
+  const double width = std::max(margin, top / 4096.0 + 1e-30);
+  const int buckets = bounded ? static_cast<int>(top / width) + 2 : 1;
+  const auto bucket_of = [&](float d) {
+    return d >= 0 && d <= top ? std::min(buckets - 1, static_cast<int>(d / width)) : buckets - 1;
+  };
+  std::vector<char> searched(M, 0);
+  if (bounded)
+    for (int i : nearest) searched[i] = 1;
+  std::vector<std::vector<int>> bucket_start(M), bucketed(M);  // per image map: CSR by bucket
 #pragma omp parallel for schedule(dynamic, 4)
   for (int i = 0; i < M; ++i) {
     if (!searched[i]) continue;
-    sorted[i].resize(n);
-    for (int w = 0; w < n; ++w) sorted[i][w] = {I(i, w), w};
-    std::sort(sorted[i].begin(), sorted[i].end());
+    std::vector<int>& start = bucket_start[i];
+    start.assign(buckets + 1, 0);
+    for (int w = 0; w < n; ++w) ++start[bucket_of(I(i, w)) + 1];
+    for (int b = 0; b < buckets; ++b) start[b + 1] += start[b];
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    bucketed[i].resize(n);
+    for (int w = 0; w < n; ++w) bucketed[i][fill[bucket_of(I(i, w))]++] = w;
   }
-  // The image maps by vertex (n by M): the inner loop reads all M distances of one candidate,
-  // contiguous here, strided by n in I.
+  // The image maps by vertex (n by M): a candidate's M distances are contiguous here, strided
+  // by n in I.
   std::vector<float> by_vertex(static_cast<size_t>(n) * M);
 #pragma omp parallel for schedule(static)
   for (int w = 0; w < n; ++w)
@@ -116,32 +131,61 @@ std::vector<int> dense_map_at(const MatrixXfR& sample_maps, const MatrixXfR& I, 
   std::vector<int> map(count, 0);
 #pragma omp parallel
   {
+    std::vector<float> target(M);
     std::vector<std::pair<float, int>> near(M);
+    std::vector<int> fit;  // the K nearest samples, when K < M
 #pragma omp for schedule(dynamic, 64)
     for (int q = 0; q < count; ++q) {
       const int v = vertices[q];
-      for (int i = 0; i < M; ++i) near[i] = {sample_maps(i, v), i};
-      std::partial_sort(near.begin(), near.begin() + K, near.end());
-      const int i0 = near[0].second;
-      const float d0 = near[0].first;
+      for (int i = 0; i < M; ++i) target[i] = sample_maps(i, v);
+      if (K < M) {
+        for (int i = 0; i < M; ++i) near[i] = {target[i], i};
+        std::nth_element(near.begin(), near.begin() + (K - 1), near.end());
+        fit.resize(K);
+        for (int k = 0; k < K; ++k) fit[k] = near[k].second;
+      }
+      const int i0 = nearest[q];
+      const float d0 = target[i0];
+      // The least (residual, d(g(x_i0), w), w): independent of the order candidates come in.
       double best = std::numeric_limits<double>::infinity();
-      for (double widen = 1; best == std::numeric_limits<double>::infinity() && widen < 1e3; widen *= 2) {
-        const float lo = d0 - float(margin * widen), hi = d0 + float(margin * widen);
-        auto it = std::lower_bound(sorted[i0].begin(), sorted[i0].end(), std::make_pair(lo, -1));
-        for (; it != sorted[i0].end() && it->first <= hi; ++it) {
-          const int w = it->second;
-          const float* at_w = by_vertex.data() + static_cast<size_t>(w) * M;
-          double e = 0;
-          for (int k = 0; k < K && e < best; ++k) {
-            const double r = near[k].first - at_w[near[k].second];
+      std::pair<float, int> holder{0.0f, -1};
+      const auto consider = [&](int w) {
+        const float* at_w = by_vertex.data() + static_cast<size_t>(w) * M;
+        const float* t = target.data();
+        double e = 0;
+        if (K == M) {
+#pragma omp simd reduction(+ : e)
+          for (int k = 0; k < M; ++k) {
+            const double r = t[k] - at_w[k];
             e += r * r;
           }
-          if (e < best) {
-            best = e;
-            map[q] = w;
+        } else {
+          for (int k = 0; k < K && e <= best; ++k) {
+            const double r = t[fit[k]] - at_w[fit[k]];
+            e += r * r;
           }
         }
+        const std::pair<float, int> key{at_w[i0], w};
+        if (e < best || (e == best && key < holder)) {
+          best = e;
+          holder = key;
+        }
+      };
+      if (!bounded || !std::isfinite(d0)) {
+        for (int w = 0; w < n; ++w) consider(w);
+      } else {
+        for (double widen = 1; holder.second < 0 && widen < 1e3; widen *= 2) {
+          const float lo = d0 - float(margin * widen), hi = d0 + float(margin * widen);
+          const int b0 = lo <= 0 ? 0 : bucket_of(lo), b1 = bucket_of(hi);
+          for (int b = b0; b <= b1; ++b)
+            for (int k = bucket_start[i0][b]; k < bucket_start[i0][b + 1]; ++k) {
+              const int w = bucketed[i0][k];
+              const float d = I(i0, w);
+              if (d >= lo && d <= hi) consider(w);
+            }
+        }
       }
+      map[q] = std::max(holder.second, 0);
     }
   }
   return map;

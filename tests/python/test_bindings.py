@@ -4,6 +4,7 @@
 ../shared is there (skipped with a message otherwise), errors as Python exceptions."""
 import argparse
 import os
+import re
 import sys
 import tempfile
 
@@ -106,6 +107,22 @@ for bad, says in [({"nope": 1}, "nope"), ({"samples": "x"}, "must be an int"), (
         check(False, "bad options %s rejected" % bad)
     except ValueError as e:
         check(says in str(e), "bad options %s rejected: %s" % (bad, e))
+# Every plain field of the C++ SymmetryOptions (as the public header declares it) has its row in
+# options=: the unknown-option message lists the known ones.
+header = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "include", "isosym", "symmetry.hpp")
+with open(header) as f:
+    text = f.read()
+body = text[text.index("struct SymmetryOptions {"):]
+body = body[:body.index("\n};")]
+declared = set(re.findall(r"^\s+(?:int|double|bool|unsigned)\s+([a-z_]+)\s*(?:=[^;]*)?;", body, re.M))
+try:
+    isosym.detect(V, F, options={"no_such_option": 1})
+    known = set()
+except ValueError as e:
+    known = set(n.strip() for n in str(e).split("known:")[1].rstrip(")").split(","))
+check(len(declared) >= 38 and declared == known,
+      "options= knows every SymmetryOptions field (%d declared; missing %s, extra %s)"
+      % (len(declared), sorted(declared - known), sorted(known - declared)))
 try:
     isosym.detect(V, F, gmds_settle_iterations=-1)
     check(False, "negative gmds_settle_iterations rejected")
