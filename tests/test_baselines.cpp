@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numeric>
 #include <set>
 
@@ -588,6 +589,19 @@ TEST(BaselineHybridRealData, CatReflectionTornByThePolishIsMendedFromTheDetected
   EXPECT_NE(log.find("mended"), std::string::npos) << log;
   EXPECT_GT(before, 0.02);  // 0.027 measured
   EXPECT_LT(after, 0.016);  // 0.0118 measured
+  // Turned the keeping way, the reflection is 1.9 times as distorted as polished (0.0409
+  // against 0.0215 of the diameter) and is refused before its polish; polished all the same,
+  // it is refused after it (0.0490), and the same map is kept.
+  EXPECT_NE(log.find("not polished"), std::string::npos) << log;
+  std::string always_log;
+  ZoomOutOptions always;
+  always.retry_start_distortion_factor = std::numeric_limits<double>::infinity();
+  always.log = [&always_log](const std::string& line) { always_log += line + "\n"; };
+  const SymmetryResult retried = refine_symmetries_spectrally(mesh, detected, basis, always);
+  EXPECT_EQ(always_log.find("not polished"), std::string::npos) << always_log;
+  EXPECT_NE(always_log.find(", refused"), std::string::npos) << always_log;
+  ASSERT_EQ(retried.symmetries.size(), mended.symmetries.size());
+  for (size_t k = 0; k < retried.symmetries.size(); ++k) EXPECT_EQ(retried.symmetries[k].map, mended.symmetries[k].map);
 }
 
 TEST(BaselineHybridRealData, MichaelReflectionSharperThanGmdsAlone) {
@@ -857,10 +871,18 @@ TEST(BaselineHybridRealData, RetryTurnedTheOtherWayIsRefusedWhenMoreDistorted) {
   // distortion rule this test is about is not reached (the result is the same C2, d_C 0.0129).
   plain_settling.isolated_image_jump = 0;
   const SymmetryResult detected = detect_symmetries(mesh, plain_settling);
-  const auto [polished, log] = polish_logged(mesh, detected);
+  // Turned, the map is 1.65 times as distorted as polished (0.0078 against 0.0047), so by
+  // default it is refused before its polish; polished all the same, it is refused after it.
+  ZoomOutOptions always;
+  always.retry_start_distortion_factor = std::numeric_limits<double>::infinity();
+  const auto [polished, log] = polish_logged(mesh, detected, always);
   EXPECT_NE(log.find("turned the other way tears 4 edges"), std::string::npos) << log;
   EXPECT_NE(log.find(", refused"), std::string::npos) << log;
   EXPECT_NE(log.find("mended"), std::string::npos) << log;
+  const auto [gated, gated_log] = polish_logged(mesh, detected);
+  EXPECT_NE(gated_log.find("not polished"), std::string::npos) << gated_log;
+  ASSERT_EQ(gated.symmetries.size(), polished.symmetries.size());
+  for (size_t k = 0; k < gated.symmetries.size(); ++k) EXPECT_EQ(gated.symmetries[k].map, polished.symmetries[k].map);
   EXPECT_EQ(polished.group.name, "C2");
   ASSERT_EQ(polished.symmetries.size(), 2u);
   EXPECT_TRUE(polished.symmetries[1].orientation_reversing);

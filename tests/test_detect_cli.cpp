@@ -78,6 +78,7 @@ TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
   EXPECT_EQ(p["near_copy_agreement"].get<double>(), 0.95);
   EXPECT_NEAR(p["near_copy_radius"].get<double>(), 2.0 * p["covering_radius"].get<double>(), 1e-9);
   EXPECT_EQ(p["zoomout"]["retry_turned_the_other_way"].get<bool>(), true);
+  EXPECT_EQ(p["zoomout"]["retry_start_distortion_factor"].get<double>(), 1.5);
   EXPECT_EQ(p["zoomout"]["keep_seamless_detected"].get<bool>(), true);
   EXPECT_EQ(p["zoomout"]["polish_complete_group"].get<bool>(), true);
   EXPECT_EQ(p["even_copy_retry"].get<bool>(), true);
@@ -210,16 +211,22 @@ TEST(DetectCli, RequireSymmetryAndBadInput) {
   // Without --require-symmetry the same run succeeds with the identity alone; the polish's
   // switches reach the report.
   const CliRun plain =
-      run_cli("detect " + off + " --out " + dir.file("d2") + " -q --no-mend --no-retry-other-way --no-polish-completion", dir);
+      run_cli("detect " + off + " --out " + dir.file("d2") + " -q --no-mend --no-retry-other-way --no-polish-completion --retry-start-distortion 2", dir);
   ASSERT_EQ(plain.code, 0) << plain.err;
   const nlohmann::json plain_report = nlohmann::json::parse(iotest::read_raw(dir.file("d2/report.json")));
   EXPECT_EQ(plain_report["group"]["name"], "C1");
   EXPECT_EQ(plain_report["parameters"]["zoomout"]["keep_seamless_detected"].get<bool>(), false);
   EXPECT_EQ(plain_report["parameters"]["zoomout"]["retry_turned_the_other_way"].get<bool>(), false);
   EXPECT_EQ(plain_report["parameters"]["zoomout"]["polish_complete_group"].get<bool>(), false);
+  EXPECT_EQ(plain_report["parameters"]["zoomout"]["retry_start_distortion_factor"].get<double>(), 2.0);
   const CliRun no_steps = run_cli("detect " + off + " --out " + dir.file("d3") + " -q --gmds-iterations 0", dir);
   EXPECT_NE(no_steps.code, 0);
   EXPECT_NE(no_steps.err.find("--gmds-iterations"), std::string::npos) << no_steps.err;
+  const CliRun no_retry_factor =
+      run_cli("detect " + off + " --out " + dir.file("d7") + " -q --retry-start-distortion 0", dir);
+  EXPECT_NE(no_retry_factor.code, 0);
+  EXPECT_NE(no_retry_factor.err.find("--retry-start-distortion: must be a number > 0 or inf"), std::string::npos)
+      << no_retry_factor.err;
   const CliRun negative =
       run_cli("detect " + off + " --out " + dir.file("d5") + " -q --gmds-settle-iterations -1", dir);
   EXPECT_NE(negative.code, 0);

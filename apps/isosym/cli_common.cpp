@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <sstream>
 
@@ -126,6 +127,17 @@ void add_zoomout_options(CLI::App& cmd, ZoomOutOptions& options) {
       "isosym: drop a map whose polish tears without polishing it once more turned the other way "
       "(by default the orientation repair first turns it reversing if it was detected keeping the "
       "orientation, and the other way round)");
+  cmd.add_option("--retry-start-distortion", options.retry_start_distortion_factor,
+                 "isosym: polish the map turned the other way only when its mean sample distortion is at most "
+                 "this multiple of the first polish's (inf: always)")
+      ->check(CLI::Validator(
+          [](std::string& value) -> std::string {
+            char* end = nullptr;
+            const double v = std::strtod(value.c_str(), &end);
+            return end != value.c_str() && *end == '\0' && v > 0 ? "" : "must be a number > 0 or inf, not " + value;
+          },
+          "POSITIVE or inf"))
+      ->capture_default_str();
   cmd.add_flag_callback(
       "--no-mend", [&options] { options.keep_seamless_detected = false; },
       "isosym: drop a map whose polish tears even when its detected map tears nothing (by default the "

@@ -274,6 +274,10 @@ void add_detect_commands(CLI::App& app) {
                                          {"guard_tolerance_over_R", z.guard_tolerance_factor},
                                          {"drop_seamed_maps", z.drop_seamed_maps},
                                          {"retry_turned_the_other_way", z.retry_turned_the_other_way},
+                                         {"retry_start_distortion_factor",  // JSON has no infinity
+                                          std::isfinite(z.retry_start_distortion_factor)
+                                              ? nlohmann::json(z.retry_start_distortion_factor)
+                                              : nlohmann::json("inf")},
                                          {"keep_seamless_detected", z.keep_seamless_detected},
                                          {"polish_complete_group", z.polish_complete_group},
                                          {"max_fixed_patch", z.max_fixed_patch},

@@ -199,6 +199,15 @@ struct ZoomOutOptions {
   /// turned it the other way (reversing for a map detected as orientation-preserving, and so
   /// on); the retry is kept when it tears fewer edges.
   bool retry_turned_the_other_way = true;
+  /// The map turned the other way is polished only when its mean sample distortion is at most
+  /// this multiple of the first polish's, as the retry is kept only when no more distorted than
+  /// that. In the 11 retries of TOSCA/FAUST/SHREC'07/cone at M = 96, 128, 160 the polish raised a
+  /// turned map's distortion by 6-96%, except octopus 125 at 160 (0.0097 -> 0.0066, turned at
+  /// 0.22 times the first polish's). Refused unpolished at 1.5: cat2 at 96 and 128 (turned 2.2 and
+  /// 1.9 times; 0.35 s saved at 128), octopus 124's third map at 128 (1.66), and FAUST tr_reg_000
+  /// settled by 60 plain GMDS steps (1.65; test RetryTurnedTheOtherWayIsRefusedWhenMoreDistorted);
+  /// each was refused after its polish before, so the same maps are kept. Infinity: always.
+  double retry_start_distortion_factor = 1.5;
   /// A map whose polish (and retry) still tears, but whose detected dense map tears at most
   /// mend_detected_seam_fraction × the seam limit (4 edges at 5000 vertices), is mended: the
   /// polished map (before or after the orientation repair) takes the detected images back

@@ -685,7 +685,23 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
       t_orientation += seconds_since(t_repair);
       logf(options.log, "orientation repair: symmetry %zu turned the other way: wrongly turned faces %d -> %d",
            k, rep.wrong_faces_before, rep.wrong_faces_after);
-      if (rep.repaired_vertices > 0) {
+      // Turned too far from the polished map's distortion, the retry would be refused for it
+      // (see ZoomOutOptions::retry_start_distortion_factor): not polished.
+      double polished_distortion = -1;
+      bool polish_turned = rep.repaired_vertices > 0;
+      if (polish_turned && std::isfinite(options.retry_start_distortion_factor)) {
+        polished_distortion = mean_sample_distortion(solver, fps, final_map);
+        const double start_distortion = mean_sample_distortion(solver, fps, start);
+        if (start_distortion > options.retry_start_distortion_factor * polished_distortion) {
+          logf(options.log,
+               "spectral refinement: symmetry %zu turned the other way: mean distortion %.5f of the diameter "
+               "before its polish, over %.2f times the polished map's %.5f: not polished",
+               k, start_distortion / fps.D.maxCoeff(), options.retry_start_distortion_factor,
+               polished_distortion / fps.D.maxCoeff());
+          polish_turned = false;
+        }
+      }
+      if (polish_turned) {
         int retry_seams = 0;
         std::vector<int> retry = polish(k, start, reversing, options.involutive_reflections && reversing, retry_seams);
         // Fewer tears bought with more distortion is a different map, not a mended one
@@ -694,8 +710,8 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
         logf(options.log, "spectral refinement: symmetry %zu turned the other way tears %d edges", k, retry_seams);
         bool no_more_distorted = false;
         if (retry_seams < seams) {
-          const double polished_distortion = mean_sample_distortion(solver, fps, final_map),
-                       retry_distortion = mean_sample_distortion(solver, fps, retry);
+          if (polished_distortion < 0) polished_distortion = mean_sample_distortion(solver, fps, final_map);
+          const double retry_distortion = mean_sample_distortion(solver, fps, retry);
           no_more_distorted = retry_distortion <= polished_distortion;
           logf(options.log,
                "spectral refinement: symmetry %zu turned the other way: mean distortion %.5f of the diameter "
