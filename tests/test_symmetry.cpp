@@ -302,7 +302,7 @@ TEST(Symmetry, DenseMapIsTheLeastSquaresFitInTheAnnulus) {
   std::vector<int> all(n);
   std::iota(all.begin(), all.end(), 0);
   const double R = fps.covering_radius;
-  for (const int K : {M, 5}) {
+  for (const int K : {M, 5, 0}) {  // 0: all M
     for (const double margin : {0.5 * R, 0.001 * R, std::numeric_limits<double>::infinity()}) {
       SCOPED_TRACE("K " + std::to_string(K) + ", margin " + std::to_string(margin / R) + " R");
       const std::vector<int> map = dense_map_at(fps.maps, I, K, margin, all);
@@ -315,7 +315,7 @@ TEST(Symmetry, DenseMapIsTheLeastSquaresFitInTheAnnulus) {
         const int i0 = near[0].second;
         const auto residual = [&](int w) {
           double e = 0;
-          for (int k = 0; k < K; ++k) e += std::pow(double(near[k].first) - double(I(near[k].second, w)), 2);
+          for (int k = 0; k < (K > 0 ? K : M); ++k) e += std::pow(double(near[k].first) - double(I(near[k].second, w)), 2);
           return e;
         };
         double least = std::numeric_limits<double>::infinity(), reach = margin;
@@ -741,6 +741,25 @@ TEST(OrientationRepair, RestoresAReflectionFoldedOntoTheIdentity) {
   EXPECT_EQ(r.wrong_faces_before, wrong);
   EXPECT_LT(r.wrong_faces_after, wrong / 4);
   EXPECT_LT(after, 0.25 * before);
+  // With a cache of the images' maps: the same map; a second repair of the same fold computes
+  // none of them again, and a cache of another solver is refused.
+  DistanceMapCache cache(solver);
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<int> with_cache = folded;
+    const OrientationRepairResult c = repair_map_orientation(solver, anchors, with_cache, true, {}, {}, &cache);
+    EXPECT_EQ(with_cache, repaired);
+    EXPECT_EQ(c.wrong_faces_after, r.wrong_faces_after);
+    if (pass == 0) {
+      EXPECT_LE(c.distance_maps, r.distance_maps);
+      EXPECT_GT(cache.size(), 0u);
+    } else {
+      EXPECT_LT(c.distance_maps, r.distance_maps);
+    }
+  }
+  const GeodesicSolver other(mesh);
+  DistanceMapCache foreign(other);
+  std::vector<int> refused = folded;
+  EXPECT_THROW(repair_map_orientation(solver, anchors, refused, true, {}, {}, &foreign), InvalidInput);
   // A map that turns the right way everywhere is left as it is.
   std::vector<int> exact = mirror;
   const OrientationRepairResult none = repair_map_orientation(solver, anchors, exact, true);

@@ -278,7 +278,8 @@ MatrixXfR image_maps(DistanceMapCache& cache, const std::vector<SurfacePoint>& i
 
 /// Dense map from sample images (SPEC §5): g(v) is the vertex whose distances to the images
 /// best match v's distances to its K nearest samples (least squares), searched in the annulus
-/// of width ± margin around v's nearest sample's image. sample_maps: M by #V.
+/// of width ± margin around v's nearest sample's image (widened while empty; infinite: every
+/// vertex). sample_maps: M by #V; K <= 0 or K >= M: all M samples.
 std::vector<int> dense_map(const MatrixXfR& sample_maps, const MatrixXfR& image_maps, int K,
                            double margin);
 /// The same for the listed vertices only: entry q is the image of vertices[q].
@@ -572,10 +573,14 @@ struct OrientationRepairResult {
 /// re-placed like a dense map (least squares on geodesic distances) from the images of the
 /// nearest anchors outside it. anchors: vertices trusted as placement references (the samples);
 /// anchor_maps: their distance maps (row i from anchors[i]) if already computed, else empty.
+/// image_cache (may be null): the anchors' images' distance maps are looked up there and
+/// added to it (a polish repairs several maps whose anchors share images); its solver must be
+/// `solver`.
 OrientationRepairResult repair_map_orientation(const GeodesicSolver& solver, const std::vector<int>& anchors,
                                                std::vector<int>& map, bool reversing,
                                                const OrientationRepairOptions& options = {},
-                                               const MatrixXfR& anchor_maps = {});
+                                               const MatrixXfR& anchor_maps = {},
+                                               DistanceMapCache* image_cache = nullptr);
 
 /// Edges (u, v) whose images lie more than `jump_edge_lengths` × max(mean edge length, |u - v|)
 /// apart (Euclidean): 0 for a continuous map, about a seam's length in edges for a fold.

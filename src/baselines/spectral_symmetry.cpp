@@ -308,12 +308,21 @@ std::vector<int> nearest_rows_near(const Eigen::MatrixXd& query, const Eigen::Ma
   return out;
 }
 
+// Distance maps of vertices (row i from vertices[i]), computing in the cache those it lacks.
+MatrixXfR cached_rows(DistanceMapCache& cache, const std::vector<int>& vertices) {
+  const int n = cache.solver().mesh().num_vertices();
+  cache.prefetch(vertices);
+  MatrixXfR rows(static_cast<Eigen::Index>(vertices.size()), n);
+  for (size_t r = 0; r < vertices.size(); ++r)
+    std::copy_n(cache.map(vertices[r]), n, rows.row(static_cast<Eigen::Index>(r)).data());
+  return rows;
+}
+
 // Eq. 8 in its mean form over the sample pairs, for a dense map.
-double mean_sample_distortion(const GeodesicSolver& solver, const FarthestPointSamples& fps,
-                              const std::vector<int>& map) {
+double mean_sample_distortion(DistanceMapCache& cache, const FarthestPointSamples& fps, const std::vector<int>& map) {
   std::vector<int> imgs;
   for (int x : fps.samples) imgs.push_back(map[x]);
-  return detail::sample_pair_distortion(solver.distance_matrix(imgs), imgs, fps.D).mean;
+  return detail::sample_pair_distortion(cached_rows(cache, imgs), imgs, fps.D).mean;
 }
 
 // For every vertex, the subsample vertex fewest rings away (ties: the first reached).
@@ -612,6 +621,9 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
   std::vector<double> detected_distortions;  // of maps[k], before the polish
   std::vector<char> second_choice;            // maps[k] came from the retry or the mending
   double t_orientation = 0;
+  // The sample images' distance maps: the maps polished, repaired and compared here share most
+  // of them (the detected map's, before and after it is turned the other way).
+  DistanceMapCache image_cache(solver);
   // One polish of a dense map T0 (ZoomOut, the departure guard, the orientation repair):
   // returns the map it ends with; `seams` its torn edges.
   const auto polish = [&](size_t k, const std::vector<int>& T0, bool reversing, bool involution, int& seams,
@@ -627,7 +639,7 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
     // distortion 0.0019 -> 0.0032 and 0.0058 -> 0.0082).
     std::vector<int> images0;
     for (int x : fps.samples) images0.push_back(T0[x]);
-    const MatrixXfR I0 = solver.distance_matrix(images0);
+    const MatrixXfR I0 = cached_rows(image_cache, images0);
     const double before = mean_distortion(I0, images0, fps.D, detected.diameter);
     double moved = 0, moved_max = 0;
     bool identity = true;
@@ -652,7 +664,8 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
     if (options.repair_orientation) {
       const auto t_repair = Clock::now();
       const OrientationRepairResult rep =
-          repair_map_orientation(solver, fps.samples, final_map, reversing, options.orientation_repair, fps.maps);
+          repair_map_orientation(solver, fps.samples, final_map, reversing, options.orientation_repair, fps.maps,
+                                 &image_cache);
       logf(options.log,
            "orientation repair: symmetry %zu: wrongly turned faces %d -> %d, %d regions, %d vertices moved",
            k, rep.wrong_faces_before, rep.wrong_faces_after, rep.regions, rep.repaired_vertices);
@@ -681,7 +694,8 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
       const bool reversing = !d.orientation_reversing;
       const auto t_repair = Clock::now();
       const OrientationRepairResult rep =
-          repair_map_orientation(solver, fps.samples, start, reversing, options.orientation_repair, fps.maps);
+          repair_map_orientation(solver, fps.samples, start, reversing, options.orientation_repair, fps.maps,
+                                 &image_cache);
       t_orientation += seconds_since(t_repair);
       logf(options.log, "orientation repair: symmetry %zu turned the other way: wrongly turned faces %d -> %d",
            k, rep.wrong_faces_before, rep.wrong_faces_after);
@@ -690,8 +704,8 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
       double polished_distortion = -1;
       bool polish_turned = rep.repaired_vertices > 0;
       if (polish_turned && std::isfinite(options.retry_start_distortion_factor)) {
-        polished_distortion = mean_sample_distortion(solver, fps, final_map);
-        const double start_distortion = mean_sample_distortion(solver, fps, start);
+        polished_distortion = mean_sample_distortion(image_cache, fps, final_map);
+        const double start_distortion = mean_sample_distortion(image_cache, fps, start);
         if (start_distortion > options.retry_start_distortion_factor * polished_distortion) {
           logf(options.log,
                "spectral refinement: symmetry %zu turned the other way: mean distortion %.5f of the diameter "
@@ -710,8 +724,8 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
         logf(options.log, "spectral refinement: symmetry %zu turned the other way tears %d edges", k, retry_seams);
         bool no_more_distorted = false;
         if (retry_seams < seams) {
-          if (polished_distortion < 0) polished_distortion = mean_sample_distortion(solver, fps, final_map);
-          const double retry_distortion = mean_sample_distortion(solver, fps, retry);
+          if (polished_distortion < 0) polished_distortion = mean_sample_distortion(image_cache, fps, final_map);
+          const double retry_distortion = mean_sample_distortion(image_cache, fps, retry);
           no_more_distorted = retry_distortion <= polished_distortion;
           logf(options.log,
                "spectral refinement: symmetry %zu turned the other way: mean distortion %.5f of the diameter "

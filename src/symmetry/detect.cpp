@@ -85,7 +85,7 @@ std::vector<int> dense_map_at(const MatrixXfR& sample_maps, const MatrixXfR& I, 
   const int M = static_cast<int>(sample_maps.rows()), n = static_cast<int>(sample_maps.cols());
   const int count = static_cast<int>(vertices.size());
   if (count > 0) check_maps_and_vertices("dense map", sample_maps, I, vertices, "vertex");
-  K = std::min(K, M);
+  K = K <= 0 ? M : std::min(K, M);  // K <= 0: all samples
   // Each vertex's nearest sample x_i0: the least (distance, index).
   std::vector<int> nearest(count, 0);
 #pragma omp parallel for schedule(static)

@@ -56,7 +56,7 @@ std::vector<std::vector<int>> flagged_regions(const TriMesh& mesh, std::vector<c
 // squares on geodesic distances, dense_map_at) from its candidate_anchors nearest anchors
 // outside all regions and their images.
 void repair_pass(const GeodesicSolver& solver, const std::vector<int>& anchors, const MatrixXfR& anchor_maps,
-                 const std::vector<std::vector<int>>& regions, std::vector<int>& map,
+                 DistanceMapCache* image_cache, const std::vector<std::vector<int>>& regions, std::vector<int>& map,
                  const OrientationRepairOptions& options, OrientationRepairResult& result) {
   const int n = solver.mesh().num_vertices();
   std::vector<char> in_region(n, 0);
@@ -101,8 +101,18 @@ void repair_pass(const GeodesicSolver& solver, const std::vector<int>& anchors, 
     A = solver.distance_matrix(sources);
     result.distance_maps += static_cast<int>(sources.size());
   }
-  const MatrixXfR I = solver.distance_matrix(images);
-  result.distance_maps += static_cast<int>(images.size());
+  MatrixXfR I;
+  if (image_cache) {
+    const size_t before = image_cache->size();
+    image_cache->prefetch(images);
+    result.distance_maps += static_cast<int>(image_cache->size() - before);
+    I.resize(static_cast<Eigen::Index>(images.size()), n);
+    for (size_t r = 0; r < images.size(); ++r)
+      std::copy_n(image_cache->map(images[r]), n, I.row(static_cast<Eigen::Index>(r)).data());
+  } else {
+    I = solver.distance_matrix(images);
+    result.distance_maps += static_cast<int>(images.size());
+  }
   std::vector<int> repaired = map;
   size_t next_pool = 0;
   for (const auto& members : regions) {
@@ -141,7 +151,9 @@ std::vector<char> wrongly_oriented_vertices(const TriMesh& mesh, const std::vect
 OrientationRepairResult repair_map_orientation(const GeodesicSolver& solver, const std::vector<int>& anchors,
                                                std::vector<int>& map, bool reversing,
                                                const OrientationRepairOptions& options,
-                                               const MatrixXfR& anchor_maps) {
+                                               const MatrixXfR& anchor_maps, DistanceMapCache* image_cache) {
+  if (image_cache && &image_cache->solver() != &solver)
+    throw InvalidInput("repair_map_orientation: the image cache belongs to another solver");
   const TriMesh& mesh = solver.mesh();
   const Eigen::MatrixXd normals = area_weighted_vertex_normals(mesh);
   OrientationRepairResult total;
@@ -150,7 +162,7 @@ OrientationRepairResult repair_map_orientation(const GeodesicSolver& solver, con
   for (int p = 0; p < options.passes; ++p) {
     std::vector<int> attempt = map;
     OrientationRepairResult r;
-    repair_pass(solver, anchors, anchor_maps, flagged_regions(mesh, flagged, options.dilate_rings), attempt,
+    repair_pass(solver, anchors, anchor_maps, image_cache, flagged_regions(mesh, flagged, options.dilate_rings), attempt,
                 options, r);
     total.distance_maps += r.distance_maps;
     if (r.repaired_vertices == 0) break;
