@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MPL-2.0
 // Spectral self-symmetry baselines: Ovsjanikov et al. 2008 (sign signatures of the GPS
 // embedding) and functional maps refined by ZoomOut (Melzi et al. 2019).
+#include "../detail/cached_rows.hpp"
 #include "../detail/closest_point.hpp"
 #include "../detail/detection_record.hpp"
 #include "../detail/drop_distorted_maps.hpp"
@@ -308,21 +309,11 @@ std::vector<int> nearest_rows_near(const Eigen::MatrixXd& query, const Eigen::Ma
   return out;
 }
 
-// Distance maps of vertices (row i from vertices[i]), computing in the cache those it lacks.
-MatrixXfR cached_rows(DistanceMapCache& cache, const std::vector<int>& vertices) {
-  const int n = cache.solver().mesh().num_vertices();
-  cache.prefetch(vertices);
-  MatrixXfR rows(static_cast<Eigen::Index>(vertices.size()), n);
-  for (size_t r = 0; r < vertices.size(); ++r)
-    std::copy_n(cache.map(vertices[r]), n, rows.row(static_cast<Eigen::Index>(r)).data());
-  return rows;
-}
-
 // Eq. 8 in its mean form over the sample pairs, for a dense map.
 double mean_sample_distortion(DistanceMapCache& cache, const FarthestPointSamples& fps, const std::vector<int>& map) {
   std::vector<int> imgs;
   for (int x : fps.samples) imgs.push_back(map[x]);
-  return detail::sample_pair_distortion(cached_rows(cache, imgs), imgs, fps.D).mean;
+  return detail::sample_pair_distortion(detail::cached_rows(cache, imgs), imgs, fps.D).mean;
 }
 
 // For every vertex, the subsample vertex fewest rings away (ties: the first reached).
@@ -639,7 +630,7 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
     // distortion 0.0019 -> 0.0032 and 0.0058 -> 0.0082).
     std::vector<int> images0;
     for (int x : fps.samples) images0.push_back(T0[x]);
-    const MatrixXfR I0 = cached_rows(image_cache, images0);
+    const MatrixXfR I0 = detail::cached_rows(image_cache, images0);
     const double before = mean_distortion(I0, images0, fps.D, detected.diameter);
     double moved = 0, moved_max = 0;
     bool identity = true;

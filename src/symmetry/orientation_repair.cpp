@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MPL-2.0
 // Re-places the vertices of a dense self-map where it turns the wrong way (a reflection that
 // locally folds onto the identity near its fixed curve, where the two maps agree).
+#include "../detail/cached_rows.hpp"
 #include "../detail/vertex_regions.hpp"
 #include "isosym/symmetry.hpp"
 
@@ -104,11 +105,8 @@ void repair_pass(const GeodesicSolver& solver, const std::vector<int>& anchors, 
   MatrixXfR I;
   if (image_cache) {
     const size_t before = image_cache->size();
-    image_cache->prefetch(images);
+    I = detail::cached_rows(*image_cache, images);
     result.distance_maps += static_cast<int>(image_cache->size() - before);
-    I.resize(static_cast<Eigen::Index>(images.size()), n);
-    for (size_t r = 0; r < images.size(); ++r)
-      std::copy_n(image_cache->map(images[r]), n, I.row(static_cast<Eigen::Index>(r)).data());
   } else {
     I = solver.distance_matrix(images);
     result.distance_maps += static_cast<int>(images.size());
