@@ -101,20 +101,24 @@ double tosca_reflection_d_c(const std::string& name, const TriMesh& mesh, const 
   return evaluate_map(GeodesicSolver(mesh), map, gt, diameter).d_c;
 }
 
-// The "candidate K: refined, mean distortion D of the diameter, ..." lines of a detection log.
+// The "candidate K: refined, mean distortion D of the diameter, ..." lines of a detection log
+// (or, with `prefix` "fallback candidate", the lines measuring the fallback's candidates).
 struct RefinedCandidate {
+  int number = 0;
   double distortion = 0;  ///< over the diameter
   std::string rest;       ///< what follows the distortion: torn edges and fixed area, or why unmeasured
 };
-std::vector<RefinedCandidate> refined_candidates_in(const std::string& log) {
+std::vector<RefinedCandidate> refined_candidates_in(const std::string& log,
+                                                    const std::string& prefix = "candidate") {
   std::vector<RefinedCandidate> out;
   std::istringstream lines(log);
+  const std::string format =
+      prefix + (prefix == "candidate" ? " %d: refined, " : " %d: ") + "mean distortion %lf of the diameter, %95[^\n]";
   for (std::string line; std::getline(lines, line);) {
-    int id = 0;
     RefinedCandidate c;
     char rest[96] = "";
-    if (std::sscanf(line.c_str(), "candidate %d: refined, mean distortion %lf of the diameter, %95[^\n]", &id,
-                    &c.distortion, rest) == 3) {
+    if (line.rfind(prefix, 0) == 0 &&
+        std::sscanf(line.c_str(), format.c_str(), &c.number, &c.distortion, rest) == 3) {
       c.rest = rest;
       out.push_back(c);
     }
@@ -434,18 +438,57 @@ TEST(SymmetryRealData, CatFallbackIsTheMapThatTearsNothing) {
   ASSERT_EQ(r.symmetries.size(), 2u) << log;
   EXPECT_EQ(r.group.name, "C2");
   EXPECT_EQ(r.symmetries[1].seam_edges, 0);
-  // A refined candidate less distorted than the one taken, but torn, was passed over.
-  bool passed_over = false;
+  // The candidates above the cap got their dense maps only once the search had ended with
+  // none under it, each of them then. One less distorted than the map taken, but torn, was
+  // passed over.
+  const std::vector<RefinedCandidate> deferred = refined_candidates_in(log, "fallback candidate");
+  size_t waiting = 0;
   for (const RefinedCandidate& c : refined_candidates_in(log)) {
+    if (c.rest.find("dense map deferred") == std::string::npos) continue;
+    EXPECT_GT(c.distortion, SymmetryOptions{}.accept_cap);
+    ASSERT_LT(waiting, deferred.size()) << log;
+    EXPECT_EQ(deferred[waiting].number, c.number);
+    EXPECT_NEAR(deferred[waiting].distortion, c.distortion, 1e-12);
+    ++waiting;
+  }
+  EXPECT_EQ(waiting, deferred.size()) << log;
+  EXPECT_GE(waiting, 2u) << log;
+  EXPECT_LT(log.find("accepted 0 of 0 refined"), log.find("\nfallback candidate")) << log;
+  bool passed_over = false;
+  for (const RefinedCandidate& c : deferred) {
     int torn = 0;
-    if (std::sscanf(c.rest.c_str(), "%d torn edges", &torn) == 1)
-      passed_over = passed_over || (torn > 0 && c.distortion * r.diameter < r.symmetries[1].distortion_mean);
+    ASSERT_EQ(std::sscanf(c.rest.c_str(), "%d torn edges", &torn), 1) << c.rest;
+    passed_over = passed_over || (torn > 0 && c.distortion * r.diameter < r.symmetries[1].distortion_mean);
   }
   EXPECT_TRUE(passed_over) << log;
   const double d_c = tosca_reflection_d_c("cat2", mesh, r.symmetries[1].map, r.diameter);
   std::printf("cat2: fallback map at %.4f of the diameter, d_C %.4f\n", r.symmetries[1].distortion_mean / r.diameter,
               d_c);
   EXPECT_LT(d_c, 0.035);  // 0.027 measured; the fold scores 0.047
+}
+
+// TOSCA david1's search refines eight maps above the cap (0.0129-0.0137 of the diameter)
+// before its reflection (0.0119). While nothing is under the cap each could be the fallback,
+// so each waits with its sample images; once the reflection passes, none is needed and none
+// gets a dense map.
+TEST(SymmetryRealData, FallbackCandidatesGetNoDenseMapWhenAMapUnderTheCapFollows) {
+  const std::string path = tosca("david1");
+  ISOSYM_REQUIRE_SHARED(path);
+  const TriMesh mesh = read_mesh(path);
+  const auto [r, log] = detect_logged(mesh);
+  ASSERT_EQ(r.symmetries.size(), 2u) << log;
+  EXPECT_EQ(r.group.name, "C2");
+  int deferred = 0;
+  for (const RefinedCandidate& c : refined_candidates_in(log))
+    deferred += c.rest.find("dense map deferred") != std::string::npos;
+  std::printf("david1: %d candidates waited as fallbacks, %zu measured\n", deferred,
+              refined_candidates_in(log, "fallback candidate").size());
+  EXPECT_GE(deferred, 5) << log;
+  EXPECT_EQ(count(log, "\nfallback candidate "), 0u) << log;
+  EXPECT_LE(r.symmetries[1].distortion_mean, SymmetryOptions{}.accept_cap * r.diameter);
+  // The reflection, not a wrong map (those score 0.2 and more): 0.061 as detected, 0.019 after
+  // the default pipeline's polish.
+  EXPECT_LT(tosca_reflection_d_c("david1", mesh, r.symmetries[1].map, r.diameter), 0.1);
 }
 
 // TOSCA david0's search refines a dozen piecewise maps after its reflection (0.012-0.015 of

@@ -266,6 +266,8 @@ Built build_symmetry(Context& c, const std::vector<int>& image_vertices, double 
     go.max_iterations = std::min(c.options.gmds_probe_iterations, c.options.gmds_iterations);
     images = refine_gmds(c.cache, c.fps.D, images, W, go).images;
     const double probe_distortion = mean_image_distortion(c.cache, c.fps.D, images);
+    logf(c.options.log, "  probe: mean distortion %.5f of the diameter after %d GMDS steps", probe_distortion / c.diameter,
+         go.max_iterations);
     if (probe_distortion > reject_above || (is_duplicate && is_duplicate(images))) {
       s.sample_images = images;
       s.distortion_mean = probe_distortion;
@@ -578,9 +580,14 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
   // the shape). A short probe drops hopeless candidates and copies before full refinement.
   const double cap = options.accept_cap * result.diameter;
   std::vector<Symmetry> pool, rejected;
-  // The least distorted map refined above the cap but within accept_fallback_cap.
+  // The least distorted map refined above the cap but within accept_fallback_cap. Its
+  // candidates (refined while nothing is under the cap) wait, measured on the samples only,
+  // until the search ends with nothing under the cap: then each gets its dense map and the one
+  // tearing fewest edges is taken. Usually a map under the cap turns up and none is needed
+  // (david1: 8 candidates above the cap before its reflection, 0.17 s of dense maps).
   const double fallback_cap = options.accept_fallback_cap * result.diameter;
   std::optional<Symmetry> fallback;
+  std::vector<std::pair<int, Symmetry>> fallback_candidates;  // (candidate number, samples measured)
   const auto near_any = [&](const std::vector<int>& imgs, const std::vector<Symmetry>& set,
                             double radius) {
     double dist;
@@ -635,17 +642,22 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
            refined_count, options.near_copy_radius_factor, options.near_copy_agreement);
       return false;
     }
-    // Above the cap a map is rejected, and only the search's fallback (while nothing is under
-    // the cap) reads its dense map: the others skip it (david0: 12 of its 18 candidates).
+    // Above the cap a map is rejected, and gets no dense map (david0: 12 of its 18 candidates)
+    // unless it is wanted later as the fallback.
     const bool fallback_open = searching && pool.empty() && fallback_cap > cap;
-    const Built built =
-        build_symmetry(c, imgs, options.probe_factor * cap, is_duplicate, fallback_open ? fallback_cap : cap, s);
+    const Built built = build_symmetry(c, imgs, options.probe_factor * cap, is_duplicate, cap, s);
     const bool probe_ok = built == Built::kRefined;
+    const std::vector<int> refined = vertices_of(s.sample_images);
+    const bool far_from_found = !near_any(refined, syms, result.delta) && !near_any(refined, pool, 0.25 * result.delta);
+    const bool fallback_candidate =
+        built == Built::kTooDistorted && fallback_open && s.distortion_mean <= fallback_cap && far_from_found;
     char measured[96] = "";
     if (probe_ok)
       std::snprintf(measured, sizeof measured, ", %d torn edges, %.3f of the area kept in place", s.seam_edges,
                     s.fixed_patch);
-    if (built == Built::kTooDistorted) std::snprintf(measured, sizeof measured, ", above the cap (no dense map)");
+    if (built == Built::kTooDistorted)
+      std::snprintf(measured, sizeof measured, ", above the cap (%s)",
+                    fallback_candidate ? "a fallback candidate, dense map deferred" : "no dense map");
     logf(options.log, "candidate %d: %s, mean distortion %.5f of the diameter%s", refined_count,
          probe_ok || built == Built::kTooDistorted ? "refined"
          : built == Built::kDuplicate              ? "a copy after the probe"
@@ -661,20 +673,8 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
       logf(options.log, "  misses the guide (vertex %d lands %.4f of the diameter from %d), rejected",
            c.guide[worst][0], s.guide_error_max / result.diameter, c.guide[worst][1]);
     }
-    const bool unfit = piecewise || misses_guide;  // neither kept nor a fallback, whatever its distortion
-    const std::vector<int> refined = vertices_of(s.sample_images);
-    const bool far_from_found = !near_any(refined, syms, result.delta) && !near_any(refined, pool, 0.25 * result.delta);
-    // A map that tears the surface (a part folded onto itself) is the worse fallback whatever
-    // its distortion: cat2's front legs mapped each onto itself score 0.0123 with 6 torn edges,
-    // its reflection 0.0142 with none.
-    const auto better_fallback = [&] {
-      if (!fallback) return true;
-      if (s.seam_edges != fallback->seam_edges) return s.seam_edges < fallback->seam_edges;
-      return s.distortion_mean < fallback->distortion_mean;
-    };
-    if (probe_ok && !unfit && s.distortion_mean > cap && s.distortion_mean <= fallback_cap && far_from_found &&
-        better_fallback())
-      fallback = s;
+    const bool unfit = piecewise || misses_guide;  // not kept, whatever its distortion
+    if (fallback_candidate) fallback_candidates.emplace_back(refined_count, s);
     if (!probe_ok || unfit || s.distortion_mean > cap || !far_from_found) {
       rejected.push_back(std::move(s));
       return false;
@@ -723,6 +723,27 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
   logf(options.log, "accepted %zu of %zu refined (threshold %.5f of the diameter); %zu vertex distance maps cached",
        syms.size() - 1, refined_total, accept / result.diameter, cache.size());
   // Nothing passed: poses far from isometric have their reflection above the cap.
+  if (syms.size() == 1 && options.max_symmetries > 1) {
+    for (auto& [number, s] : fallback_candidates) {
+      measure_refined(c, s.sample_images, s, std::numeric_limits<double>::infinity());
+      logf(options.log, "fallback candidate %d: mean distortion %.5f of the diameter, %d torn edges, %.3f of the area "
+           "kept in place", number, s.distortion_mean / result.diameter, s.seam_edges, s.fixed_patch);
+      if (s.fixed_patch > options.max_fixed_patch) {
+        logf(options.log, "  keeps %.3f of the area in place: a piecewise map, no fallback", s.fixed_patch);
+        continue;
+      }
+      if (guided && s.guide_error_max > guide_tolerance) {
+        logf(options.log, "  misses the guide by %.4f of the diameter, no fallback", s.guide_error_max / result.diameter);
+        continue;
+      }
+      // A map that tears the surface (a part folded onto itself) is the worse fallback whatever
+      // its distortion: cat2's front legs mapped each onto itself score 0.0123 with 6 torn
+      // edges, its reflection 0.0142 with none.
+      if (!fallback || s.seam_edges < fallback->seam_edges ||
+          (s.seam_edges == fallback->seam_edges && s.distortion_mean < fallback->distortion_mean))
+        fallback = std::move(s);
+    }
+  }
   const bool use_fallback = syms.size() == 1 && fallback && options.max_symmetries > 1;
   const double cap_accept = accept;
   if (use_fallback) {
