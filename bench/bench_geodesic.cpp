@@ -96,6 +96,49 @@ void BM_DistanceMatrixParallel(benchmark::State& state, int mesh_index) {
   state.counters["matrix_MB"] = 4.0 * sources.size() * b.mesh->num_vertices() / 1e6;
 }
 
+// The farthest-point sampling as it was before its marches stopped at the covering radius:
+// one full march per sample, in turn (the baseline of BM_FarthestPointSamples).
+void farthest_point_samples_serial_reference(const GeodesicSolver& solver, int count, MatrixXfR& maps) {
+  const int n = solver.mesh().num_vertices();
+  maps.resize(count, n);
+  std::vector<double> d(n), mind(n, std::numeric_limits<double>::infinity());
+  const Eigen::RowVector3d centroid = solver.mesh().V().colwise().mean();
+  int next = 0;
+  (solver.mesh().V().rowwise() - centroid).rowwise().squaredNorm().minCoeff(&next);
+  solver.distances_from({next}, d.data());
+  next = static_cast<int>(std::max_element(d.begin(), d.end()) - d.begin());
+  for (int k = 0; k < count; ++k) {
+    solver.distances_from({next}, d.data());
+    double best = -1;
+    for (int v = 0; v < n; ++v) {
+      maps(k, v) = static_cast<float>(d[v]);
+      mind[v] = std::min(mind[v], d[v]);
+      if (mind[v] > best) {
+        best = mind[v];
+        next = v;
+      }
+    }
+  }
+}
+
+void BM_FarthestPointSamples(benchmark::State& state, int mesh_index, bool reference) {
+  const BenchMesh& b = meshes()[mesh_index];
+  const int M = static_cast<int>(state.range(0));
+  MatrixXfR reference_maps;
+  farthest_point_samples_serial_reference(*b.solver, M, reference_maps);
+  bool same = true;
+  for (auto _ : state) {
+    if (reference) {
+      farthest_point_samples_serial_reference(*b.solver, M, reference_maps);
+      benchmark::DoNotOptimize(reference_maps.data());
+    } else {
+      const FarthestPointSamples f = farthest_point_samples(*b.solver, M);
+      same = same && f.maps == reference_maps;
+    }
+  }
+  state.counters["same_maps"] = same;  // the library's maps equal the reference's
+}
+
 Eigen::VectorXd exact_distances(const TriMesh& m, int source) {
   using K = CGAL::Exact_predicates_inexact_constructions_kernel;
   using Mesh = CGAL::Surface_mesh<K::Point_3>;
@@ -175,13 +218,15 @@ int main(int argc, char** argv) {
   }
   for (size_t i = 0; i < meshes().size(); ++i) {
     const std::string& n = meshes()[i].name;
-    for (const char* kind : {"fmm", "dijkstra", "matrix_parallel"}) {
+    for (const char* kind : {"fmm", "dijkstra", "matrix_parallel", "fps_serial_reference", "fps"}) {
       auto* bm = benchmark::RegisterBenchmark(
           (std::string(kind) + "/" + n).c_str(),
           [i, kind](benchmark::State& st) {
-            if (std::string(kind) == "fmm") BM_FastMarching(st, static_cast<int>(i));
-            else if (std::string(kind) == "dijkstra") BM_EdgeDijkstra(st, static_cast<int>(i));
-            else BM_DistanceMatrixParallel(st, static_cast<int>(i));
+            const std::string k = kind;
+            if (k == "fmm") BM_FastMarching(st, static_cast<int>(i));
+            else if (k == "dijkstra") BM_EdgeDijkstra(st, static_cast<int>(i));
+            else if (k == "matrix_parallel") BM_DistanceMatrixParallel(st, static_cast<int>(i));
+            else BM_FarthestPointSamples(st, static_cast<int>(i), k == "fps_serial_reference");
           });
       bm->Arg(64)->Arg(256)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true)->Unit(
           benchmark::kMillisecond)->UseRealTime();
@@ -191,8 +236,8 @@ int main(int argc, char** argv) {
   SummaryReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
 
-  std::printf("\n%-22s %5s %12s %12s %9s %14s %10s %10s\n", "mesh", "M", "FMM ms/src",
-              "Dijk ms/src", "FMM/Dijk", "matrix (2 thr)", "FMM err", "Dijk err");
+  std::printf("\n%-22s %5s %12s %12s %9s %14s %10s %10s %14s\n", "mesh", "M", "FMM ms/src",
+              "Dijk ms/src", "FMM/Dijk", "matrix (2 thr)", "FMM err", "Dijk err", "FPS ms (ref)");
   for (const BenchMesh& b : meshes()) {
     double ef = 0, ed = 0;
     // Exact references cost ~0.1 s (5k) to ~4 s (80k) per source: fewer sources on big meshes.
@@ -204,9 +249,10 @@ int main(int argc, char** argv) {
                "/iterations:1/repeats:3/real_time_median";
       };
       const double f = reporter.medians[key("fmm")], d = reporter.medians[key("dijkstra")],
-                   p = reporter.medians[key("matrix_parallel")];
-      std::printf("%-22s %5d %12.3f %12.3f %9.2f %12.1f ms %9.3f%% %9.3f%%\n", b.name.c_str(), M,
-                  f / M, d / M, f / d, p, 100 * ef, 100 * ed);
+                   p = reporter.medians[key("matrix_parallel")], s = reporter.medians[key("fps")],
+                   sr = reporter.medians[key("fps_serial_reference")];
+      std::printf("%-22s %5d %12.3f %12.3f %9.2f %12.1f ms %9.3f%% %9.3f%% %6.1f (%.1f)\n", b.name.c_str(), M,
+                  f / M, d / M, f / d, p, 100 * ef, 100 * ed, s, sr);
     }
   }
   rusage usage{};

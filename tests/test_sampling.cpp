@@ -53,3 +53,38 @@ TEST(Sampling, DeterministicAndHonoursFirst) {
   EXPECT_THROW(farthest_point_samples(solver, 0), InvalidInput);
   EXPECT_THROW(farthest_point_samples(solver, mesh.num_vertices() + 1), InvalidInput);
 }
+
+// The selection's marches stop at the covering radius; the maps are still full marches, and
+// each sample is the greedy choice over them (farthest from all earlier ones, lowest index on
+// ties), as with full marches throughout.
+TEST(Sampling, EarlyStoppedSelectionMatchesTheFullGreedyChoice) {
+  MatrixV V;
+  MatrixF F;
+  icosphere(4, V, F);
+  V.col(0) *= 1.7;  // no two samples tied by the sphere's symmetry
+  V.col(1) *= 0.8;
+  const TriMesh mesh(V, F);
+  GeodesicSolver solver(mesh);
+  const int M = 48;
+  const FarthestPointSamples s = farthest_point_samples(solver, M);
+  ASSERT_EQ(s.maps.rows(), M);
+  for (int k = 0; k < M; ++k) {
+    const Eigen::VectorXd full = solver.distances_from({s.samples[k]});
+    EXPECT_EQ(s.maps.row(k), full.cast<float>().transpose()) << "map of sample " << k;
+  }
+  std::vector<double> mind(mesh.num_vertices(), std::numeric_limits<double>::infinity());
+  for (int k = 0; k + 1 < M; ++k) {
+    const Eigen::VectorXd d = solver.distances_from({s.samples[k]});
+    int next = -1;
+    double best = -1;
+    for (int v = 0; v < mesh.num_vertices(); ++v) {
+      mind[v] = std::min(mind[v], d[v]);
+      if (mind[v] > best) {
+        best = mind[v];
+        next = v;
+      }
+    }
+    EXPECT_EQ(s.samples[k + 1], next) << "sample " << k + 1;
+    EXPECT_EQ(s.insertion_radii[k + 1], best);
+  }
+}
