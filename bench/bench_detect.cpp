@@ -15,6 +15,9 @@
 // `dense_map/bucketed` times one dense map of the detected reflection (the library's bucket
 // index of the annulus, SIMD residuals), `dense_map/sorted_reference` the same by the earlier
 // sort-and-binary-search version kept here as the baseline; `same_images` is their agreement.
+// `dense_map_unbounded/*` is the orientation repair's form (no annulus: every vertex a
+// candidate; 8 of 16 anchors): `pruned` is the library's outward search with the nearest
+// sample's lower bound, `exhaustive_reference` the scan of every candidate it replaced.
 // Run: ./build/bench_detect [--shape michael0] [--benchmark_filter=subdivided]
 #include "isosym/baselines.hpp"
 #include "isosym/eval.hpp"
@@ -227,6 +230,67 @@ std::vector<int> dense_map_sorted_reference(const MatrixXfR& S, const MatrixXfR&
   return map;
 }
 
+// The unbounded dense map as it was before the pruned search: each of v's K nearest samples'
+// residual for every vertex w, the least (residual, d(g(x_i0), w), w) kept.
+std::vector<int> dense_map_exhaustive_reference(const MatrixXfR& S, const MatrixXfR& I, int K) {
+  const int M = static_cast<int>(S.rows()), n = static_cast<int>(S.cols());
+  std::vector<int> map(n, 0);
+#pragma omp parallel
+  {
+    std::vector<std::pair<float, int>> near(M);
+#pragma omp for schedule(dynamic, 64)
+    for (int v = 0; v < n; ++v) {
+      for (int i = 0; i < M; ++i) near[i] = {S(i, v), i};
+      std::partial_sort(near.begin(), near.begin() + K, near.end());
+      const int i0 = near[0].second;
+      double best = std::numeric_limits<double>::infinity();
+      std::pair<float, int> holder{0.0f, -1};
+      for (int w = 0; w < n; ++w) {
+        double e = 0;
+        for (int k = 0; k < K && e <= best; ++k) {
+          const double r = near[k].first - I(near[k].second, w);
+          e += r * r;
+        }
+        const std::pair<float, int> key{I(i0, w), w};
+        if (e < best || (e == best && key < holder)) {
+          best = e;
+          holder = key;
+        }
+      }
+      map[v] = std::max(holder.second, 0);
+    }
+  }
+  return map;
+}
+
+// One unbounded dense map of every vertex from 16 of the reflection's sample images (the
+// orientation repair's pool), 8 per vertex, by the library and by the reference above.
+void BM_DenseMapUnbounded(benchmark::State& state, bool reference) {
+  const Detected& d = detected();
+  const SymmetryResult& r = d.result;
+  if (r.symmetries.size() < 2 || r.sample_maps.rows() == 0) {
+    state.SkipWithError("no symmetry detected");
+    return;
+  }
+  const GeodesicSolver solver(loaded().mesh);
+  const int pool = std::min<int>(16, static_cast<int>(r.samples.size())), K = std::min(8, pool);
+  std::vector<int> images;
+  for (int i = 0; i < pool; ++i) images.push_back(r.symmetries[1].map[r.samples[i]]);
+  const MatrixXfR I = solver.distance_matrix(images);
+  const MatrixXfR S = r.sample_maps.topRows(pool);
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<int> map;
+  for (auto _ : state) {
+    map = reference ? dense_map_exhaustive_reference(S, I, K) : dense_map(S, I, K, inf);
+    benchmark::DoNotOptimize(map.data());
+  }
+  const std::vector<int> other = reference ? dense_map(S, I, K, inf) : dense_map_exhaustive_reference(S, I, K);
+  int same = 0;
+  for (size_t v = 0; v < map.size(); ++v) same += map[v] == other[v];
+  state.counters["same_images"] = double(same) / static_cast<double>(map.size());
+  state.SetLabel(g_shape + ", " + std::to_string(K) + " of " + std::to_string(pool) + " samples");
+}
+
 // One dense map of the detected reflection from its sample images (all M samples, margin R/2
 // as in the detection), by the library and by the reference above.
 void BM_DenseMap(benchmark::State& state, bool reference) {
@@ -296,6 +360,10 @@ int main(int argc, char** argv) {
         ->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
   for (const bool reference : {true, false})
     benchmark::RegisterBenchmark(reference ? "dense_map/sorted_reference" : "dense_map/bucketed", BM_DenseMap, reference)
+        ->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
+  for (const bool reference : {true, false})
+    benchmark::RegisterBenchmark(reference ? "dense_map_unbounded/exhaustive_reference" : "dense_map_unbounded/pruned",
+                                 BM_DenseMapUnbounded, reference)
         ->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

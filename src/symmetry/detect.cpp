@@ -108,12 +108,21 @@ std::vector<int> dense_map_at(const MatrixXfR& sample_maps, const MatrixXfR& I, 
     return d >= 0 && d <= top ? std::min(buckets - 1, static_cast<int>(d / width)) : buckets - 1;
   };
   std::vector<char> searched(M, 0);
-  if (bounded)
-    for (int i : nearest) searched[i] = 1;
+  for (int i : nearest) searched[i] = 1;
   std::vector<std::vector<int>> bucket_start(M), bucketed(M);  // per image map: CSR by bucket
+  // With no margin every vertex is a candidate, and the search runs outward from d(v, x_i0) in
+  // d(g(x_i0), ·): the i0 term alone bounds a candidate's residual from below, so it stops
+  // once that bound passes the best residual (orientation repair: ~5000 candidates per vertex).
+  std::vector<std::vector<std::pair<float, int>>> by_distance(M);
 #pragma omp parallel for schedule(dynamic, 4)
   for (int i = 0; i < M; ++i) {
     if (!searched[i]) continue;
+    if (!bounded) {
+      by_distance[i].resize(n);
+      for (int w = 0; w < n; ++w) by_distance[i][w] = {I(i, w), w};
+      std::sort(by_distance[i].begin(), by_distance[i].end());
+      continue;
+    }
     std::vector<int>& start = bucket_start[i];
     start.assign(buckets + 1, 0);
     for (int w = 0; w < n; ++w) ++start[bucket_of(I(i, w)) + 1];
@@ -171,7 +180,25 @@ std::vector<int> dense_map_at(const MatrixXfR& sample_maps, const MatrixXfR& I, 
           holder = key;
         }
       };
-      if (!bounded || !std::isfinite(d0)) {
+      const bool i0_fitted = K == M || std::find(fit.begin(), fit.end(), i0) != fit.end();
+      if (!bounded && std::isfinite(d0) && i0_fitted) {
+        // e(w) >= r², r = d0 - d(g(x_i0), w) as consider() computes it (rounding is monotone,
+        // and a sum of non-negative terms is no less than any of them).
+        const std::vector<std::pair<float, int>>& sorted = by_distance[i0];
+        int right = static_cast<int>(std::lower_bound(sorted.begin(), sorted.end(), std::pair<float, int>{d0, -1}) -
+                                     sorted.begin());
+        int left = right - 1;
+        const double kInf = std::numeric_limits<double>::infinity();
+        for (;;) {
+          const double gap_right = right < n ? double(sorted[right].first - d0) : kInf;
+          const double gap_left = left >= 0 ? double(d0 - sorted[left].first) : kInf;
+          const bool take_right = gap_right <= gap_left;
+          const double gap = take_right ? gap_right : gap_left;
+          if (take_right ? right >= n : left < 0) break;
+          if (gap * gap > best) break;
+          consider(take_right ? sorted[right++].second : sorted[left--].second);
+        }
+      } else if (!bounded || !std::isfinite(d0)) {
         for (int w = 0; w < n; ++w) consider(w);
       } else {
         for (double widen = 1; holder.second < 0 && widen < 1e3; widen *= 2) {
