@@ -263,9 +263,11 @@ std::vector<int> dense_map_exhaustive_reference(const MatrixXfR& S, const Matrix
   return map;
 }
 
-// One unbounded dense map of every vertex from 16 of the reflection's sample images (the
-// orientation repair's pool), 8 per vertex, by the library and by the reference above.
-void BM_DenseMapUnbounded(benchmark::State& state, bool reference) {
+// One dense map of the detected reflection from its sample images, by the library and by a
+// reference: bounded, all M samples with margin R/2 as in the detection (reference: the sorted
+// version); unbounded, from 16 sample images (the orientation repair's pool), 8 per vertex
+// (reference: the exhaustive scan).
+void BM_DenseMap(benchmark::State& state, bool reference, bool unbounded) {
   const Detected& d = detected();
   const SymmetryResult& r = d.result;
   if (r.symmetries.size() < 2 || r.sample_maps.rows() == 0) {
@@ -273,50 +275,26 @@ void BM_DenseMapUnbounded(benchmark::State& state, bool reference) {
     return;
   }
   const GeodesicSolver solver(loaded().mesh);
-  const int pool = std::min<int>(16, static_cast<int>(r.samples.size())), K = std::min(8, pool);
+  const int M = static_cast<int>(r.samples.size());
+  const int pool = unbounded ? std::min(16, M) : M, K = unbounded ? std::min(8, pool) : M;
   std::vector<int> images;
   for (int i = 0; i < pool; ++i) images.push_back(r.symmetries[1].map[r.samples[i]]);
   const MatrixXfR I = solver.distance_matrix(images);
   const MatrixXfR S = r.sample_maps.topRows(pool);
-  const double inf = std::numeric_limits<double>::infinity();
+  const double margin = unbounded ? std::numeric_limits<double>::infinity() : 0.5 * r.covering_radius;
+  const auto by_reference = [&] {
+    return unbounded ? dense_map_exhaustive_reference(S, I, K) : dense_map_sorted_reference(S, I, K, margin);
+  };
   std::vector<int> map;
   for (auto _ : state) {
-    map = reference ? dense_map_exhaustive_reference(S, I, K) : dense_map(S, I, K, inf);
+    map = reference ? by_reference() : dense_map(S, I, K, margin);
     benchmark::DoNotOptimize(map.data());
   }
-  const std::vector<int> other = reference ? dense_map(S, I, K, inf) : dense_map_exhaustive_reference(S, I, K);
+  const std::vector<int> other = reference ? dense_map(S, I, K, margin) : by_reference();
   int same = 0;
   for (size_t v = 0; v < map.size(); ++v) same += map[v] == other[v];
   state.counters["same_images"] = double(same) / static_cast<double>(map.size());
   state.SetLabel(g_shape + ", " + std::to_string(K) + " of " + std::to_string(pool) + " samples");
-}
-
-// One dense map of the detected reflection from its sample images (all M samples, margin R/2
-// as in the detection), by the library and by the reference above.
-void BM_DenseMap(benchmark::State& state, bool reference) {
-  const Detected& d = detected();
-  const SymmetryResult& r = d.result;
-  if (r.symmetries.size() < 2 || r.sample_maps.rows() == 0) {
-    state.SkipWithError("no symmetry detected");
-    return;
-  }
-  const GeodesicSolver solver(loaded().mesh);
-  std::vector<int> images;
-  for (int x : r.samples) images.push_back(r.symmetries[1].map[x]);
-  const MatrixXfR I = solver.distance_matrix(images);
-  const int M = static_cast<int>(r.samples.size());
-  const double margin = 0.5 * r.covering_radius;
-  std::vector<int> map;
-  for (auto _ : state) {
-    map = reference ? dense_map_sorted_reference(r.sample_maps, I, M, margin) : dense_map(r.sample_maps, I, M, margin);
-    benchmark::DoNotOptimize(map.data());
-  }
-  const std::vector<int> other =
-      reference ? dense_map(r.sample_maps, I, M, margin) : dense_map_sorted_reference(r.sample_maps, I, M, margin);
-  int same = 0;
-  for (size_t v = 0; v < map.size(); ++v) same += map[v] == other[v];
-  state.counters["same_images"] = double(same) / static_cast<double>(map.size());
-  state.SetLabel(g_shape + ", M = " + std::to_string(M));
 }
 
 }  // namespace
@@ -358,13 +336,14 @@ int main(int argc, char** argv) {
                                    "fixed_curve"})
     benchmark::RegisterBenchmark(("asymmetry/" + measure).c_str(), BM_Asymmetry, measure)
         ->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
-  for (const bool reference : {true, false})
-    benchmark::RegisterBenchmark(reference ? "dense_map/sorted_reference" : "dense_map/bucketed", BM_DenseMap, reference)
-        ->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
-  for (const bool reference : {true, false})
-    benchmark::RegisterBenchmark(reference ? "dense_map_unbounded/exhaustive_reference" : "dense_map_unbounded/pruned",
-                                 BM_DenseMapUnbounded, reference)
-        ->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
+  for (const bool unbounded : {false, true})
+    for (const bool reference : {true, false}) {
+      const std::string name = unbounded ? (reference ? "dense_map_unbounded/exhaustive_reference"
+                                                      : "dense_map_unbounded/pruned")
+                                         : (reference ? "dense_map/sorted_reference" : "dense_map/bucketed");
+      benchmark::RegisterBenchmark(name.c_str(), BM_DenseMap, reference, unbounded)
+          ->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
+    }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
