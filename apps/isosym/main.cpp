@@ -4,8 +4,19 @@
 
 #include <cstdio>
 #include <iostream>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 int main(int argc, char** argv) {
+#if defined(__GLIBC__)
+  // Freed memory stays with the process up to 512 MB, and blocks under 32 MB come from the
+  // heap: glibc would otherwise return the detection's many multi-megabyte temporaries (image
+  // maps, 2.5 MB at 5k vertices) to the system and fault their pages in again at each use
+  // (detect, 5k TOSCA: a quarter fewer page faults, 4-5% less wall time, 20 MB more peak memory).
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+#endif
   using namespace isosym::cli;
   CLI::App app{"isosym: full and partial intrinsic symmetries of non-rigid shapes"};
   app.require_subcommand(1);
