@@ -183,6 +183,14 @@ void BM_Asymmetry(benchmark::State& state, const std::string& measure) {
   state.SetLabel(g_shape + ", " + std::to_string(r.symmetries.size()) + " symmetries");
 }
 
+// v's K nearest samples (distance, sample) first in `near` (size M), the nearest first;
+// returns it (i0). Shared by the two references below.
+int nearest_samples(const MatrixXfR& S, int v, int K, std::vector<std::pair<float, int>>& near) {
+  for (int i = 0; i < static_cast<int>(S.rows()); ++i) near[i] = {S(i, v), i};
+  std::partial_sort(near.begin(), near.begin() + K, near.end());
+  return near[0].second;
+}
+
 // The dense map as it was searched before (up to commit 15ffa4f): each searched image
 // map sorted, the annulus found by binary search, residuals summed over the K nearest samples
 // in order of nearness with an early exit. The baseline for `dense_map/*`, same results.
@@ -205,9 +213,7 @@ std::vector<int> dense_map_sorted_reference(const MatrixXfR& S, const MatrixXfR&
     std::vector<std::pair<float, int>> near(M);
 #pragma omp for schedule(dynamic, 64)
     for (int v = 0; v < n; ++v) {
-      for (int i = 0; i < M; ++i) near[i] = {S(i, v), i};
-      std::partial_sort(near.begin(), near.begin() + K, near.end());
-      const int i0 = near[0].second;
+      const int i0 = nearest_samples(S, v, K, near);
       double best = std::numeric_limits<double>::infinity();
       for (double widen = 1; best == std::numeric_limits<double>::infinity() && widen < 1e3; widen *= 2) {
         const float lo = near[0].first - float(margin * widen), hi = near[0].first + float(margin * widen);
@@ -240,9 +246,7 @@ std::vector<int> dense_map_exhaustive_reference(const MatrixXfR& S, const Matrix
     std::vector<std::pair<float, int>> near(M);
 #pragma omp for schedule(dynamic, 64)
     for (int v = 0; v < n; ++v) {
-      for (int i = 0; i < M; ++i) near[i] = {S(i, v), i};
-      std::partial_sort(near.begin(), near.begin() + K, near.end());
-      const int i0 = near[0].second;
+      const int i0 = nearest_samples(S, v, K, near);
       double best = std::numeric_limits<double>::infinity();
       std::pair<float, int> holder{0.0f, -1};
       for (int w = 0; w < n; ++w) {

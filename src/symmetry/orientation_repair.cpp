@@ -102,15 +102,11 @@ void repair_pass(const GeodesicSolver& solver, const std::vector<int>& anchors, 
     A = solver.distance_matrix(sources);
     result.distance_maps += static_cast<int>(sources.size());
   }
-  MatrixXfR I;
-  if (image_cache) {
-    const size_t before = image_cache->size();
-    I = detail::cached_rows(*image_cache, images);
-    result.distance_maps += static_cast<int>(image_cache->size() - before);
-  } else {
-    I = solver.distance_matrix(images);
-    result.distance_maps += static_cast<int>(images.size());
-  }
+  DistanceMapCache own(solver);  // when no cache is shared
+  DistanceMapCache& cache = image_cache ? *image_cache : own;
+  const size_t before = cache.size();
+  const MatrixXfR I = detail::cached_rows(cache, images);
+  result.distance_maps += static_cast<int>(cache.size() - before);
   std::vector<int> repaired = map;
   size_t next_pool = 0;
   for (const auto& members : regions) {
