@@ -616,6 +616,52 @@ TEST(BaselineHybridRealData, MichaelReflectionSharperThanGmdsAlone) {
   EXPECT_LE(b, 0.004);  // issue 3's median target, met here by the hybrid (0.0032 measured)
 }
 
+TEST(BaselineHybridRealData, PolishReadsTheDetectionsDistanceMapsAndGivesTheSameMaps) {
+  // The polish's sample images are mostly corners of the refined images, whose maps the
+  // detection computed: handed the detection's cache, it solves about 1 in 4 of them again
+  // (michael0: 34 of 152 measured) and ends with the same maps.
+  const std::string path = test::tosca("michael0");
+  ISOSYM_REQUIRE_SHARED(path);
+  const TriMesh mesh = read_mesh(path);
+  const GeodesicSolver solver(mesh);
+  DistanceMapCache shared(solver);
+  const SymmetryResult detected = detect_symmetries(mesh, shared);
+  const SymmetryResult alone = detect_symmetries(mesh);
+  ASSERT_EQ(detected.symmetries.size(), alone.symmetries.size());
+  for (size_t k = 0; k < alone.symmetries.size(); ++k)
+    EXPECT_EQ(detected.symmetries[k].map, alone.symmetries[k].map) << "symmetry " << k;
+  const size_t after_detection = shared.size();
+  EXPECT_GT(after_detection, detected.samples.size());  // GMDS's interpolated geodesics are in it
+  const LaplaceEigenbasis basis = laplace_eigenbasis(mesh, spectral_refinement_eigen_options(mesh, {}));
+  std::vector<char> had(static_cast<size_t>(mesh.num_vertices()));
+  for (int v = 0; v < mesh.num_vertices(); ++v) had[static_cast<size_t>(v)] = shared.has(v);
+  DistanceMapCache fresh(solver);
+  const SymmetryResult own = refine_symmetries_spectrally(mesh, detected, basis, fresh);
+  const SymmetryResult reused = refine_symmetries_spectrally(mesh, detected, basis, shared);
+  const size_t solved_again = shared.size() - after_detection;
+  // What it solved is exactly what it needed and the detection had not.
+  size_t needed_new = 0;
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    needed_new += fresh.has(v) && !had[static_cast<size_t>(v)];
+    if (fresh.has(v)) {
+      EXPECT_TRUE(shared.has(v)) << "vertex " << v;
+    }
+  }
+  EXPECT_EQ(solved_again, needed_new);
+  std::printf("michael0: the polish needs %zu maps; %zu not in the detection's cache\n", fresh.size(), solved_again);
+  ASSERT_EQ(reused.symmetries.size(), own.symmetries.size());
+  for (size_t k = 0; k < own.symmetries.size(); ++k) {
+    EXPECT_EQ(reused.symmetries[k].map, own.symmetries[k].map) << "symmetry " << k;
+    EXPECT_EQ(reused.symmetries[k].distortion_mean, own.symmetries[k].distortion_mean);
+  }
+  EXPECT_EQ(reused.group.name, own.group.name);
+  EXPECT_LT(solved_again, fresh.size() / 2);
+  // A cache on another mesh object is refused, not read.
+  const TriMesh copy = mesh;
+  EXPECT_THROW(refine_symmetries_spectrally(copy, detected, basis, shared), InvalidInput);
+  EXPECT_THROW(detect_symmetries(copy, shared), InvalidInput);
+}
+
 TEST(BaselineMethods, DispatchesByNameAndRejectsUnknown) {
   const std::vector<std::string> names = method_names();
   EXPECT_NE(std::find(names.begin(), names.end(), "zoomout"), names.end());

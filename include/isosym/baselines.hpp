@@ -319,6 +319,14 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
                                             const LaplaceEigenbasis& basis,
                                             const ZoomOutOptions& options = {},
                                             const ProgressFn& progress = {});
+/// The same reading and filling the caller's distance-map cache (its solver on this very mesh
+/// object), e.g. the one detect_symmetries filled: the maps it already holds are not solved
+/// again. The result does not depend on what it holds.
+/// \throws InvalidInput when the basis is too small or the cache's solver is on another mesh.
+SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryResult& detected,
+                                            const LaplaceEigenbasis& basis, DistanceMapCache& cache,
+                                            const ZoomOutOptions& options = {},
+                                            const ProgressFn& progress = {});
 /// The eigenbasis refine_symmetries_spectrally computes: options.eigen with count k_final.
 EigenOptions spectral_refinement_eigen_options(const TriMesh& mesh, const ZoomOutOptions& options);
 

@@ -258,6 +258,13 @@ CoarseMap extend_to_all_samples(const CoarseMap& anchors_only, const Eigen::Matr
 /// Finds the approximate intrinsic symmetries of a mesh and classifies their group.
 SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& options = {},
                                  const ProgressFn& progress = {});
+/// The same with the caller's cache of vertex distance maps (its solver built on this very
+/// mesh object): the 1000–2600 maps the detection computes stay in it for a later stage that
+/// needs many of the same (refine_symmetries_spectrally's sample images are mostly corners of
+/// the refined images: about 3 of 4 on TOSCA). The result does not depend on what it holds.
+/// \throws InvalidInput when the cache's solver is on another mesh.
+SymmetryResult detect_symmetries(const TriMesh& mesh, DistanceMapCache& cache, const SymmetryOptions& options = {},
+                                 const ProgressFn& progress = {});
 
 /// Each map's error at each of the guide's constraints (guide_constraints order): the geodesic
 /// distance d(map[a], b) on `solver`'s mesh, absolute units.

@@ -39,12 +39,15 @@ std::shared_future<TimedBasis> eigenbasis_beside(const TriMesh& mesh, const Zoom
 SymmetryResult isosym_pipeline(const TriMesh& mesh, const MethodOptions& options, const ProgressFn& progress,
                                const std::shared_future<TimedBasis>& basis) {
   const auto t_all = Clock::now();
-  const SymmetryResult detected = detect_symmetries(mesh, options.isosym, progress);
+  // One cache for both stages: the polish reads about 3 in 4 of its maps from the detection's.
+  const GeodesicSolver solver(mesh);
+  DistanceMapCache cache(solver);
+  const SymmetryResult detected = detect_symmetries(mesh, cache, options.isosym, progress);
   const auto t_wait = Clock::now();
   report_progress(progress, "eigenbasis", 0);
   const TimedBasis& b = basis.get();
   const double waited = seconds_since(t_wait);
-  SymmetryResult r = refine_symmetries_spectrally(mesh, detected, b.basis, options.zoomout, progress);
+  SymmetryResult r = refine_symmetries_spectrally(mesh, detected, b.basis, cache, options.zoomout, progress);
   r.timings_s["spectral_eigenbasis"] = b.seconds;  // on the second thread, beside the detection
   r.timings_s["spectral_eigenbasis_wait"] = waited;
   r.timings_s["spectral_refinement"] += waited;

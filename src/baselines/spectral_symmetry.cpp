@@ -577,6 +577,16 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
 SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryResult& detected,
                                             const LaplaceEigenbasis& basis,
                                             const ZoomOutOptions& options, const ProgressFn& progress) {
+  const GeodesicSolver solver(mesh);
+  DistanceMapCache cache(solver);
+  return refine_symmetries_spectrally(mesh, detected, basis, cache, options, progress);
+}
+
+SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryResult& detected,
+                                            const LaplaceEigenbasis& basis, DistanceMapCache& image_cache,
+                                            const ZoomOutOptions& options, const ProgressFn& progress) {
+  if (&image_cache.solver().mesh() != &mesh)
+    throw InvalidInput("refine_symmetries_spectrally: the distance-map cache's solver is on another mesh");
   const auto t_all = Clock::now();
   const int n = mesh.num_vertices();
   const int k_final = std::min(options.k_final, n - 1);
@@ -585,7 +595,7 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
     throw InvalidInput("refine_symmetries_spectrally: the eigenbasis needs " + std::to_string(k_final) +
                        " eigenfunctions on the " + std::to_string(n) + " vertices");
   auto t = Clock::now();
-  const GeodesicSolver solver(mesh);
+  const GeodesicSolver& solver = image_cache.solver();
   // The detection's samples with their distance maps (sampled again if the result has none):
   // the orientation repair and the measurement share them.
   FarthestPointSamples fps;
@@ -612,9 +622,9 @@ SymmetryResult refine_symmetries_spectrally(const TriMesh& mesh, const SymmetryR
   std::vector<double> detected_distortions;  // of maps[k], before the polish
   std::vector<char> second_choice;            // maps[k] came from the retry or the mending
   double t_orientation = 0;
-  // The sample images' distance maps: the maps polished, repaired and compared here share most
-  // of them (the detected map's, before and after it is turned the other way).
-  DistanceMapCache image_cache(solver);
+  // image_cache: the sample images' distance maps. The maps polished, repaired and compared
+  // here share most of them (the detected map's, before and after it is turned the other way),
+  // and the detection's cache holds most of them already.
   // One polish of a dense map T0 (ZoomOut, the departure guard, the orientation repair):
   // returns the map it ends with; `seams` its torn edges.
   const auto polish = [&](size_t k, const std::vector<int>& T0, bool reversing, bool involution, int& seams,

@@ -399,9 +399,9 @@ namespace {
 // What the search at any ε shares: the geodesic solver, the samples, their descriptors and the
 // vertex distance maps computed so far (a retry at a wider ε reuses them all).
 struct PreparedShape {
-  explicit PreparedShape(const TriMesh& mesh) : solver(mesh), cache(solver) {}
-  GeodesicSolver solver;
-  DistanceMapCache cache;
+  explicit PreparedShape(DistanceMapCache& c) : solver(c.solver()), cache(c) {}
+  const GeodesicSolver& solver;
+  DistanceMapCache& cache;
   FarthestPointSamples fps;
   Eigen::MatrixXd E;  // histogram distances between the samples
   double diameter = 0;
@@ -416,14 +416,30 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
 
 }  // namespace
 
-SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& options,
-                                 const ProgressFn& progress) {
+namespace {
+void check_detectable(const TriMesh& mesh, const SymmetryOptions& options) {
   if (mesh.num_components() != 1)
     throw InvalidInput("detect: the mesh has " + std::to_string(mesh.num_components()) +
                        " components; geodesics need one (use the largest component)");
   check_symmetry_guide(options.guide, mesh.num_vertices());
+}
+}  // namespace
+
+SymmetryResult detect_symmetries(const TriMesh& mesh, const SymmetryOptions& options,
+                                 const ProgressFn& progress) {
+  check_detectable(mesh, options);  // before the solver is built
+  const GeodesicSolver solver(mesh);
+  DistanceMapCache cache(solver);
+  return detect_symmetries(mesh, cache, options, progress);
+}
+
+SymmetryResult detect_symmetries(const TriMesh& mesh, DistanceMapCache& cache, const SymmetryOptions& options,
+                                 const ProgressFn& progress) {
+  check_detectable(mesh, options);
+  if (&cache.solver().mesh() != &mesh)
+    throw InvalidInput("detect: the distance-map cache's solver is on another mesh");
   const auto t_all = Clock::now();
-  PreparedShape prepared(mesh);
+  PreparedShape prepared(cache);
   prepare_shape(mesh, options, progress, prepared);
   SymmetryResult result = detect_at_one_epsilon(mesh, prepared, options, progress);
   result.timings_s["sampling"] = prepared.t_sampling;
