@@ -71,6 +71,8 @@ void set_symmetry_options(SymmetryOptions& o, const py::dict& options) {
       {"copy_agreement", &SymmetryOptions::copy_agreement},
       {"near_copy_agreement", &SymmetryOptions::near_copy_agreement},
       {"near_copy_radius_factor", &SymmetryOptions::near_copy_radius_factor},
+      {"above_cap_copy_radius", &SymmetryOptions::above_cap_copy_radius},
+      {"above_cap_copy_margin", &SymmetryOptions::above_cap_copy_margin},
       {"rank_tolerance_factor", &SymmetryOptions::rank_tolerance_factor},
   };
   // Counts below which the detection has nothing to work with.

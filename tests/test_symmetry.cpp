@@ -468,14 +468,16 @@ TEST(SymmetryRealData, CatFallbackIsTheMapThatTearsNothing) {
 }
 
 // TOSCA david1's search refines eight maps above the cap (0.0129-0.0137 of the diameter)
-// before its reflection (0.0119). While nothing is under the cap each could be the fallback,
-// so each waits with its sample images; once the reflection passes, none is needed and none
-// gets a dense map.
+// before its reflection (0.0119), five of them copies of the others (without the copy rule
+// below). While nothing is under the cap each could be the fallback, so each waits with its
+// sample images; once the reflection passes, none is needed and none gets a dense map.
 TEST(SymmetryRealData, FallbackCandidatesGetNoDenseMapWhenAMapUnderTheCapFollows) {
   const std::string path = tosca("david1");
   ISOSYM_REQUIRE_SHARED(path);
   const TriMesh mesh = read_mesh(path);
-  const auto [r, log] = detect_logged(mesh);
+  SymmetryOptions refine_copies;
+  refine_copies.above_cap_copy_radius = 0;
+  const auto [r, log] = detect_logged(mesh, refine_copies);
   ASSERT_EQ(r.symmetries.size(), 2u) << log;
   EXPECT_EQ(r.group.name, "C2");
   int deferred = 0;
@@ -491,14 +493,47 @@ TEST(SymmetryRealData, FallbackCandidatesGetNoDenseMapWhenAMapUnderTheCapFollows
   EXPECT_LT(tosca_reflection_d_c("david1", mesh, r.symmetries[1].map, r.diameter), 0.1);
 }
 
+// After the probe, copies of a map refined to above the cap lie 0.12-0.24 δ from it and end
+// within 0.0002 of the diameter of its distortion; distinct maps lie 0.37 δ and more apart
+// (david1's reflection 0.37 δ from the map refined before it). Skipped as copies, they cost a
+// probe, not a refinement, and the reflection found is the same.
+TEST(SymmetryRealData, CopiesOfMapsAboveTheCapAreNotRefinedAgain) {
+  const std::string path = tosca("david1");
+  ISOSYM_REQUIRE_SHARED(path);
+  const TriMesh mesh = read_mesh(path);
+  const LoggedDetection skipping = detect_logged(mesh);
+  SymmetryOptions refine_copies;
+  refine_copies.above_cap_copy_radius = 0;
+  const LoggedDetection refining = detect_logged(mesh, refine_copies);
+  const auto above_cap = [](const std::string& log) {
+    size_t n = 0;
+    for (const RefinedCandidate& c : refined_candidates_in(log)) n += c.rest.find("above the cap") == 0;
+    return n;
+  };
+  const size_t copies = count(skipping.log, ": a copy after the probe");
+  std::printf("david1: %zu maps refined above the cap and %zu copies after the probe; %zu and %zu without the rule; "
+              "%lu and %lu distance maps\n",
+              above_cap(skipping.log), copies, above_cap(refining.log), count(refining.log, ": a copy after the probe"),
+              maps_cached(skipping.log), maps_cached(refining.log));
+  EXPECT_EQ(count(refining.log, ": a copy after the probe"), 0u) << refining.log;
+  EXPECT_GE(copies, 5u) << skipping.log;
+  EXPECT_LE(2 * above_cap(skipping.log), above_cap(refining.log)) << skipping.log << refining.log;
+  EXPECT_LT(maps_cached(skipping.log), maps_cached(refining.log));
+  ASSERT_EQ(skipping.result.symmetries.size(), 2u) << skipping.log;
+  ASSERT_EQ(refining.result.symmetries.size(), 2u) << refining.log;
+  EXPECT_EQ(skipping.result.symmetries[1].map, refining.result.symmetries[1].map);
+}
+
 // TOSCA david0's search refines a dozen piecewise maps after its reflection (0.012-0.015 of
 // the diameter): above the cap, with a map already under it, none can be kept or be the
-// fallback, and they are measured on the samples only.
+// fallback, and they are measured on the samples only (refined all: by default the copies
+// among them are not, see CopiesOfMapsAboveTheCapAreNotRefinedAgain).
 TEST(SymmetryRealData, MapsAboveTheCapGetNoDenseMapOnceOneIsUnderIt) {
   const std::string path = tosca("david0");
   ISOSYM_REQUIRE_SHARED(path);
   const TriMesh mesh = read_mesh(path);
-  const SymmetryOptions o;
+  SymmetryOptions o;
+  o.above_cap_copy_radius = 0;
   const auto [r, log] = detect_logged(mesh, o);
   ASSERT_EQ(r.symmetries.size(), 2u) << log;
   int unmeasured = 0, measured = 0;

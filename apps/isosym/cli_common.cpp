@@ -327,6 +327,15 @@ void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
                  "The radius of --near-copy-agreement, in units of R")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  cmd.add_option("--above-cap-copy-radius", options.above_cap_copy_radius,
+                 "A probed map within this many delta (d_Pi) of a map refined to above the cap is a copy of it: "
+                 "not refined further, counted as a refusal (<= 0: never), unless that map lies within "
+                 "--above-cap-copy-margin of the cap or of the fallback cap")
+      ->capture_default_str();
+  cmd.add_option("--above-cap-copy-margin", options.above_cap_copy_margin,
+                 "Distortion margin of --above-cap-copy-radius, a fraction of the diameter")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd.add_option("--gmds-sigma", options.gmds_weight_sigma,
                   "GMDS stress weights exp(-(d_ij / sigma)^2), sigma as a fraction of the diameter "
                   "(<= 0: unweighted)")

@@ -156,6 +156,14 @@ struct SymmetryOptions {
   /// vertex distance maps saved; every row of eval-dataset unchanged.
   double near_copy_agreement = 0.95;
   double near_copy_radius_factor = 2.0;
+  /// A probed map within above_cap_copy_radius × δ (d_Π, Eq. 14) of a map already refined to
+  /// above accept_cap is a copy of it: its full refinement is skipped, and it counts as
+  /// refused (<= 0: never); unless that map's distortion lies within above_cap_copy_margin ×
+  /// the diameter of accept_cap or, while a fallback may be taken, of accept_fallback_cap:
+  /// copies end up to 0.0002 of the diameter apart, which can cross a cap (gorilla_02 at 8000
+  /// vertices: 0.01601 and its copy 0.01581, about the 0.016 fallback cap).
+  double above_cap_copy_radius = 0.3;
+  double above_cap_copy_margin = 0.0005;
   /// Coarse maps are refined best first by their mean distortion over sample pairs less a
   /// tolerance of rank_tolerance_factor × R per pair (mean_excess_distortion). Sample images
   /// snap to samples, so a true symmetry errs by about R on every pair while a near-identity

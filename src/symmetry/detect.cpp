@@ -647,13 +647,28 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
   // reflection), but after the probe they lie within 0.2-0.3 δ of each other, while distinct
   // symmetries are more than δ apart: a probed map within δ/2 of a refined one is a copy, and
   // its full refinement is skipped (michael0: 12 of 13, the refinement 2.0 s -> 1.0 s).
+  // Maps refined to above the cap: their copies converge to them (TOSCA david1: 12 of its 17
+  // candidates are copies of 5 such maps, 0.12-0.24 δ away after the probe), but up to 0.0002
+  // of the diameter apart, which can cross a cap: not near one.
+  std::vector<Symmetry> above_cap;
+  bool fallback_open = false;  // for the candidate being refined
+  const double copy_margin = options.above_cap_copy_margin * result.diameter;
+  const auto copies_skipped = [&](const Symmetry& s) {
+    return s.distortion_mean > cap + copy_margin &&
+           !(fallback_open && std::abs(s.distortion_mean - fallback_cap) <= copy_margin);
+  };
   const auto is_duplicate = [&](const std::vector<SurfacePoint>& probe) {
     const std::vector<int> v = vertices_of(probe);
-    double d_kept = std::numeric_limits<double>::infinity(), d_pool = d_kept;
+    double d_kept = std::numeric_limits<double>::infinity(), d_pool = d_kept, d_above = d_kept;
     nearest_symmetry(c, v, syms, d_kept);
     if (!pool.empty()) nearest_symmetry(c, v, pool, d_pool);
-    logf(options.log, "  probe: d_Pi to kept %.3f R, to refined %.3f R", d_kept / R, d_pool / R);
-    return d_kept <= result.delta || d_pool <= 0.5 * result.delta;
+    if (options.above_cap_copy_radius > 0)
+      for (const Symmetry& s : above_cap)
+        if (copies_skipped(s)) d_above = std::min(d_above, pi_distance(c, v, s));
+    logf(options.log, "  probe: d_Pi to kept %.3f R, to refined %.3f R, to refined above the cap %.3f delta",
+         d_kept / R, d_pool / R, d_above / result.delta);
+    return d_kept <= result.delta || d_pool <= 0.5 * result.delta ||
+           d_above <= options.above_cap_copy_radius * result.delta;
   };
   // Whether the images lie within `radius` of g's at at least `agreement` of the samples.
   const auto agrees_with = [&](const std::vector<int>& imgs, const Symmetry& g, double agreement, double radius) {
@@ -687,7 +702,7 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
     }
     // Above the cap a map is rejected, and gets no dense map (david0: 12 of its 18 candidates)
     // unless it is wanted later as the fallback.
-    const bool fallback_open = searching && pool.empty() && fallback_cap > cap;
+    fallback_open = searching && pool.empty() && fallback_cap > cap;
     const Built built = build_symmetry(c, imgs, options.probe_factor * cap, is_duplicate, cap, s);
     const bool probe_ok = built == Built::kRefined;
     const std::vector<int> refined = vertices_of(s.sample_images);
@@ -718,6 +733,7 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
     }
     const bool unfit = piecewise || misses_guide;  // not kept, whatever its distortion
     if (fallback_candidate) fallback_candidates.emplace_back(refined_count, s);
+    if (built == Built::kTooDistorted) above_cap.push_back(s);  // its sample images only
     if (!probe_ok || unfit || s.distortion_mean > cap || !far_from_found) {
       rejected.push_back(std::move(s));
       return false;
