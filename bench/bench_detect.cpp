@@ -18,6 +18,10 @@
 // `dense_map_unbounded/*` is the orientation repair's form (no annulus: every vertex a
 // candidate; 8 of 16 anchors): `pruned` is the library's outward search with the nearest
 // sample's lower bound, `exhaustive_reference` the scan of every candidate it replaced.
+// `polish/shared_cache` times the default pipeline's polish (refine_symmetries_spectrally)
+// handed the detection's distance-map cache, `polish/own_cache` the same with a fresh cache
+// (as before 2026-12-16); the detection before each is untimed; `new_maps` is what the polish
+// solved, `same_maps` whether both ended with the same maps.
 // Run: ./build/bench_detect [--shape michael0] [--benchmark_filter=subdivided]
 #include "isosym/baselines.hpp"
 #include "isosym/eval.hpp"
@@ -82,6 +86,33 @@ double reflection_dc(const SymmetryResult& r, const TriMesh& mesh) {
     if (r.symmetries[k].orientation_reversing)
       best = std::min(best, evaluate_map(solver, r.symmetries[k].map, loaded().truth, r.diameter).d_c);
   return best;
+}
+
+void BM_Polish(benchmark::State& state, bool shared) {
+  const TriMesh& mesh = loaded().mesh;
+  const GeodesicSolver solver(mesh);
+  const LaplaceEigenbasis basis = laplace_eigenbasis(mesh, spectral_refinement_eigen_options(mesh, {}));
+  SymmetryResult polished, other;
+  size_t new_maps = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    DistanceMapCache detection_cache(solver), fresh(solver);
+    const SymmetryResult detected = detect_symmetries(mesh, detection_cache);
+    DistanceMapCache& cache = shared ? detection_cache : fresh;
+    const size_t before = cache.size();
+    state.ResumeTiming();
+    polished = refine_symmetries_spectrally(mesh, detected, basis, cache);
+    state.PauseTiming();
+    new_maps = cache.size() - before;
+    DistanceMapCache& other_cache = shared ? fresh : detection_cache;  // the other way, once
+    if (other.symmetries.empty()) other = refine_symmetries_spectrally(mesh, detected, basis, other_cache);
+    state.ResumeTiming();
+  }
+  bool same = polished.symmetries.size() == other.symmetries.size();
+  for (size_t k = 0; same && k < other.symmetries.size(); ++k) same = polished.symmetries[k].map == other.symmetries[k].map;
+  state.counters["new_maps"] = static_cast<double>(new_maps);
+  state.counters["same_maps"] = same;
+  state.SetLabel(g_shape);
 }
 
 void BM_Detect(benchmark::State& state, const std::string& method) {
@@ -348,6 +379,9 @@ int main(int argc, char** argv) {
       benchmark::RegisterBenchmark(name.c_str(), BM_DenseMap, reference, unbounded)
           ->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
     }
+  for (const bool shared : {false, true})
+    benchmark::RegisterBenchmark(shared ? "polish/shared_cache" : "polish/own_cache", BM_Polish, shared)
+        ->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(5)->ReportAggregatesOnly(true)->UseRealTime();
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
