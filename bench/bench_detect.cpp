@@ -214,12 +214,22 @@ void BM_Asymmetry(benchmark::State& state, const std::string& measure) {
   state.SetLabel(g_shape + ", " + std::to_string(r.symmetries.size()) + " symmetries");
 }
 
-// v's K nearest samples (distance, sample) first in `near` (size M), the nearest first;
-// returns it (i0). Shared by the two references below.
-int nearest_samples(const MatrixXfR& S, int v, int K, std::vector<std::pair<float, int>>& near) {
-  for (int i = 0; i < static_cast<int>(S.rows()); ++i) near[i] = {S(i, v), i};
-  std::partial_sort(near.begin(), near.begin() + K, near.end());
-  return near[0].second;
+// For every vertex v in parallel, fn(v, i0, near): v's K nearest samples (distance, sample)
+// first in `near` (size M), the nearest first, i0 the nearest. Shared by the two references
+// below.
+template <typename Fn>
+void for_each_vertex_near_samples(const MatrixXfR& S, int K, Fn fn) {
+  const int M = static_cast<int>(S.rows()), n = static_cast<int>(S.cols());
+#pragma omp parallel
+  {
+    std::vector<std::pair<float, int>> near(M);
+#pragma omp for schedule(dynamic, 64)
+    for (int v = 0; v < n; ++v) {
+      for (int i = 0; i < M; ++i) near[i] = {S(i, v), i};
+      std::partial_sort(near.begin(), near.begin() + K, near.end());
+      fn(v, near[0].second, near);
+    }
+  }
 }
 
 // The dense map as it was searched before (up to commit 15ffa4f): each searched image
@@ -239,12 +249,7 @@ std::vector<int> dense_map_sorted_reference(const MatrixXfR& S, const MatrixXfR&
   for (int w = 0; w < n; ++w)
     for (int i = 0; i < M; ++i) by_vertex[static_cast<size_t>(w) * M + i] = I(i, w);
   std::vector<int> map(n, 0);
-#pragma omp parallel
-  {
-    std::vector<std::pair<float, int>> near(M);
-#pragma omp for schedule(dynamic, 64)
-    for (int v = 0; v < n; ++v) {
-      const int i0 = nearest_samples(S, v, K, near);
+  for_each_vertex_near_samples(S, K, [&](int v, int i0, const std::vector<std::pair<float, int>>& near) {
       double best = std::numeric_limits<double>::infinity();
       for (double widen = 1; best == std::numeric_limits<double>::infinity() && widen < 1e3; widen *= 2) {
         const float lo = near[0].first - float(margin * widen), hi = near[0].first + float(margin * widen);
@@ -262,22 +267,16 @@ std::vector<int> dense_map_sorted_reference(const MatrixXfR& S, const MatrixXfR&
           }
         }
       }
-    }
-  }
+  });
   return map;
 }
 
 // The unbounded dense map as it was before the pruned search: each of v's K nearest samples'
 // residual for every vertex w, the least (residual, d(g(x_i0), w), w) kept.
 std::vector<int> dense_map_exhaustive_reference(const MatrixXfR& S, const MatrixXfR& I, int K) {
-  const int M = static_cast<int>(S.rows()), n = static_cast<int>(S.cols());
+  const int n = static_cast<int>(S.cols());
   std::vector<int> map(n, 0);
-#pragma omp parallel
-  {
-    std::vector<std::pair<float, int>> near(M);
-#pragma omp for schedule(dynamic, 64)
-    for (int v = 0; v < n; ++v) {
-      const int i0 = nearest_samples(S, v, K, near);
+  for_each_vertex_near_samples(S, K, [&](int v, int i0, const std::vector<std::pair<float, int>>& near) {
       double best = std::numeric_limits<double>::infinity();
       std::pair<float, int> holder{0.0f, -1};
       for (int w = 0; w < n; ++w) {
@@ -293,8 +292,7 @@ std::vector<int> dense_map_exhaustive_reference(const MatrixXfR& S, const Matrix
         }
       }
       map[v] = std::max(holder.second, 0);
-    }
-  }
+  });
   return map;
 }
 

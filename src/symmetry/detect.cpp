@@ -650,7 +650,7 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
   // Maps refined to above the cap: their copies converge to them (TOSCA david1: 12 of its 17
   // candidates are copies of 5 such maps, 0.12-0.24 δ away after the probe), but up to 0.0002
   // of the diameter apart, which can cross a cap: not near one.
-  std::vector<Symmetry> above_cap;
+  std::vector<size_t> above_cap;  // their places in `rejected`
   bool fallback_open = false;  // for the candidate being refined
   const double copy_margin = options.above_cap_copy_margin * result.diameter;
   const auto copies_skipped = [&](const Symmetry& s) {
@@ -663,8 +663,8 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
     nearest_symmetry(c, v, syms, d_kept);
     if (!pool.empty()) nearest_symmetry(c, v, pool, d_pool);
     if (options.above_cap_copy_radius > 0)
-      for (const Symmetry& s : above_cap)
-        if (copies_skipped(s)) d_above = std::min(d_above, pi_distance(c, v, s));
+      for (const size_t k : above_cap)
+        if (copies_skipped(rejected[k])) d_above = std::min(d_above, pi_distance(c, v, rejected[k]));
     logf(options.log, "  probe: d_Pi to kept %.3f R, to refined %.3f R, to refined above the cap %.3f delta",
          d_kept / R, d_pool / R, d_above / result.delta);
     return d_kept <= result.delta || d_pool <= 0.5 * result.delta ||
@@ -733,8 +733,8 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
     }
     const bool unfit = piecewise || misses_guide;  // not kept, whatever its distortion
     if (fallback_candidate) fallback_candidates.emplace_back(refined_count, s);
-    if (built == Built::kTooDistorted) above_cap.push_back(s);  // its sample images only
     if (!probe_ok || unfit || s.distortion_mean > cap || !far_from_found) {
+      if (built == Built::kTooDistorted) above_cap.push_back(rejected.size());
       rejected.push_back(std::move(s));
       return false;
     }
