@@ -112,7 +112,10 @@ if(ISOSYM_BUILD_TESTS)
     ISOSYM_CLI_PATH="$<$<TARGET_EXISTS:isosym_cli>:$<TARGET_FILE:isosym_cli>>"
     CGAL_DISABLE_ROUNDING_MATH_CHECK)
   include(GoogleTest)
-  gtest_discover_tests(isosym_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # Idle OpenMP threads sleep rather than spin (as the CLI runs itself): two tests run at once
+  # on two cores, and a spinning thread of one takes the other's core.
+  gtest_discover_tests(isosym_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=passive")
   # Headless-browser test of the demo report (tests/browser/): exits 77 (reported as skipped)
   # when chromium or web/node_modules is missing.
   if(ISOSYM_NODE AND TARGET isosym_cli)
@@ -130,7 +133,8 @@ if(ISOSYM_BUILD_TESTS)
     add_test(NAME python.bindings
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/python/test_bindings.py
         --module-dir ${CMAKE_BINARY_DIR}/python --shared ${ISOSYM_SHARED_DIR})
-    set_tests_properties(python.bindings PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+    set_tests_properties(python.bindings PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
+      ENVIRONMENT "OMP_WAIT_POLICY=passive")
   endif()
 endif()
 

@@ -3,12 +3,23 @@
 #include "cli_common.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #if defined(__GLIBC__)
 #include <malloc.h>
+#include <unistd.h>
 #endif
 
 int main(int argc, char** argv) {
+#if defined(__GLIBC__)
+  // OpenMP threads left idle between parallel regions spin (libgomp's default) on the cores
+  // the detection's second thread (the eigenbasis) needs; asleep they leave them to it
+  // (detect, 21 TOSCA/FAUST 5k shapes: median wall time 0.96 of spinning). libgomp reads the
+  // policy when it loads, before main, so the process starts again with it set; a policy the
+  // user set is kept, and if the restart fails the run goes on as it is.
+  if (std::getenv("OMP_WAIT_POLICY") == nullptr && setenv("OMP_WAIT_POLICY", "passive", 1) == 0)
+    execv("/proc/self/exe", argv);
+#endif
 #if defined(__GLIBC__)
   // Freed memory stays with the process up to 512 MB, and blocks under 32 MB come from the
   // heap: glibc would otherwise return the detection's many multi-megabyte temporaries (image
