@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: MPL-2.0
 // The Laplace-Beltrami eigenbasis of the default pipeline's spectral polish (200 pairs on a 5k
 // TOSCA mesh, computed beside the detection), at Spectra tolerances and Lanczos margins, in
-// one run: time, and how far the eigenvalues and eigenspaces move against the default's.
+// one run: time, and how far the eigenvalues and eigenspaces move against the default's; and
+// one ZoomOut refinement of the detected reflection as the polish runs it.
 // Run: ./build/bench_spectral
 #include "isosym/baselines.hpp"
 #include "isosym/io.hpp"
 #include "isosym/spectral.hpp"
+#include "isosym/symmetry.hpp"
 
 #include <Eigen/SVD>
 #include <benchmark/benchmark.h>
@@ -57,6 +59,34 @@ void BM_Eigenbasis(benchmark::State& state, double tolerance, double margin) {
   state.counters["eigenspaces"] = static_cast<double>(basis.eigenspaces.size());
 }
 
+// zoomout_refine from the detected reflection of michael0, with the polish's options (the
+// subsample, local search, involutions): the polish runs one or two per symmetry.
+void BM_ZoomOutRefine(benchmark::State& state) {
+  const ZoomOutOptions zo;
+  const LaplaceEigenbasis basis = laplace_eigenbasis(*g_mesh, spectral_refinement_eigen_options(*g_mesh, zo));
+  const SymmetryResult detected = detect_symmetries(*g_mesh);
+  if (detected.symmetries.size() < 2) {
+    state.SkipWithError("michael0: no reflection detected");
+    return;
+  }
+  const std::vector<int>& T0 = detected.symmetries[1].map;
+  // C0 = Φᵀ M Π Φ on k_init functions, the start the polish gives ZoomOut.
+  const Eigen::Index n = g_mesh->num_vertices();
+  Eigen::MatrixXd pulled(n, zo.k_init);
+  for (Eigen::Index v = 0; v < n; ++v) pulled.row(v) = basis.eigenvectors.row(T0[v]).head(zo.k_init);
+  const Eigen::MatrixXd C0 = basis.eigenvectors.leftCols(zo.k_init).transpose() * basis.mass.asDiagonal() * pulled;
+  const ZoomOutRefineOptions ro{zo.k_final, zo.step, true, zoomout_subsample(*g_mesh, zo.subsample, zo.k_final),
+                                g_mesh.get(), zo.local_search_rings, zo.local_search_from_k};
+  std::vector<int> T;
+  for (auto _ : state) {
+    T = zoomout_refine(basis, C0, ro);
+    benchmark::DoNotOptimize(T.data());
+  }
+  int changed = 0;
+  for (Eigen::Index v = 0; v < n; ++v) changed += T[v] != T0[v];
+  state.counters["vertices_moved"] = changed;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -75,6 +105,8 @@ int main(int argc, char** argv) {
         BM_Eigenbasis(st, tolerance, margin);
       })->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true)->Unit(benchmark::kMillisecond)->UseRealTime();
     }
+  benchmark::RegisterBenchmark("zoomout_refine/michael0_5k/reflection", BM_ZoomOutRefine)
+      ->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   return 0;

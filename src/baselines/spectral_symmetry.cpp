@@ -259,13 +259,15 @@ std::vector<SurfacePoint> precise_map_images(const TriMesh& mesh, const LaplaceE
 
 namespace {
 
-// Nearest rows of `target` (row-major copy of Φ_k) to each query row, each sought within
-// `rings` rings of its start vertex and re-centred while the best lies on the outermost ring.
-std::vector<int> nearest_rows_near(const Eigen::MatrixXd& query, const Eigen::Matrix<double, Eigen::Dynamic,
-                                   Eigen::Dynamic, Eigen::RowMajor>& target, const TriMesh& mesh,
+using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// Nearest rows of Φ_k (the first k = query.cols() entries of the rows of `target`, a row-major
+// Φ) to each query row, each sought within `rings` rings of its start vertex and re-centred
+// while the best lies on the outermost ring.
+std::vector<int> nearest_rows_near(const Eigen::MatrixXd& query, const RowMajorMatrix& target, const TriMesh& mesh,
                                    const std::vector<int>& start, int rings) {
   const int nq = static_cast<int>(query.rows()), n = static_cast<int>(target.rows());
-  const Eigen::Index k = target.cols();
+  const Eigen::Index k = query.cols();
   const auto& off = mesh.vv_offsets();
   const auto& nbr = mesh.vertex_neighbors();
   std::vector<int> out(nq);
@@ -357,9 +359,13 @@ std::vector<int> zoomout_refine(const LaplaceEigenbasis& basis, const Eigen::Mat
   const bool sub = !S.empty() && static_cast<Eigen::Index>(S.size()) < n;
   const bool local = options.mesh && options.local_rings > 0;
   std::vector<int> previous;  // the last point map: on S (sub) or on all vertices
-  const auto search = [&](const Eigen::MatrixXd& Q, const Eigen::MatrixXd& Phi, const std::vector<int>& rows) {
-    const int k = static_cast<int>(Phi.cols());
-    if (!local || k < options.local_from_k || previous.empty()) return nearest_rows(Q, Phi);
+  // Φ_{k_final} row-major, once: the searches and the gathers read vertices' rows, and each
+  // step's Φ_k is the first k entries of each (a copy of Φ_k per step cost 7% of the run).
+  const RowMajorMatrix Phi_rows = local || sub ? RowMajorMatrix(basis.eigenvectors.leftCols(k_final)) : RowMajorMatrix();
+  const auto search = [&](const Eigen::MatrixXd& Q, const std::vector<int>& rows) {
+    const int k = static_cast<int>(Q.cols());
+    if (!local || k < options.local_from_k || previous.empty())
+      return nearest_rows(Q, basis.eigenvectors.leftCols(k));
     std::vector<int> start(Q.rows());
     if (rows.empty()) {  // all vertices
       if (sub) {
@@ -371,31 +377,32 @@ std::vector<int> zoomout_refine(const LaplaceEigenbasis& basis, const Eigen::Mat
     } else {
       start = previous;  // on S, row r
     }
-    const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> target = Phi;
-    return nearest_rows_near(Q, target, *options.mesh, start, options.local_rings);
+    return nearest_rows_near(Q, Phi_rows, *options.mesh, start, options.local_rings);
   };
+  // On S, every step's least-squares fit has A = Φ_S restricted to its first k columns, so
+  // AᵀA is the leading block of Φ_Sᵀ Φ_S, formed once.
+  Eigen::MatrixXd Phi_S, gram_S;
+  if (sub) {
+    Phi_S.resize(static_cast<Eigen::Index>(S.size()), k_final);
+    for (size_t r = 0; r < S.size(); ++r) Phi_S.row(static_cast<Eigen::Index>(r)) = Phi_rows.row(S[r]);
+    gram_S = Phi_S.transpose() * Phi_S;
+  }
   Eigen::MatrixXd C = options.involution ? nearest_involution(C0) : C0;
   int k = static_cast<int>(C0.rows());
   for (;;) {
-    const Eigen::MatrixXd Phi = basis.eigenvectors.leftCols(k);
     if (!sub || k >= k_final) {
-      const std::vector<int> T = search(Phi * C, Phi, {});
+      const std::vector<int> T = search(basis.eigenvectors.leftCols(k) * C, {});
       if (k >= k_final) return T;
       previous = T;
       k = std::min(k + step, k_final);
       C = functional_map(basis, T, k);
     } else {
-      Eigen::MatrixXd PhiS(S.size(), k);
-      for (size_t r = 0; r < S.size(); ++r) PhiS.row(r) = Phi.row(S[r]);
-      const std::vector<int> TS = search(PhiS * C, Phi, S);
+      const std::vector<int> TS = search(Phi_S.leftCols(k) * C, S);
       previous = TS;
       k = std::min(k + step, k_final);
-      Eigen::MatrixXd A(S.size(), k), B(S.size(), k);
-      for (size_t r = 0; r < S.size(); ++r) {
-        A.row(r) = basis.eigenvectors.row(S[r]).head(k);
-        B.row(r) = basis.eigenvectors.row(TS[r]).head(k);
-      }
-      C = (A.transpose() * A).ldlt().solve(A.transpose() * B);
+      Eigen::MatrixXd B(S.size(), k);
+      for (size_t r = 0; r < S.size(); ++r) B.row(static_cast<Eigen::Index>(r)) = Phi_rows.row(TS[r]).head(k);
+      C = gram_S.topLeftCorner(k, k).ldlt().solve(Phi_S.leftCols(k).transpose() * B);
     }
     if (options.involution) C = nearest_involution(C);
   }
