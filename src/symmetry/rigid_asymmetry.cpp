@@ -61,8 +61,10 @@ void fit_motion(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y, const Eigen:
   }
 }
 
-// The closest point to p on the faces within two rings of vertex g.
-Eigen::Vector3d closest_near(const TriMesh& mesh, int g, const Eigen::Vector3d& p) {
+// The closest point to p on the faces within two rings of vertex g. Each face is tried once:
+// `seen` holds a stamp per face, and `stamp` must differ from every earlier call's (the walk
+// reaches most faces of the two rings three to four times).
+Eigen::Vector3d closest_near(const TriMesh& mesh, int g, const Eigen::Vector3d& p, std::vector<int>& seen, int stamp) {
   const auto& V = mesh.V();
   const auto& F = mesh.F();
   double best = std::numeric_limits<double>::infinity();
@@ -72,6 +74,8 @@ Eigen::Vector3d closest_near(const TriMesh& mesh, int g, const Eigen::Vector3d& 
       const int w = F(mesh.vertex_faces()[i], c);
       for (int j = mesh.vf_offsets()[w]; j < mesh.vf_offsets()[w + 1]; ++j) {
         const int f = mesh.vertex_faces()[j];
+        if (seen[f] == stamp) continue;
+        seen[f] = stamp;
         const Eigen::Vector3d a = V.row(F(f, 0)).transpose(), b = V.row(F(f, 1)).transpose(),
                               cc = V.row(F(f, 2)).transpose();
         const Eigen::Vector3d w3 = detail::closest_barycentric(p, a, b, cc);
@@ -197,8 +201,12 @@ RigidSymmetryFit fit_one(const TriMesh& mesh, const std::vector<int>& map, bool 
   // (point-to-surface ICP steps, the correspondence held by the map).
   const auto moved = [&](int v) { return Eigen::Vector3d(fit.linear * X.row(v).transpose() + fit.translation); };
   const auto partners_on_surface = [&] {
-#pragma omp parallel for schedule(static)
-    for (int v = 0; v < n; ++v) Y.row(v) = closest_near(mesh, map[v], moved(v)).transpose();
+#pragma omp parallel
+    {
+      std::vector<int> seen(mesh.num_faces(), -1);
+#pragma omp for schedule(static)
+      for (int v = 0; v < n; ++v) Y.row(v) = closest_near(mesh, map[v], moved(v), seen, v).transpose();
+    }
   };
   if (options.surface_steps > 0) {
     partners_on_surface();
