@@ -296,7 +296,17 @@ std::vector<int> nearest_rows_near(const Eigen::MatrixXd& query, const RowMajorM
         }
         double best_d = std::numeric_limits<double>::infinity();
         for (int v : ball) {  // ties to the lower index, as the exhaustive search
-          const double d = (target.row(v).head(k) - x).squaredNorm();
+          // In blocks of 32 coordinates, dropping a vertex once its partial sum exceeds the
+          // best (the ball starts at its centre, usually near the best): the local searches
+          // take a quarter to a third less time at 5k vertices, for the same maps (only the
+          // order of the additions changed).
+          const double* row = target.row(v).data();
+          double d = 0;
+          Eigen::Index i = 0;
+          for (; i + 32 <= k && d <= best_d; i += 32)
+            d += (Eigen::Map<const Eigen::VectorXd>(row + i, 32) - x.segment(i, 32).transpose()).squaredNorm();
+          if (d > best_d) continue;
+          if (i < k) d += (Eigen::Map<const Eigen::VectorXd>(row + i, k - i) - x.segment(i, k - i).transpose()).squaredNorm();
           if (d < best_d || (d == best_d && v < best)) {
             best_d = d;
             best = v;
