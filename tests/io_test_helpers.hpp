@@ -124,9 +124,11 @@ struct CliRun {
   int code = -1;
   std::string out, err;
 };
-inline CliRun run_cli(const std::string& args, const TempDir& dir) {
+/// `env`: arguments of env(1) before the command, e.g. "-u VAR" or "VAR=value".
+inline CliRun run_cli(const std::string& args, const TempDir& dir, const std::string& env = "") {
   CliRun r;
-  const std::string command = std::string(ISOSYM_CLI_PATH) + " " + args + " 2>" + dir.file("err.txt");
+  const std::string command = (env.empty() ? std::string() : "env " + env + " ") + std::string(ISOSYM_CLI_PATH) +
+                              " " + args + " 2>" + dir.file("err.txt");
   FILE* p = popen(command.c_str(), "r");
   char buf[4096];
   for (size_t got; (got = fread(buf, 1, sizeof buf, p)) > 0;) r.out.append(buf, got);

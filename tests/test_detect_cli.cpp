@@ -174,6 +174,29 @@ TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
 
 // The search's budgets reach the detection (the pentapus's ten maps need more than one
 // refinement) and the report, and a budget of no rejections is refused.
+// The CLI runs with OpenMP's passive wait policy (main starts the process again with it set)
+// unless the environment gives one, and report.json records the policy and thread count; the
+// maps do not depend on it.
+TEST(DetectCli, RunsWithThePassiveOpenMpWaitPolicyUnlessOneIsGiven) {
+  if (std::string(ISOSYM_CLI_PATH).empty()) GTEST_SKIP() << "CLI not built";
+  TempDir dir;
+  const GeneratedShape shape = make_humanoid();
+  const std::string off = dir.file("h.off");
+  write_mesh(off, shape.V, shape.F);
+  const CliRun unset = run_cli("detect " + off + " --out " + dir.file("unset") + " -q", dir, "-u OMP_WAIT_POLICY");
+  ASSERT_EQ(unset.code, 0) << unset.err;
+  const CliRun active = run_cli("detect " + off + " --out " + dir.file("active") + " -q", dir, "OMP_WAIT_POLICY=active");
+  ASSERT_EQ(active.code, 0) << active.err;
+  const nlohmann::json a = nlohmann::json::parse(iotest::read_raw(dir.file("unset/report.json")));
+  const nlohmann::json b = nlohmann::json::parse(iotest::read_raw(dir.file("active/report.json")));
+  EXPECT_EQ(a["environment"]["omp_wait_policy"], "passive");
+  EXPECT_EQ(b["environment"]["omp_wait_policy"], "active");
+  EXPECT_GE(a["environment"]["openmp_threads"].get<int>(), 1);
+  ASSERT_EQ(a["symmetries"].size(), b["symmetries"].size());
+  ASSERT_GE(a["symmetries"].size(), 2u);
+  EXPECT_EQ(iotest::read_raw(dir.file("unset/maps/map_1.txt")), iotest::read_raw(dir.file("active/maps/map_1.txt")));
+}
+
 TEST(DetectCli, SearchBudgetFlags) {
   if (std::string(ISOSYM_CLI_PATH).empty()) GTEST_SKIP() << "CLI not built";
   TempDir dir;

@@ -9,12 +9,32 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string>
+
+#include <omp.h>
 
 namespace isosym::cli {
 namespace {
 
 namespace fs = std::filesystem;
+
+// The variable as the process started with it, which is what libgomp read when it loaded (a
+// later setenv changes getenv's answer, not OpenMP's); getenv's where /proc is not mounted.
+std::optional<std::string> environment_at_start(const std::string& name) {
+  std::ifstream in("/proc/self/environ", std::ios::binary);
+  if (!in) {
+    const char* value = std::getenv(name.c_str());
+    return value ? std::optional<std::string>(value) : std::nullopt;
+  }
+  for (std::string entry; std::getline(in, entry, '\0');)
+    if (entry.size() > name.size() && entry.compare(0, name.size(), name) == 0 && entry[name.size()] == '=')
+      return entry.substr(name.size() + 1);
+  return std::nullopt;
+}
 
 nlohmann::json group_json(const GroupStructure& g) {
   nlohmann::json j;
@@ -414,6 +434,10 @@ void add_detect_commands(CLI::App& app) {
     report["warnings"] = r.warnings;
     nlohmann::json timings(r.timings_s);
     report["timings_s"] = timings;
+    // What the timings ran on: OpenMP's threads and how idle ones wait (main sets passive).
+    const std::optional<std::string> wait_policy = environment_at_start("OMP_WAIT_POLICY");
+    report["environment"] = {{"openmp_threads", omp_get_max_threads()},
+                             {"omp_wait_policy", wait_policy ? nlohmann::json(*wait_policy) : nlohmann::json()}};
     write_text_file((fs::path(*out) / "report.json").string(), report.dump(2) + "\n");
 
     nlohmann::json summary = {{"report", (fs::path(*out) / "report.json").string()},

@@ -19,8 +19,6 @@ int main(int argc, char** argv) {
   // user set is kept, and if the restart fails the run goes on as it is.
   if (std::getenv("OMP_WAIT_POLICY") == nullptr && setenv("OMP_WAIT_POLICY", "passive", 1) == 0)
     execv("/proc/self/exe", argv);
-#endif
-#if defined(__GLIBC__)
   // Freed memory stays with the process up to 512 MB, and blocks under 32 MB come from the
   // heap: glibc would otherwise return the detection's many multi-megabyte temporaries (image
   // maps, 2.5 MB at 5k vertices) to the system and fault their pages in again at each use
