@@ -172,8 +172,6 @@ TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
   EXPECT_TRUE(r["warnings"].is_array() && r["warnings"].empty()) << r["warnings"];
 }
 
-// The search's budgets reach the detection (the pentapus's ten maps need more than one
-// refinement) and the report, and a budget of no rejections is refused.
 // The CLI runs with OpenMP's passive wait policy (main starts the process again with it set)
 // unless the environment gives one, and report.json records the policy and thread count; the
 // maps do not depend on it.
@@ -197,6 +195,8 @@ TEST(DetectCli, RunsWithThePassiveOpenMpWaitPolicyUnlessOneIsGiven) {
   EXPECT_EQ(iotest::read_raw(dir.file("unset/maps/map_1.txt")), iotest::read_raw(dir.file("active/maps/map_1.txt")));
 }
 
+// The search's budgets reach the detection (the pentapus's ten maps need more than one
+// refinement) and the report, and a budget of no rejections is refused.
 TEST(DetectCli, SearchBudgetFlags) {
   if (std::string(ISOSYM_CLI_PATH).empty()) GTEST_SKIP() << "CLI not built";
   TempDir dir;
