@@ -70,11 +70,8 @@ void BM_ZoomOutRefine(benchmark::State& state) {
     return;
   }
   const std::vector<int>& T0 = detected.symmetries[1].map;
-  // C0 = Φᵀ M Π Φ on k_init functions, the start the polish gives ZoomOut.
   const Eigen::Index n = g_mesh->num_vertices();
-  Eigen::MatrixXd pulled(n, zo.k_init);
-  for (Eigen::Index v = 0; v < n; ++v) pulled.row(v) = basis.eigenvectors.row(T0[v]).head(zo.k_init);
-  const Eigen::MatrixXd C0 = basis.eigenvectors.leftCols(zo.k_init).transpose() * basis.mass.asDiagonal() * pulled;
+  const Eigen::MatrixXd C0 = functional_map(basis, T0, zo.k_init);  // the start the polish gives ZoomOut
   const ZoomOutRefineOptions ro{zo.k_final, zo.step, true, zoomout_subsample(*g_mesh, zo.subsample, zo.k_final),
                                 g_mesh.get(), zo.local_search_rings, zo.local_search_from_k};
   std::vector<int> T;

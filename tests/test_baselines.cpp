@@ -153,12 +153,35 @@ TEST(BaselineZoomOut, PentapusRotationsNotFound) {
 // (uniform in ±0.25, seeded): a start ZoomOut must recover from.
 Eigen::MatrixXd noisy_mirror_start(const LaplaceEigenbasis& basis, const std::vector<int>& truth, int k0,
                                    unsigned seed) {
-  const Eigen::Index n = basis.eigenvectors.rows();
-  Eigen::MatrixXd PT(n, k0);
-  for (Eigen::Index v = 0; v < n; ++v) PT.row(v) = basis.eigenvectors.row(truth[v]).head(k0);
-  Eigen::MatrixXd C0 = basis.eigenvectors.leftCols(k0).transpose() * basis.mass.asDiagonal() * PT;
+  const Eigen::MatrixXd C0 = functional_map(basis, truth, k0);
   std::srand(seed);
   return C0 + 0.25 * Eigen::MatrixXd::Random(k0, k0);
+}
+
+// The functional map of the identity is I (the basis is M-orthonormal); the exact mirror's is
+// near an involution (C² ≈ I on the first functions); a map of another size or with an image
+// out of range is refused.
+TEST(BaselineZoomOut, FunctionalMapOfTheIdentityAndTheMirror) {
+  const GeneratedShape g = small_humanoid();
+  const TriMesh mesh(g.V, g.F);
+  EigenOptions eo;
+  eo.count = 30;
+  const LaplaceEigenbasis basis = laplace_eigenbasis(mesh, eo);
+  const int n = mesh.num_vertices();
+  std::vector<int> id(n);
+  std::iota(id.begin(), id.end(), 0);
+  const Eigen::MatrixXd I = functional_map(basis, id, 20);
+  ASSERT_EQ(I.rows(), 20);
+  EXPECT_LT((I - Eigen::MatrixXd::Identity(20, 20)).cwiseAbs().maxCoeff(), 1e-8);
+  const Eigen::MatrixXd C = functional_map(basis, g.symmetries[1], 10);
+  const double off_involution = (C * C - Eigen::MatrixXd::Identity(10, 10)).norm();
+  std::printf("humanoid mirror: |C^2 - I| = %.4f on 10 functions\n", off_involution);
+  EXPECT_LT(off_involution, 0.1);
+  EXPECT_THROW(functional_map(basis, std::vector<int>(n - 1, 0), 10), InvalidInput);
+  std::vector<int> bad = id;
+  bad[3] = n;
+  EXPECT_THROW(functional_map(basis, bad, 10), InvalidInput);
+  EXPECT_THROW(functional_map(basis, id, 31), InvalidInput);
 }
 
 // Involutive ZoomOut: from a noisy functional map of the humanoid's mirror, projecting each

@@ -290,6 +290,10 @@ struct ZoomOutRefineOptions {
 /// farthest points from vertex 0, max(count, 2 k_final) of them; empty when count <= 0 or the
 /// subset would not be smaller than the mesh.
 std::vector<int> zoomout_subsample(const TriMesh& mesh, int count, int k_final);
+/// C = Φ_kᵀ M Π_T Φ_k: the functional map of the vertex self-map T (T[v] the image of v) on the
+/// first k eigenfunctions, the start zoomout_refine takes (the polish: k = k_init).
+/// \throws InvalidInput when T is not a map of the basis's vertices or k is out of [1, #functions].
+Eigen::MatrixXd functional_map(const LaplaceEigenbasis& basis, const std::vector<int>& T, int k);
 std::vector<int> zoomout_refine(const LaplaceEigenbasis& basis, const Eigen::MatrixXd& C0,
                                 const ZoomOutRefineOptions& options);
 

@@ -99,14 +99,6 @@ std::vector<int> signature_map(const Eigen::MatrixXd& G, unsigned mask) {
   return nearest_rows(Q, G);
 }
 
-// C = Φ_kᵀ M Π_T Φ_k, i.e. C_ij = <φ_i, φ_j ∘ T>_M: the functional map of the pull-back by T.
-Eigen::MatrixXd functional_map(const LaplaceEigenbasis& b, const std::vector<int>& T, int k) {
-  const Eigen::Index n = b.eigenvectors.rows();
-  Eigen::MatrixXd PT(n, k);
-  for (Eigen::Index v = 0; v < n; ++v) PT.row(v) = b.eigenvectors.row(T[v]).head(k);
-  return (b.eigenvectors.leftCols(k).transpose() * b.mass.asDiagonal()) * PT;
-}
-
 // The same from the images' distance maps I (row i = distances from images[i]).
 double mean_distortion(const MatrixXfR& I, const std::vector<int>& images, const Eigen::MatrixXd& D,
                        double diameter) {
@@ -196,6 +188,23 @@ Eigen::MatrixXd nearest_involution(const Eigen::MatrixXd& C) {
 }
 
 }  // namespace
+
+// C_ij = <φ_i, φ_j ∘ T>_M: the functional map of the pull-back by T.
+Eigen::MatrixXd functional_map(const LaplaceEigenbasis& b, const std::vector<int>& T, int k) {
+  const Eigen::Index n = b.eigenvectors.rows();
+  if (static_cast<Eigen::Index>(T.size()) != n || k < 1 || k > b.eigenvectors.cols())
+    throw InvalidInput("functional_map: a map of " + std::to_string(T.size()) + " vertices and k = " +
+                       std::to_string(k) + " for a basis of " + std::to_string(b.eigenvectors.cols()) +
+                       " functions on " + std::to_string(n) + " vertices");
+  Eigen::MatrixXd PT(n, k);
+  for (Eigen::Index v = 0; v < n; ++v) {
+    if (T[v] < 0 || T[v] >= n)
+      throw InvalidInput("functional_map: image " + std::to_string(T[v]) + " of vertex " + std::to_string(v) +
+                         " out of range");
+    PT.row(v) = b.eigenvectors.row(T[v]).head(k);
+  }
+  return (b.eigenvectors.leftCols(k).transpose() * b.mass.asDiagonal()) * PT;
+}
 
 std::vector<int> zoomout_subsample(const TriMesh& mesh, int count, int k_final) {
   const int n = mesh.num_vertices();
