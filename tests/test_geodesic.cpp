@@ -226,6 +226,48 @@ TEST(Geodesic, DistanceCacheFetchesOnlyTheCornersAPointReads) {
   EXPECT_FALSE(cache.has(-1));
 }
 
+// The maps live in slabs of many maps each (2 MB first, then larger): filling a cache across
+// several slabs, in batches and by insert, keeps every earlier map where it was and intact,
+// also when the cache is moved.
+TEST(Geodesic, DistanceCacheKeepsEveryMapAcrossItsSlabs) {
+  MatrixV V;
+  MatrixF F;
+  icosphere(4, V, F);  // 2562 vertices: 10 kB a map, 204 maps in the first slab
+  const TriMesh mesh(V, F);
+  GeodesicSolver solver(mesh);
+  const int n = mesh.num_vertices();
+  DistanceMapCache cache(solver);
+  std::vector<int> first, second;
+  for (int v = 0; v < n; v += 2) first.push_back(v);
+  for (int v = 1; v < n; v += 4) second.push_back(v);
+  cache.prefetch(first);
+  const float* kept = cache.map(0);
+  const std::vector<float> map0(kept, kept + n);
+  cache.prefetch(second);
+  std::vector<float> inserted(n);
+  const Eigen::VectorXd d3 = solver.distances_from({3});
+  for (int w = 0; w < n; ++w) inserted[w] = static_cast<float>(d3[w]);
+  cache.insert(3, inserted.data());
+  const size_t expected = first.size() + second.size() + 1;
+  EXPECT_EQ(cache.size(), expected);
+  EXPECT_EQ(cache.map(0), kept);
+  EXPECT_TRUE(std::equal(map0.begin(), map0.end(), kept));
+  DistanceMapCache moved(std::move(cache));
+  for (int v = 0; v < n; ++v) {
+    if (!(v % 2 == 0 || v % 4 == 1 || v == 3)) {
+      EXPECT_FALSE(moved.has(v));
+      continue;
+    }
+    const Eigen::VectorXd d = solver.distances_from({v});
+    const float* m = moved.map(v);
+    int wrong = 0;
+    for (int w = 0; w < n; ++w) wrong += m[w] != static_cast<float>(d[w]);
+    EXPECT_EQ(wrong, 0) << "map of vertex " << v;
+  }
+  EXPECT_EQ(moved.map(0), kept);
+  EXPECT_EQ(moved.size(), expected);
+}
+
 // SPEC §1 / issue target: mean relative error <= 1% against CGAL's exact polyhedral geodesic
 // on TOSCA michael0, cat0, horse0, over vertices farther than 5% of the diameter.
 TEST(GeodesicRealData, WithinOnePercentOfExactOnTosca) {

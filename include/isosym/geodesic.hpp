@@ -107,15 +107,22 @@ class DistanceMapCache {
   double between(const PointMaps& p, const SurfacePoint& q) const;
   /// Writes the interpolated distance from p to every vertex into out (#V).
   void point_map(const SurfacePoint& p, float* out) const;
-  size_t size() const { return maps_.size(); }
+  size_t size() const { return count_; }
 
  private:
   const float* cached(int v) const { return row_[v]; }
+  float* new_map();  // storage for one more map, never moved
+  struct FreeSlab {
+    void operator()(float* p) const;
+  };
   const GeodesicSolver* solver_;
   // Per vertex, its cached map or null: a flat table, because interpolated geodesics look maps
   // up in GMDS's innermost loop (a hash lookup there cost 13% of a detection).
   std::vector<const float*> row_;
-  std::vector<std::vector<float>> maps_;
+  // The maps live in slabs of many maps each, on huge pages where the system allows: a
+  // detection caches 1000-2700 maps of 20 kB, and the GMDS loops read them at random.
+  std::vector<std::unique_ptr<float[], FreeSlab>> slabs_;
+  size_t slab_maps_ = 0, slab_used_ = 0, count_ = 0;
 };
 
 /// One-off convenience: distances from `sources` on (V, F).

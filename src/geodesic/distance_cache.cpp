@@ -2,9 +2,42 @@
 #include "isosym/geodesic.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <string>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 namespace isosym {
+
+namespace {
+constexpr size_t kHugePage = size_t(2) << 20;
+constexpr size_t kMaxSlabBytes = size_t(64) << 20;
+}  // namespace
+
+void DistanceMapCache::FreeSlab::operator()(float* p) const { std::free(p); }
+
+float* DistanceMapCache::new_map() {
+  const size_t n = static_cast<size_t>(solver_->mesh().num_vertices());
+  if (slabs_.empty() || slab_used_ == slab_maps_) {
+    // Slabs double from one huge page up to 64 MB (at least one map), so a small cache stays
+    // small; untouched pages of a slab take no memory.
+    const size_t previous = slabs_.empty() ? kHugePage / 2 : slab_maps_ * n * sizeof(float);
+    size_t bytes = std::max(std::min(2 * previous, kMaxSlabBytes), n * sizeof(float));
+    bytes = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+    auto* p = static_cast<float*>(std::aligned_alloc(kHugePage, bytes));
+    if (!p) throw std::bad_alloc();
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    madvise(p, bytes, MADV_HUGEPAGE);  // a hint: refused, the slab keeps ordinary pages
+#endif
+    slabs_.emplace_back(p);
+    slab_maps_ = bytes / (n * sizeof(float));
+    slab_used_ = 0;
+  }
+  ++count_;
+  return slabs_.back().get() + n * slab_used_++;
+}
 
 void DistanceMapCache::prefetch(const std::vector<int>& vertices) {
   const int count = static_cast<int>(row_.size());
@@ -19,19 +52,18 @@ void DistanceMapCache::prefetch(const std::vector<int>& vertices) {
   missing.erase(std::unique(missing.begin(), missing.end()), missing.end());
   if (missing.empty()) return;
   const int n = solver_->mesh().num_vertices();
-  const size_t base = maps_.size();
-  maps_.resize(base + missing.size());
+  std::vector<float*> out(missing.size());
+  for (float*& m : out) m = new_map();
 #pragma omp parallel
   {
     std::vector<double> d(n);
 #pragma omp for schedule(dynamic, 1)
     for (int i = 0; i < static_cast<int>(missing.size()); ++i) {
       solver_->distances_from({missing[i]}, d.data());
-      maps_[base + i].assign(d.begin(), d.end());
+      std::copy(d.begin(), d.end(), out[i]);
     }
   }
-  // Moving the outer vector keeps each map's buffer, so these pointers stay valid.
-  for (size_t i = 0; i < missing.size(); ++i) row_[missing[i]] = maps_[base + i].data();
+  for (size_t i = 0; i < missing.size(); ++i) row_[missing[i]] = out[i];
 }
 
 void DistanceMapCache::prefetch_points(const std::vector<SurfacePoint>& points) {
@@ -47,8 +79,9 @@ void DistanceMapCache::insert(int v, const float* map) {
   if (v < 0 || v >= static_cast<int>(row_.size()))
     throw InvalidInput("distance cache: vertex " + std::to_string(v) + " out of range");
   if (row_[v]) return;
-  maps_.emplace_back(map, map + solver_->mesh().num_vertices());
-  row_[v] = maps_.back().data();
+  float* out = new_map();
+  std::copy(map, map + solver_->mesh().num_vertices(), out);
+  row_[v] = out;
 }
 
 const float* DistanceMapCache::map(int v) {
