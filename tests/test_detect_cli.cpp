@@ -172,23 +172,27 @@ TEST(DetectCli, WritesTheReportAndTheFilesItNames) {
   EXPECT_TRUE(r["warnings"].is_array() && r["warnings"].empty()) << r["warnings"];
 }
 
-// The CLI runs with OpenMP's passive wait policy (main starts the process again with it set)
-// unless the environment gives one, and report.json records the policy and thread count; the
-// maps do not depend on it.
+// The CLI runs with OpenMP's passive wait policy and glibc's huge-page advice (main starts
+// the process again with them set) unless the environment gives its own, and report.json
+// records them and the thread count; the maps do not depend on them.
 TEST(DetectCli, RunsWithThePassiveOpenMpWaitPolicyUnlessOneIsGiven) {
   if (std::string(ISOSYM_CLI_PATH).empty()) GTEST_SKIP() << "CLI not built";
   TempDir dir;
   const GeneratedShape shape = make_humanoid();
   const std::string off = dir.file("h.off");
   write_mesh(off, shape.V, shape.F);
-  const CliRun unset = run_cli("detect " + off + " --out " + dir.file("unset") + " -q", dir, "-u OMP_WAIT_POLICY");
+  const CliRun unset =
+      run_cli("detect " + off + " --out " + dir.file("unset") + " -q", dir, "-u OMP_WAIT_POLICY -u GLIBC_TUNABLES");
   ASSERT_EQ(unset.code, 0) << unset.err;
-  const CliRun active = run_cli("detect " + off + " --out " + dir.file("active") + " -q", dir, "OMP_WAIT_POLICY=active");
+  const CliRun active = run_cli("detect " + off + " --out " + dir.file("active") + " -q", dir,
+                                "OMP_WAIT_POLICY=active GLIBC_TUNABLES=glibc.malloc.hugetlb=0");
   ASSERT_EQ(active.code, 0) << active.err;
   const nlohmann::json a = nlohmann::json::parse(iotest::read_raw(dir.file("unset/report.json")));
   const nlohmann::json b = nlohmann::json::parse(iotest::read_raw(dir.file("active/report.json")));
   EXPECT_EQ(a["environment"]["omp_wait_policy"], "passive");
   EXPECT_EQ(b["environment"]["omp_wait_policy"], "active");
+  EXPECT_EQ(a["environment"]["glibc_tunables"], "glibc.malloc.hugetlb=1");
+  EXPECT_EQ(b["environment"]["glibc_tunables"], "glibc.malloc.hugetlb=0");
   EXPECT_GE(a["environment"]["openmp_threads"].get<int>(), 1);
   ASSERT_EQ(a["symmetries"].size(), b["symmetries"].size());
   ASSERT_GE(a["symmetries"].size(), 2u);

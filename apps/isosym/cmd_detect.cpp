@@ -434,10 +434,15 @@ void add_detect_commands(CLI::App& app) {
     report["warnings"] = r.warnings;
     nlohmann::json timings(r.timings_s);
     report["timings_s"] = timings;
-    // What the timings ran on: OpenMP's threads and how idle ones wait (main sets passive).
-    const std::optional<std::string> wait_policy = environment_at_start("OMP_WAIT_POLICY");
+    // What the timings ran on: OpenMP's threads, how idle ones wait, and glibc's tunables
+    // (main sets a passive policy and huge-page advice unless the environment has its own).
+    const auto at_start = [](const char* name) {
+      const std::optional<std::string> value = environment_at_start(name);
+      return value ? nlohmann::json(*value) : nlohmann::json();
+    };
     report["environment"] = {{"openmp_threads", omp_get_max_threads()},
-                             {"omp_wait_policy", wait_policy ? nlohmann::json(*wait_policy) : nlohmann::json()}};
+                             {"omp_wait_policy", at_start("OMP_WAIT_POLICY")},
+                             {"glibc_tunables", at_start("GLIBC_TUNABLES")}};
     write_text_file((fs::path(*out) / "report.json").string(), report.dump(2) + "\n");
 
     nlohmann::json summary = {{"report", (fs::path(*out) / "report.json").string()},

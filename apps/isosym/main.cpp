@@ -17,8 +17,13 @@ int main(int argc, char** argv) {
   // (detect, 21 TOSCA/FAUST 5k shapes: median wall time 0.96 of spinning). libgomp reads the
   // policy when it loads, before main, so the process starts again with it set; a policy the
   // user set is kept, and if the restart fails the run goes on as it is.
-  if (std::getenv("OMP_WAIT_POLICY") == nullptr && setenv("OMP_WAIT_POLICY", "passive", 1) == 0)
-    execv("/proc/self/exe", argv);
+  bool restart = std::getenv("OMP_WAIT_POLICY") == nullptr && setenv("OMP_WAIT_POLICY", "passive", 1) == 0;
+  // The same restart asks glibc (2.35 on; older ones ignore it) to advise its heap and large
+  // blocks onto huge pages, as the distance-map cache does its slabs: the eigenbasis and the
+  // spectral refinement's matrices then fault in 2 MB at a time (detect, cat1 5k: page faults
+  // 23k -> 13k; compare-detect-times median 0.97). Tunables the user set are kept.
+  restart |= std::getenv("GLIBC_TUNABLES") == nullptr && setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 1) == 0;
+  if (restart) execv("/proc/self/exe", argv);
   // Freed memory stays with the process up to 512 MB, and blocks under 32 MB come from the
   // heap: glibc would otherwise return the detection's many multi-megabyte temporaries (image
   // maps, 2.5 MB at 5k vertices) to the system and fault their pages in again at each use
