@@ -139,6 +139,78 @@ void BM_FarthestPointSamples(benchmark::State& state, int mesh_index, bool refer
   state.counters["same_maps"] = same;  // the library's maps equal the reference's
 }
 
+// The distance-map cache as it was before its slabs: one vector per map (the baseline of
+// BM_DistanceCache), filled as DistanceMapCache::prefetch fills.
+struct VectorPerMapCacheReference {
+  explicit VectorPerMapCacheReference(const GeodesicSolver& s) : solver(s), row(s.mesh().num_vertices(), nullptr) {}
+  void prefetch(const std::vector<int>& vertices) {
+    std::vector<int> missing;
+    for (int v : vertices)
+      if (!row[v]) missing.push_back(v);
+    std::sort(missing.begin(), missing.end());
+    missing.erase(std::unique(missing.begin(), missing.end()), missing.end());
+    const int n = solver.mesh().num_vertices();
+    const size_t base = maps.size();
+    maps.resize(base + missing.size());
+#pragma omp parallel
+    {
+      std::vector<double> d(n);
+#pragma omp for schedule(dynamic, 1)
+      for (int i = 0; i < static_cast<int>(missing.size()); ++i) {
+        solver.distances_from({missing[i]}, d.data());
+        maps[base + i].assign(d.begin(), d.end());
+      }
+    }
+    for (size_t i = 0; i < missing.size(); ++i) row[missing[i]] = maps[base + i].data();
+  }
+  const float* map(int v) const { return row[v]; }
+  const GeodesicSolver& solver;
+  std::vector<const float*> row;
+  std::vector<std::vector<float>> maps;
+};
+
+// A detection's use of the cache: 2048 maps filled 128 at a time, then GMDS-like reads (every
+// ordered pair of 128 points, 3 corners by 3 corners, 40 rounds of new points). A fresh cache
+// per iteration, as each detection has. `reads_ms`: the reads alone.
+template <class Cache>
+void BM_DistanceCache(benchmark::State& state, int mesh_index) {
+  const BenchMesh& b = meshes()[mesh_index];
+  const int n = b.mesh->num_vertices(), count = std::min(2048, n);
+  std::vector<int> vertices(n);
+  for (int v = 0; v < n; ++v) vertices[v] = static_cast<int>((static_cast<long long>(v) * 7919) % n);
+  vertices.resize(count);
+  double reads = 0, checksum = 0;
+  for (auto _ : state) {
+    Cache cache(*b.solver);
+    for (int k = 0; k < count; k += 128)
+      cache.prefetch(std::vector<int>(vertices.begin() + k, vertices.begin() + std::min(count, k + 128)));
+    const auto t = std::chrono::steady_clock::now();
+    unsigned seed = 1;
+    std::vector<const float*> maps(3 * 128);
+    std::vector<int> corners(3 * 128);
+    for (int round = 0; round < 40; ++round) {
+      for (int i = 0; i < 3 * 128; ++i) {
+        seed = seed * 1664525u + 1013904223u;
+        const int v = vertices[(seed >> 8) % count];
+        maps[i] = cache.map(v);
+        seed = seed * 1664525u + 1013904223u;
+        corners[i] = static_cast<int>((seed >> 8) % n);
+      }
+      double sum = 0;
+      // As GMDS's stress: for point i, every other point j's corner maps read at i's corners,
+      // so consecutive reads fall in different maps.
+      for (int i = 0; i < 128; ++i)
+        for (int j = 0; j < 128; ++j)
+          for (int a = 0; a < 3; ++a)
+            for (int c = 0; c < 3; ++c) sum += maps[3 * j + a][corners[3 * i + c]];
+      checksum += sum;
+    }
+    reads += std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  }
+  benchmark::DoNotOptimize(checksum);
+  state.counters["reads_ms"] = 1e3 * reads / static_cast<double>(state.iterations());
+}
+
 Eigen::VectorXd exact_distances(const TriMesh& m, int source) {
   using K = CGAL::Exact_predicates_inexact_constructions_kernel;
   using Mesh = CGAL::Surface_mesh<K::Point_3>;
@@ -231,6 +303,18 @@ int main(int argc, char** argv) {
       bm->Arg(64)->Arg(256)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true)->Unit(
           benchmark::kMillisecond)->UseRealTime();
     }
+  }
+  for (size_t i = 0; i < meshes().size(); ++i) {
+    if (meshes()[i].mesh->num_vertices() > 10000) continue;  // a 5k detection's cache
+    const std::string& n = meshes()[i].name;
+    for (const bool reference : {true, false})
+      benchmark::RegisterBenchmark(
+          ((reference ? "distance_cache/vector_per_map_reference/" : "distance_cache/slabs/") + n).c_str(),
+          [i, reference](benchmark::State& st) {
+            if (reference) BM_DistanceCache<VectorPerMapCacheReference>(st, static_cast<int>(i));
+            else BM_DistanceCache<DistanceMapCache>(st, static_cast<int>(i));
+          })
+          ->Iterations(1)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMillisecond)->UseRealTime();
   }
   benchmark::Initialize(&argc, argv);
   SummaryReporter reporter;
