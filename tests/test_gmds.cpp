@@ -5,6 +5,7 @@
 #include "isosym/shapes.hpp"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <memory>
 #include <vector>
@@ -73,4 +74,24 @@ TEST_F(Gmds, OverRelaxedStepsSettleFurtherInTheSameNumberOfSteps) {
   expect_monotone(b);
   EXPECT_LT(b.stress.back(), 0.5 * a.stress.back());  // measured: 0.018 against 0.053
   EXPECT_LT(distortion(b.images), distortion(a.images));
+}
+
+TEST_F(Gmds, StressAndStepsDoNotDependOnTheThreadCount) {
+  // Each point's share of the stress is summed in point order, whatever thread computed it:
+  // the same stresses to the last bit, and the same images, on 1, 2 and 3 threads.
+  plain.max_iterations = 8;
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const GmdsResult one = refine(plain);
+  for (int t : {2, 3}) {
+    omp_set_num_threads(t);
+    const GmdsResult many = refine(plain);
+    ASSERT_EQ(many.stress.size(), one.stress.size()) << t << " threads";
+    for (size_t i = 0; i < one.stress.size(); ++i) EXPECT_EQ(many.stress[i], one.stress[i]) << t << " threads, step " << i;
+    for (size_t i = 0; i < one.images.size(); ++i) {
+      EXPECT_EQ(many.images[i].face, one.images[i].face) << t << " threads, image " << i;
+      EXPECT_EQ(many.images[i].bary, one.images[i].bary) << t << " threads, image " << i;
+    }
+  }
+  omp_set_num_threads(threads);
 }

@@ -132,9 +132,14 @@ StressState evaluate(DistanceMapCache& cache, const Eigen::MatrixXd& D, const Ei
   StressState s;
   s.gradient.assign(M, Eigen::Vector3d::Zero());
   s.curvature.assign(M, 0);
-  double stress = 0;
-#pragma omp parallel for reduction(+ : stress) schedule(static)
+  // Each point's share of the stress is summed in order afterwards, so the total does not
+  // depend on the thread count or on which thread took which point: the points are handed
+  // out dynamically, and a thread that shares its core (the eigenbasis runs beside the
+  // detection) takes fewer.
+  std::vector<double> share(M, 0.0);
+#pragma omp parallel for schedule(dynamic, 8)
   for (int i = 0; i < M; ++i) {
+    double stress = 0;
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
     double wsum = 0;
     const int corner[3] = {mesh.F()(pts[i].face, 0), mesh.F()(pts[i].face, 1), mesh.F()(pts[i].face, 2)};
@@ -156,7 +161,10 @@ StressState evaluate(DistanceMapCache& cache, const Eigen::MatrixXd& D, const Ei
     // Both ends of each pair move: the gradient of Σ_{i<j} counts each pair once per end.
     s.gradient[i] = c[0] * g[0] + c[1] * g[1] + c[2] * g[2];
     s.curvature[i] = 2 * wsum;
+    share[i] = stress;
   }
+  double stress = 0;
+  for (int i = 0; i < M; ++i) stress += share[i];
   s.stress = stress;
   return s;
 }
