@@ -149,6 +149,13 @@ TEST(BaselineZoomOut, PentapusRotationsNotFound) {
   EXPECT_LT(r.result.symmetries.size(), 10u);
 }
 
+// The first `count` eigenpairs of the mesh with the default options otherwise.
+LaplaceEigenbasis first_eigenpairs(const TriMesh& mesh, int count) {
+  EigenOptions eo;
+  eo.count = count;
+  return laplace_eigenbasis(mesh, eo);
+}
+
 // The functional map of the exact mirror `truth` on the first k0 eigenfunctions, plus noise
 // (uniform in ±0.25, seeded): a start ZoomOut must recover from.
 Eigen::MatrixXd noisy_mirror_start(const LaplaceEigenbasis& basis, const std::vector<int>& truth, int k0,
@@ -164,9 +171,7 @@ Eigen::MatrixXd noisy_mirror_start(const LaplaceEigenbasis& basis, const std::ve
 TEST(BaselineZoomOut, FunctionalMapOfTheIdentityAndTheMirror) {
   const GeneratedShape g = small_humanoid();
   const TriMesh mesh(g.V, g.F);
-  EigenOptions eo;
-  eo.count = 30;
-  const LaplaceEigenbasis basis = laplace_eigenbasis(mesh, eo);
+  const LaplaceEigenbasis basis = first_eigenpairs(mesh, 30);
   const int n = mesh.num_vertices();
   std::vector<int> id(n);
   std::iota(id.begin(), id.end(), 0);
@@ -190,9 +195,7 @@ TEST(BaselineZoomOut, FunctionalMapOfTheIdentityAndTheMirror) {
 TEST(BaselineZoomOut, InvolutiveProjectionGivesAnInvolution) {
   const GeneratedShape g = small_humanoid();
   const TriMesh mesh(g.V, g.F);
-  EigenOptions eo;
-  eo.count = 60;
-  const LaplaceEigenbasis basis = laplace_eigenbasis(mesh, eo);
+  const LaplaceEigenbasis basis = first_eigenpairs(mesh, 60);
   const int n = mesh.num_vertices();
   const std::vector<int>& truth = g.symmetries[1];
   const Eigen::MatrixXd C0 = noisy_mirror_start(basis, truth, 20, 7);
@@ -220,9 +223,7 @@ TEST(BaselineZoomOut, InvolutiveProjectionGivesAnInvolution) {
 TEST(BaselineZoomOut, LocalSearchFollowsTheExhaustiveOne) {
   const GeneratedShape g = small_humanoid();
   const TriMesh mesh(g.V, g.F);
-  EigenOptions eo;
-  eo.count = 80;
-  const LaplaceEigenbasis basis = laplace_eigenbasis(mesh, eo);
+  const LaplaceEigenbasis basis = first_eigenpairs(mesh, 80);
   const int n = mesh.num_vertices();
   const std::vector<int>& truth = g.symmetries[1];
   const Eigen::MatrixXd C0 = noisy_mirror_start(basis, truth, 20, 11);
