@@ -73,6 +73,7 @@ void set_symmetry_options(SymmetryOptions& o, const py::dict& options) {
       {"near_copy_radius_factor", &SymmetryOptions::near_copy_radius_factor},
       {"above_cap_copy_radius", &SymmetryOptions::above_cap_copy_radius},
       {"above_cap_copy_margin", &SymmetryOptions::above_cap_copy_margin},
+      {"above_cap_near_copy_agreement", &SymmetryOptions::above_cap_near_copy_agreement},
       {"rank_tolerance_factor", &SymmetryOptions::rank_tolerance_factor},
   };
   // Counts below which the detection has nothing to work with.

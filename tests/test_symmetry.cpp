@@ -17,6 +17,7 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 using namespace isosym;
@@ -90,6 +91,20 @@ unsigned long maps_cached(const std::string& log) {
   const size_t at = log.find("vertex distance maps cached");
   const size_t from = log.rfind("; ", at);
   return at == std::string::npos || from == std::string::npos ? 0 : std::stoul(log.substr(from + 2));
+}
+
+// A rule that refuses copies unprobed (its log lines hold `refused`), on by default and off in
+// `probed`: it refuses at least `at_least` candidates, each one that the probe finds a copy
+// with the rule off, and the search and its map stay the same. Returns the vertex distance maps
+// cached with the rule and without it.
+std::pair<unsigned long, unsigned long> expect_copies_refused_unprobed(const TriMesh& mesh, const SymmetryOptions& probed,
+                                                                       const std::string& refused, size_t at_least) {
+  const LoggedDetection with = detect_logged(mesh), without = detect_logged(mesh, probed);
+  EXPECT_GE(count(with.log, refused), at_least) << with.log;
+  EXPECT_EQ(count(without.log, refused), 0u);
+  EXPECT_EQ(count(with.log, refused), count(without.log, "a copy after the probe")) << with.log << without.log;
+  expect_same_search_and_reflection(with, without);
+  return {maps_cached(with.log), maps_cached(without.log)};
 }
 
 // d_C of a map of TOSCA shape `name` (5k) against its reflection's ground-truth pairs.
@@ -501,8 +516,12 @@ TEST(SymmetryRealData, CopiesOfMapsAboveTheCapAreNotRefinedAgain) {
   const std::string path = tosca("david1");
   ISOSYM_REQUIRE_SHARED(path);
   const TriMesh mesh = read_mesh(path);
-  const LoggedDetection skipping = detect_logged(mesh);
-  SymmetryOptions refine_copies;
+  // Every copy probed (most are refused unprobed by default, see
+  // CopiesOfAMapAboveTheCapAreRefusedUnprobed), so that the probe is what finds them.
+  SymmetryOptions probe_copies;
+  probe_copies.above_cap_near_copy_agreement = 0;
+  const LoggedDetection skipping = detect_logged(mesh, probe_copies);
+  SymmetryOptions refine_copies = probe_copies;
   refine_copies.above_cap_copy_radius = 0;
   const LoggedDetection refining = detect_logged(mesh, refine_copies);
   const auto above_cap = [](const std::string& log) {
@@ -561,17 +580,25 @@ TEST(SymmetryRealData, MapsAboveTheCapGetNoDenseMapOnceOneIsUnderIt) {
 TEST(SymmetryRealData, CopiesNearAMapFoundAreRefusedUnprobed) {
   const std::string path = tosca("michael0");
   ISOSYM_REQUIRE_SHARED(path);
-  const TriMesh mesh = read_mesh(path);
   SymmetryOptions probed;
   probed.near_copy_agreement = 0;
-  const LoggedDetection with = detect_logged(mesh), without = detect_logged(mesh, probed);
-  EXPECT_GE(count(with.log, "not probed"), 10u) << with.log;
-  EXPECT_EQ(count(without.log, "not probed"), 0u);
-  EXPECT_EQ(count(with.log, "not probed"), count(without.log, "a copy after the probe")) << with.log << without.log;
-  expect_same_search_and_reflection(with, without);
-  std::printf("michael0: %lu vertex distance maps with the rule, %lu with every copy probed\n",
-              maps_cached(with.log), maps_cached(without.log));
-  EXPECT_LT(maps_cached(with.log), 0.8 * maps_cached(without.log));
+  const auto [with, without] = expect_copies_refused_unprobed(read_mesh(path), probed, "of a map found at", 10);
+  std::printf("michael0: %lu vertex distance maps with the rule, %lu with every copy probed\n", with, without);
+  EXPECT_LT(with, 0.8 * without);
+}
+
+// TOSCA cat2's reflection refines to just above the cap, and four later coarse maps are its
+// copies: refused without their probe, the search refines as many candidates and ends with the
+// same map.
+TEST(SymmetryRealData, CopiesOfAMapAboveTheCapAreRefusedUnprobed) {
+  const std::string path = tosca("cat2");
+  ISOSYM_REQUIRE_SHARED(path);
+  SymmetryOptions probed;
+  probed.above_cap_near_copy_agreement = 0;
+  const auto [with, without] =
+      expect_copies_refused_unprobed(read_mesh(path), probed, "of a map refined above the cap at", 4);
+  std::printf("cat2: %lu vertex distance maps with the rule, %lu with every copy probed\n", with, without);
+  EXPECT_LT(with, without);
 }
 
 // SHREC'07 human 9 is far from isometric at the arms (its arm landmarks' distortion under the

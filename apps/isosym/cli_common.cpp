@@ -332,6 +332,11 @@ void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
                  "not refined further, counted as a refusal (<= 0: never), unless that map lies within "
                  "--above-cap-copy-margin of the cap or of the fallback cap")
       ->capture_default_str();
+  cmd.add_option("--above-cap-near-copy-agreement", options.above_cap_near_copy_agreement,
+                 "A coarse map whose sample images lie within --near-copy-radius of those of a map refined to "
+                 "above the cap (one --above-cap-copy-radius applies to) at this fraction of the samples is "
+                 "refused unprobed, counted as a refusal (<= 0: never)")
+      ->capture_default_str();
   cmd.add_option("--above-cap-copy-margin", options.above_cap_copy_margin,
                  "Distortion margin of --above-cap-copy-radius, a fraction of the diameter")
       ->capture_default_str()

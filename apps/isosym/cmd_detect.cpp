@@ -260,6 +260,7 @@ void add_detect_commands(CLI::App& app) {
         {"above_cap_copy_radius_factor", opts->above_cap_copy_radius},
         {"above_cap_copy_radius", opts->above_cap_copy_radius * r.delta},
         {"above_cap_copy_margin_over_diameter", opts->above_cap_copy_margin},
+        {"above_cap_near_copy_agreement", opts->above_cap_near_copy_agreement},
         {"above_cap_copy_margin", opts->above_cap_copy_margin * r.diameter},
         {"max_symmetries", opts->max_symmetries},
         {"max_refined", opts->max_refined},

@@ -118,7 +118,8 @@ void add_eval_commands(CLI::App& app) {
       ->required();
   cmd->add_option("--gt-pairs", o->gt_pairs, "Ground-truth pair files SRC.vts DST.vts")
       ->expected(2);
-  cmd->add_option("--index-base", o->index_base, "Index base of the --gt-pairs files (TOSCA: 1)");
+  cmd->add_option("--index-base", o->index_base, "Index base of the --gt-pairs files (TOSCA: 1)")
+      ->capture_default_str();
   cmd->add_option("--landmarks", o->landmarks, "Landmark file <id>.vts (vertexId x y z, 0-based)");
   cmd->add_option("--orbits", o->orbits, "Orbit file <class>.sym.info");
   cmd->callback([o] { run_eval(*o); });

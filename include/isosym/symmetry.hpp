@@ -164,6 +164,17 @@ struct SymmetryOptions {
   /// vertices: 0.01601 and its copy 0.01581, about the 0.016 fallback cap).
   double above_cap_copy_radius = 0.3;
   double above_cap_copy_margin = 0.0005;
+  /// A coarse map whose sample images lie within near_copy_radius_factor × R of those of a map
+  /// refined to above accept_cap (one whose copies above_cap_copy_radius skips) at at least
+  /// this fraction of the samples is refused unprobed as its copy (<= 0: never). Stricter than
+  /// near_copy_agreement: a reflection and its half-reflections lie closer together than two
+  /// symmetries do. With the rule off, over the 5k TOSCA/FAUST, gorilla, SHREC'07 and cone
+  /// shapes, of the 43 maps the probe found to be copies while such a map was there, 29 agreed
+  /// with it at >= 0.98; the maps the probe let through as distinct agreed at 0.930 at most
+  /// (4 of the 65 it rejected at >= 0.98: refused either way). Every map found is unchanged;
+  /// 1.6% fewer vertex distance maps (TOSCA cat2 2551 -> 2407, david1 2109 -> 2059, FAUST
+  /// tr_reg_000 1823 -> 1609).
+  double above_cap_near_copy_agreement = 0.98;
   /// Coarse maps are refined best first by their mean distortion over sample pairs less a
   /// tolerance of rank_tolerance_factor × R per pair (mean_excess_distortion). Sample images
   /// snap to samples, so a true symmetry errs by about R on every pair while a near-identity

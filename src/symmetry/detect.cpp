@@ -703,6 +703,18 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
     // Above the cap a map is rejected, and gets no dense map (david0: 12 of its 18 candidates)
     // unless it is wanted later as the fallback.
     fallback_open = searching && pool.empty() && fallback_cap > cap;
+    // A copy of a map refined above the cap, one whose probed copies would be skipped, is
+    // refused unprobed too (TOSCA david1: 6 of its 7 such copies; cat2 4 of 4).
+    const bool above_cap_copy = options.above_cap_copy_radius > 0 &&
+                                std::any_of(above_cap.begin(), above_cap.end(), [&](size_t k) {
+      return copies_skipped(rejected[k]) &&
+             agrees_with(imgs, rejected[k], options.above_cap_near_copy_agreement, near_radius);
+    });
+    if (above_cap_copy) {
+      logf(options.log, "candidate %d: a copy (within %.1f R of a map refined above the cap at %.2f of the samples), "
+           "not probed", refined_count, options.near_copy_radius_factor, options.above_cap_near_copy_agreement);
+      return false;
+    }
     const Built built = build_symmetry(c, imgs, options.probe_factor * cap, is_duplicate, cap, s);
     const bool probe_ok = built == Built::kRefined;
     const std::vector<int> refined = vertices_of(s.sample_images);
