@@ -336,7 +336,8 @@ PYBIND11_MODULE(isosym, m) {
   m.def("detect", [](const MatrixV& V, const MatrixF& F, const std::string& method, int samples,
                      int candidates, double accept_cap, double accept_relative, unsigned seed,
                      int simplify_above, int simplified_vertices, double accept_fallback_cap,
-                     int gmds_settle_iterations, int larger_copy_vertices, const std::vector<int>& regions,
+                     int gmds_settle_iterations, int larger_copy_vertices, int subdivide_below,
+                     const std::vector<int>& regions,
                      const std::vector<int>& region_seeds, bool pair_seeds, double area_radius, int rigid_steps,
                      bool symmetrize, const std::vector<std::array<int, 2>>& pairs, bool pairs_exchange,
                      double pairs_tolerance, bool consistent_group, const py::dict& options) {
@@ -349,6 +350,8 @@ PYBIND11_MODULE(isosym, m) {
     mo.simplified_vertices = simplified_vertices;
     if (larger_copy_vertices < 0) throw InvalidInput("detect: larger_copy_vertices must be >= 0");
     mo.larger_copy_vertices = larger_copy_vertices;
+    if (subdivide_below < 0) throw InvalidInput("detect: subdivide_below must be >= 0");
+    mo.subdivide_below = subdivide_below;
     mo.isosym.samples = samples;
     mo.isosym.candidates = candidates;
     mo.isosym.accept_cap = accept_cap;
@@ -414,6 +417,7 @@ PYBIND11_MODULE(isosym, m) {
         py::arg("accept_fallback_cap") = SymmetryOptions{}.accept_fallback_cap,
         py::arg("gmds_settle_iterations") = SymmetryOptions{}.gmds_settle_iterations,
         py::arg("larger_copy_vertices") = MethodOptions{}.larger_copy_vertices,
+        py::arg("subdivide_below") = MethodOptions{}.subdivide_below,
         py::arg("regions") = std::vector<int>{}, py::arg("region_seeds") = std::vector<int>{},
         py::arg("pair_seeds") = false, py::arg("area_radius") = AreaAsymmetryOptions{}.radius_factor,
         py::arg("rigid_steps") = RigidSymmetryOptions{}.surface_steps, py::arg("symmetrize") = false,

@@ -278,6 +278,37 @@ TEST(DetectCli, RequireSymmetryAndBadInput) {
 
 // Meshes as CAD and scanning tools export them: a binary STL (its header starting "solid"), and
 // an OBJ of separate triangles, which needs --weld and says so.
+// A four-vertex tetrahedron with one corner's three edges alike (x, y, z axes): fewer vertices
+// than samples. Until 2026-12-16 detect stopped with "log_area_ratio: sigma must be > 0"; now
+// it detects on a subdivided copy and reports the six maps of D3 on the four vertices.
+TEST(DetectCli, TetrahedronWithFourVerticesReadsD3) {
+  if (std::string(ISOSYM_CLI_PATH).empty()) GTEST_SKIP() << "CLI not built";
+  TempDir dir;
+  const std::string off = iotest::write_raw(dir.file("tet.off"),
+                                            "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
+                                            "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  const CliRun run = run_cli("detect " + off + " --out " + dir.file("t") + " -q", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_EQ(nlohmann::json::parse(run.out)["group"], "D3") << run.out;
+  const nlohmann::json report = nlohmann::json::parse(iotest::read_raw(dir.file("t/report.json")));
+  ASSERT_EQ(report["symmetries"].size(), 6u);
+  EXPECT_GT(report["parameters"]["detected_on_vertices"].get<int>(), 4) << report.dump();
+  EXPECT_GT(report["parameters"]["covering_radius"].get<double>(), 0);
+  std::set<std::vector<double>> maps;
+  for (const auto& s : report["symmetries"]) {
+    const std::vector<double> map = read_value_file(dir.file("t/" + s["map"].get<std::string>()));
+    ASSERT_EQ(map.size(), 4u);
+    EXPECT_EQ(map[0], 0) << "the corner where the three alike edges meet stays";
+    EXPECT_EQ(std::set<double>(map.begin(), map.end()).size(), 4u) << "a permutation";
+    maps.insert(map);
+    EXPECT_EQ(read_value_file(dir.file("t/" + s["asymmetry"].get<std::string>())).size(), 4u);
+  }
+  EXPECT_EQ(maps.size(), 6u);
+  // Every vertex a sample on the mesh itself (no copy): it runs, with R half the longest edge.
+  const CliRun direct = run_cli("detect " + off + " --out " + dir.file("d") + " -q --subdivide-below 0", dir);
+  EXPECT_EQ(direct.code, 0) << direct.err;
+}
+
 TEST(DetectCli, ReadsStlAndWeldsSeparateTriangles) {
   if (std::string(ISOSYM_CLI_PATH).empty()) GTEST_SKIP() << "CLI not built";
   TempDir dir;

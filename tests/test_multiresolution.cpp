@@ -11,9 +11,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <set>
 
 using namespace isosym;
 
@@ -255,6 +257,58 @@ TEST(Multiresolution, LargeMeshIsDetectedOnASimplifiedCopy) {
   never.simplify_above = 0;
   const GeneratedShape small = make_humanoid();
   EXPECT_EQ(detect_symmetries_with("isosym-gmds", TriMesh(small.V, small.F), never).detected_on_vertices, 0);
+}
+
+namespace {
+// Whether `map` is a permutation of the vertices that keeps every edge an edge.
+bool is_mesh_automorphism(const TriMesh& mesh, const std::vector<int>& map) {
+  const int n = mesh.num_vertices();
+  if (static_cast<int>(map.size()) != n) return false;
+  std::vector<char> hit(n, 0);
+  for (int w : map) {
+    if (w < 0 || w >= n || hit[w]) return false;
+    hit[w] = 1;
+  }
+  std::set<std::pair<int, int>> edges;
+  for (int f = 0; f < mesh.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k) edges.insert(std::minmax(mesh.F()(f, k), mesh.F()(f, (k + 1) % 3)));
+  for (const auto& [a, b] : edges)
+    if (!edges.count(std::minmax(map[a], map[b]))) return false;
+  return true;
+}
+}  // namespace
+
+// An icosahedron has 12 vertices, fewer than the 128 samples, and first-order geodesics on 20
+// faces are far off. On a copy with its faces split in four until it has 500 vertices or more
+// (642), all 120 of its symmetries are found, each a permutation of its vertices that keeps
+// every edge; on itself (every vertex a sample, R half an edge) it runs too, and finds fewer.
+TEST(Multiresolution, CoarseMeshIsDetectedOnASubdividedCopy) {
+  MatrixV V;
+  MatrixF F;
+  test::icosphere(0, V, F);
+  const TriMesh mesh(V, F);
+  const SymmetryResult r = detect_symmetries_with("isosym", mesh);
+  std::printf("icosahedron: group %s, %zu symmetries, detected on %d vertices\n", r.group.name.c_str(),
+              r.symmetries.size(), r.detected_on_vertices);
+  EXPECT_EQ(r.detected_on_vertices, 642);
+  ASSERT_EQ(r.symmetries.size(), 120u);
+  EXPECT_EQ(r.group.order, 120);
+  std::set<std::vector<int>> distinct;
+  for (const Symmetry& s : r.symmetries) {
+    EXPECT_TRUE(is_mesh_automorphism(mesh, s.map));
+    distinct.insert(s.map);
+  }
+  EXPECT_EQ(distinct.size(), 120u);
+  EXPECT_TRUE(r.warnings.empty()) << r.warnings[0];
+
+  MethodOptions on_itself;
+  on_itself.subdivide_below = 0;
+  const SymmetryResult direct = detect_symmetries_with("isosym", mesh, on_itself);
+  std::printf("on itself: group %s, %zu symmetries, R %.3f\n", direct.group.name.c_str(), direct.symmetries.size(),
+              direct.covering_radius);
+  EXPECT_EQ(direct.detected_on_vertices, 0);
+  EXPECT_GT(direct.covering_radius, 0);
+  EXPECT_GE(direct.symmetries.size(), 1u);
 }
 
 // Real data: michael0 Loop-subdivided (20k vertices; its first 5000 vertices are the original

@@ -88,3 +88,26 @@ TEST(Sampling, EarlyStoppedSelectionMatchesTheFullGreedyChoice) {
     EXPECT_EQ(s.insertion_radii[k + 1], best);
   }
 }
+
+// With every vertex a sample no vertex is off one, but the surface between them is: R is then
+// half the longest edge, not 0 (ε, δ and the area asymmetry's radius scale with it).
+TEST(Sampling, EveryVertexASampleLeavesHalfTheLongestEdgeAsTheRadius) {
+  MatrixV V;
+  MatrixF F;
+  icosphere(0, V, F);
+  V.col(2) *= 0.7;  // edges of two lengths
+  const TriMesh mesh(V, F);
+  GeodesicSolver solver(mesh);
+  double longest = 0;
+  for (int f = 0; f < mesh.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k)
+      longest = std::max(longest, (V.row(F(f, k)) - V.row(F(f, (k + 1) % 3))).norm());
+  const FarthestPointSamples all = farthest_point_samples(solver, mesh.num_vertices());
+  EXPECT_DOUBLE_EQ(all.covering_radius, 0.5 * longest);
+  // One vertex short of all, R is that vertex's distance to the samples, as always.
+  const FarthestPointSamples most = farthest_point_samples(solver, mesh.num_vertices() - 1);
+  double farthest = 0;
+  for (int v = 0; v < mesh.num_vertices(); ++v) farthest = std::max(farthest, double(most.maps.col(v).minCoeff()));
+  EXPECT_GT(farthest, 0);
+  EXPECT_NEAR(most.covering_radius, farthest, 1e-6 * farthest);
+}

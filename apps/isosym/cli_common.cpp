@@ -162,6 +162,14 @@ void add_simplify_options(CLI::App& cmd, int& simplify_above, int& simplified_ve
       ->capture_default_str();
 }
 
+void add_subdivide_option(CLI::App& cmd, int& subdivide_below) {
+  cmd.add_option("--subdivide-below", subdivide_below,
+                 "Detect a mesh with fewer vertices than this on a copy whose faces are split in four until it "
+                 "has this many, results reported on the mesh itself (0 = never)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+}
+
 void add_copy_retry_options(CLI::App& cmd, bool& even_copy_retry, int& larger_copy_vertices) {
   cmd.add_flag_callback(
       "--no-even-copy", [&even_copy_retry] { even_copy_retry = false; },

@@ -107,6 +107,8 @@ nlohmann::json guide_points_json(const isosym::TriMesh& mesh, const std::vector<
                                  const std::vector<int>& map, const std::vector<double>& errors, double diameter);
 /// --no-even-copy, --larger-copy-vertices (MethodOptions::even_copy_retry, larger_copy_vertices).
 void add_copy_retry_options(CLI::App& cmd, bool& even_copy_retry, int& larger_copy_vertices);
+/// --subdivide-below (MethodOptions::subdivide_below).
+void add_subdivide_option(CLI::App& cmd, int& subdivide_below);
 /// Registers `detect` (full symmetry detection with report files).
 void add_detect_commands(CLI::App& app);
 /// Registers `eval-dataset` (detect + evaluate over ../shared/data).

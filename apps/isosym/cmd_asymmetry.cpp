@@ -91,6 +91,7 @@ void add_asymmetry_command(CLI::App& app) {
       ->capture_default_str();
   add_symmetry_options(*cmd, *opts);
   add_simplify_options(*cmd, mo->simplify_above, mo->simplified_vertices);
+  add_subdivide_option(*cmd, mo->subdivide_below);
   // Landmark pairs, one file for every mesh (registered scans: the same vertex ids) or one per
   // mesh: they guide each detection, and each row gives where the symmetry puts every landmark
   // against its partner.

@@ -136,6 +136,7 @@ void add_detect_commands(CLI::App& app) {
   add_zoomout_options(*cmd, mo->zoomout);
   add_simplify_options(*cmd, mo->simplify_above, mo->simplified_vertices);
   add_copy_retry_options(*cmd, mo->even_copy_retry, mo->larger_copy_vertices);
+  add_subdivide_option(*cmd, mo->subdivide_below);
   cmd->add_option("--canonical-samples", mo->canonical.samples,
                   "canonical: samples embedded by SMACOF")
       ->capture_default_str();
@@ -283,6 +284,7 @@ void add_detect_commands(CLI::App& app) {
         {"simplified_vertices", mo->simplified_vertices},
         {"even_copy_retry", mo->even_copy_retry},
         {"larger_copy_vertices", mo->larger_copy_vertices},
+        {"subdivide_below", mo->subdivide_below},
         {"detected_on_vertices", r.detected_on_vertices > 0 ? r.detected_on_vertices : mesh.num_vertices()},
         {"area_radius_over_R", area_options->radius_factor},
         {"rigid_steps", rigid_options->surface_steps},

@@ -342,6 +342,7 @@ void add_eval_dataset_command(CLI::App& app) {
   auto simplify = std::make_shared<MethodOptions>();
   add_simplify_options(*cmd, simplify->simplify_above, simplify->simplified_vertices);
   add_copy_retry_options(*cmd, simplify->even_copy_retry, simplify->larger_copy_vertices);
+  add_subdivide_option(*cmd, simplify->subdivide_below);
   auto subdivide = std::make_shared<int>(0);
   cmd->add_option("--loop-subdivide", *subdivide,
                   "Loop-subdivide every mesh this many times first (1: 5k -> 20k vertices), to measure "

@@ -387,6 +387,12 @@ struct MethodOptions {
   /// subdivided to 20k vertices took 19 s and 435 MB at full resolution. 0: never simplify.
   int simplify_above = 10000;
   int simplified_vertices = 5000;
+  /// A mesh with fewer vertices than this is detected on a copy midpoint-subdivided (each
+  /// face split in four, subdivide_midpoint) until it has at least this many: the same
+  /// surface, with room for the samples and finer geodesics. The maps are carried back and
+  /// measured on the mesh. A 12-vertex icosahedron read 24 of its 120 symmetries on itself,
+  /// all 120 on a 642-vertex copy; an 8-vertex cube 2 of 48, 48 on 1538. 0: never.
+  int subdivide_below = 500;
   /// When maps found on the copy carry back too distorted and are dropped, the mesh is
   /// simplified once more, shortest edges first (CollapseCost::kEdgeLength), and that copy's
   /// result is kept if more symmetries survive (SHREC'07 tables Loop-subdivided: C1 -> C2×C2).

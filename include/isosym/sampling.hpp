@@ -23,7 +23,9 @@ struct FarthestPointSamples {
   std::vector<int> samples;      ///< M vertex indices, in selection order
   Eigen::MatrixXd D;             ///< M by M geodesic distances between samples
   MatrixXfR maps;                ///< M by #V distance maps (empty unless requested)
-  double covering_radius = 0;    ///< R: every vertex lies within R of a sample
+  /// R: every vertex lies within R of a sample. With every vertex a sample, half the longest
+  /// edge instead (the surface between the vertices is still that far from them), not 0.
+  double covering_radius = 0;
   std::vector<double> insertion_radii;  ///< distance of sample k to samples 0..k-1 at pick time
 };
 

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <functional>
 #include <future>
 #include <memory>
 
@@ -82,21 +83,119 @@ void keep_maps_respecting_guide(const TriMesh& mesh, const MethodOptions& option
   measure_guide_errors(solver, guide, r);
 }
 
+// The mesh's own solver and samples, which measure the maps carried back from a copy.
+struct FullResolution {
+  std::unique_ptr<GeodesicSolver> solver;
+  FarthestPointSamples fps;
+};
+
+SymmetryResult detect_with(const std::string& method, const TriMesh& mesh, const MethodOptions& options,
+                           const ProgressFn& progress);
+
+// Detects on `coarse`, a simplified or subdivided copy of `mesh`, and carries the maps back,
+// measured on the mesh itself (`measured_on` waits for its solver and samples); a map that
+// carries back too distorted is dropped, with a warning that ends in `hint`. `dropped`: maps
+// lost on the way.
+SymmetryResult detect_on_copy(const std::string& method, const TriMesh& mesh, const TriMesh& coarse,
+                              const MethodOptions& options, const ProgressFn& progress,
+                              const std::function<const FullResolution&()>& measured_on, const char* hint,
+                              int& dropped) {
+  MethodOptions at_coarse = options;
+  at_coarse.simplify_above = 0;
+  at_coarse.subdivide_below = 0;
+  // The copy's eigenbasis serves the default pipeline's refinement and, for every method,
+  // the sub-vertex images the maps are carried back with (precise_map_images).
+  const std::shared_future<TimedBasis> basis = eigenbasis_beside(coarse, options.zoomout);
+  MethodOptions on_copy = at_coarse;
+  on_copy.isosym.guide = guide_on(options.isosym.guide, mesh, coarse);
+  const SymmetryResult found = method == "isosym" ? isosym_pipeline(coarse, on_copy, progress, basis)
+                                                  : detect_with(method, coarse, on_copy, progress);
+  const auto t = Clock::now();
+  report_progress(progress, "transfer", 0);
+  const LaplaceEigenbasis& b = basis.get().basis;
+  const SelfMapTransfer transfer(coarse, mesh);
+  std::vector<std::vector<int>> maps;
+  for (size_t k = 1; k < found.symmetries.size(); ++k)
+    maps.push_back(transfer(precise_map_images(coarse, b, found.symmetries[k].map)));
+  const FullResolution& full = measured_on();
+  const GeodesicSolver& solver = *full.solver;
+  const FarthestPointSamples& fps = full.fps;
+  SymmetryResult r = measure_symmetries(solver, fps, maps, options.zoomout.measure);
+  // The copy's geodesics can be wrong where edge collapse leaves slivers (SHREC'07 tables'
+  // flat tops): a map fine on the copy may carry back as junk. The polish's distortion rule,
+  // measured on the mesh itself: SHREC 142/143 Loop-subdivided, 0.020-0.028 of the diameter
+  // carried back (0.046-0.056 before the transfer weighed normals); true maps elsewhere
+  // 0.0017-0.019.
+  std::vector<std::string> warnings;
+  if (found.diameter > 0 && r.symmetries.size() > 1) {
+    const double limit = options.zoomout.polish_drop_floor * found.accept_distortion / found.diameter * r.diameter;
+    const double diameter = r.diameter;
+    for (const Symmetry& s : detail::drop_maps_above(solver, fps, r, limit, options.zoomout.measure)) {
+      char line[320];
+      std::snprintf(line, sizeof line,
+                    "a %s found on the %d-vertex copy carried back at mean distortion %.4f of the diameter "
+                    "(%d torn edges, limit %.4f) and was dropped; %s",
+                    s.kind.c_str(), coarse.num_vertices(), s.distortion_mean / diameter, s.seam_edges,
+                    limit / diameter, hint);
+      warnings.push_back(line);
+      detail::logf(options.isosym.log, "transfer: %s", line);
+    }
+  }
+  detail::keep_detection_record(found, r);
+  r.warnings.insert(r.warnings.end(), warnings.begin(), warnings.end());
+  r.timings_s["transfer_and_measure"] = seconds_since(t);
+  r.detected_on_vertices = coarse.num_vertices();
+  dropped = static_cast<int>(warnings.size());
+  return r;
+}
+
 SymmetryResult detect_with(const std::string& method, const TriMesh& mesh, const MethodOptions& options,
                            const ProgressFn& progress) {
+  if (options.subdivide_below > 0 && mesh.num_vertices() < options.subdivide_below) {
+    // A coarse mesh (a low-poly model, an icosahedron's 12 vertices) has too few vertices for
+    // the samples and for first-order geodesics: detected on a copy whose faces are split in
+    // four until it has subdivide_below vertices (the same surface, its vertices first), the
+    // maps carried back and measured on the mesh.
+    const auto t_all = Clock::now();
+    report_progress(progress, "subdivide", 0);
+    MatrixV V = mesh.V();
+    MatrixF F = mesh.F();
+    while (V.rows() < options.subdivide_below) subdivide_midpoint(V, F);
+    const TriMesh copy(std::move(V), std::move(F));
+    FullResolution full{std::make_unique<GeodesicSolver>(mesh), {}};
+    const int measured_samples = std::min(options.zoomout.measure.samples, mesh.num_vertices());
+    full.fps = farthest_point_samples(*full.solver, measured_samples);
+    if (measured_samples == mesh.num_vertices()) {
+      // Every vertex a sample: R, and with it δ (maps within δ are one), is the spacing of
+      // that many samples on the copy, not half an edge: an 8-vertex cube's 48 maps, found on
+      // its copy, kept 4 with δ from half its longest edge.
+      const GeodesicSolver on_copy(copy);
+      full.fps.covering_radius =
+          farthest_point_samples(on_copy, std::min(options.zoomout.measure.samples, copy.num_vertices()),
+                                 FarthestPointOptions{-1, false})
+              .covering_radius;
+    }
+    const double t_subdivide = seconds_since(t_all);
+    detail::logf(options.isosym.log, "subdivided: %d vertices, detecting on a copy of %d", mesh.num_vertices(),
+                 copy.num_vertices());
+    int dropped = 0;
+    SymmetryResult r = detect_on_copy(method, mesh, copy, options, progress,
+                                      [&full]() -> const FullResolution& { return full; },
+                                      "--subdivide-below 0 detects on the mesh itself", dropped);
+    r.timings_s["subdivide"] = t_subdivide;
+    r.timings_s["total"] = seconds_since(t_all);
+    return r;
+  }
   if (options.simplify_above > 0 && mesh.num_vertices() > options.simplify_above) {
     const auto t_all = Clock::now();
     report_progress(progress, "simplify", 0);
     MethodOptions at_coarse = options;
     at_coarse.simplify_above = 0;
+    at_coarse.subdivide_below = 0;
     std::string why;
     // The mesh's own solver and samples, which measure the carried-back maps, are made beside
     // the edge collapse (one thread each; michael0 Loop-subdivided to 320k vertices: 13 s of
     // collapse, 6 s of sampling).
-    struct FullResolution {
-      std::unique_ptr<GeodesicSolver> solver;
-      FarthestPointSamples fps;
-    };
     std::future<FullResolution> full = std::async(std::launch::async, [&mesh, &options] {
       FullResolution f{std::make_unique<GeodesicSolver>(mesh), {}};
       f.fps = farthest_point_samples(*f.solver, std::min(options.zoomout.measure.samples, mesh.num_vertices()));
@@ -113,58 +212,21 @@ SymmetryResult detect_with(const std::string& method, const TriMesh& mesh, const
     }
     double t_simplify = seconds_since(t_all);
     // The mesh's solver and samples, once ready, for both copies.
-    std::optional<FullResolution> measured_on;
+    std::optional<FullResolution> measured;
+    const auto measured_on = [&]() -> const FullResolution& {
+      if (!measured) measured = full.get();
+      return *measured;
+    };
+    const char* hint = "--simplify-above 0 detects at full resolution";
     // Detects on one copy and carries the maps back; `dropped`: maps lost on the way.
-    const auto detect_on_copy = [&](const TriMesh& coarse, int& dropped) {
-      // The copy's eigenbasis serves the default pipeline's refinement and, for every method,
-      // the sub-vertex images the maps are carried back with (precise_map_images).
-      const std::shared_future<TimedBasis> basis = eigenbasis_beside(coarse, options.zoomout);
-      MethodOptions on_copy = at_coarse;
-      on_copy.isosym.guide = guide_on(options.isosym.guide, mesh, coarse);
-      const SymmetryResult found = method == "isosym" ? isosym_pipeline(coarse, on_copy, progress, basis)
-                                                      : detect_with(method, coarse, on_copy, progress);
-      const auto t = Clock::now();
-      report_progress(progress, "transfer", 0);
-      const LaplaceEigenbasis& b = basis.get().basis;
-      const SelfMapTransfer transfer(coarse, mesh);
-      std::vector<std::vector<int>> maps;
-      for (size_t k = 1; k < found.symmetries.size(); ++k)
-        maps.push_back(transfer(precise_map_images(coarse, b, found.symmetries[k].map)));
-      if (!measured_on) measured_on = full.get();
-      const GeodesicSolver& solver = *measured_on->solver;
-      const FarthestPointSamples& fps = measured_on->fps;
-      SymmetryResult r = measure_symmetries(solver, fps, maps, options.zoomout.measure);
-      // The copy's geodesics can be wrong where edge collapse leaves slivers (SHREC'07 tables'
-      // flat tops): a map fine on the copy may carry back as junk. The polish's distortion rule,
-      // measured on the mesh itself: SHREC 142/143 Loop-subdivided, 0.020-0.028 of the diameter
-      // carried back (0.046-0.056 before the transfer weighed normals); true maps elsewhere
-      // 0.0017-0.019.
-      std::vector<std::string> warnings;
-      if (found.diameter > 0 && r.symmetries.size() > 1) {
-        const double limit = options.zoomout.polish_drop_floor * found.accept_distortion / found.diameter * r.diameter;
-        const double diameter = r.diameter;
-        for (const Symmetry& s : detail::drop_maps_above(solver, fps, r, limit, options.zoomout.measure)) {
-          char line[320];
-          std::snprintf(line, sizeof line,
-                        "a %s found on the %d-vertex copy carried back at mean distortion %.4f of the diameter "
-                        "(%d torn edges, limit %.4f) and was dropped; --simplify-above 0 detects at full resolution",
-                        s.kind.c_str(), coarse.num_vertices(), s.distortion_mean / diameter, s.seam_edges,
-                        limit / diameter);
-          warnings.push_back(line);
-          detail::logf(options.isosym.log, "transfer: %s", line);
-        }
-      }
-      detail::keep_detection_record(found, r);
-      r.warnings.insert(r.warnings.end(), warnings.begin(), warnings.end());
+    const auto detect_on_simplified = [&](const TriMesh& coarse, int& dropped) {
+      SymmetryResult r = detect_on_copy(method, mesh, coarse, options, progress, measured_on, hint, dropped);
       r.timings_s["simplify"] = t_simplify;
-      r.timings_s["transfer_and_measure"] = seconds_since(t);
       r.timings_s["total"] = seconds_since(t_all);
-      r.detected_on_vertices = coarse.num_vertices();
-      dropped = static_cast<int>(warnings.size());
       return r;
     };
     int dropped = 0;
-    SymmetryResult r = detect_on_copy(*copy, dropped);
+    SymmetryResult r = detect_on_simplified(*copy, dropped);
     const bool found_nothing = dropped == 0 && r.symmetries.size() <= 1;
     if ((dropped > 0 || found_nothing) && options.even_copy_retry) {
       // Edge collapse by least change of shape leaves a flat part (a table top, a cone's sides)
@@ -182,7 +244,7 @@ SymmetryResult detect_with(const std::string& method, const TriMesh& mesh, const
       if (even) {
         t_simplify = seconds_since(t_even);
         int dropped_even = 0;
-        SymmetryResult second = detect_on_copy(*even, dropped_even);
+        SymmetryResult second = detect_on_simplified(*even, dropped_even);
         const bool better = second.symmetries.size() > r.symmetries.size();
         detail::logf(options.isosym.log, "transfer: the even copy keeps %zu symmetries (%d dropped), the first %zu: %s",
                      second.symmetries.size(), dropped_even, r.symmetries.size(),
@@ -212,7 +274,7 @@ SymmetryResult detect_with(const std::string& method, const TriMesh& mesh, const
       if (larger) {
         t_simplify = seconds_since(t_larger);
         int dropped_larger = 0;
-        SymmetryResult third = detect_on_copy(*larger, dropped_larger);
+        SymmetryResult third = detect_on_simplified(*larger, dropped_larger);
         detail::logf(options.isosym.log, "transfer: the %d-vertex copy keeps %zu symmetries (%d dropped)",
                      larger->num_vertices(), third.symmetries.size(), dropped_larger);
         if (third.symmetries.size() > r.symmetries.size()) {

@@ -34,6 +34,16 @@ check(r["group"]["name"] == "D5", "pentapus group is D5 (got %s)" % r["group"]["
 check(len(r["symmetries"]) == 10, "pentapus has 10 symmetries (got %d)" % len(r["symmetries"]))
 check(r["symmetries"][0]["kind"] == "identity", "identity first")
 check(r["warnings"] == [], "no warnings on the pentapus (got %s)" % r["warnings"])
+# A mesh with fewer vertices than samples (a tetrahedron with one corner's three edges alike):
+# detected on a subdivided copy, the six maps of D3 reported on its four vertices.
+Vt = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=np.float64)
+Ft = np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]], dtype=np.int32)
+rt = isosym.detect(Vt, Ft)
+check(rt["group"]["name"] == "D3" and len(rt["symmetries"]) == 6 and rt["detected_on_vertices"] > 4,
+      "tetrahedron: D3 on a subdivided copy (got %s, %d maps, on %d vertices)" %
+      (rt["group"]["name"], len(rt["symmetries"]), rt["detected_on_vertices"]))
+check(all(sorted(s["map"].tolist()) == [0, 1, 2, 3] for s in rt["symmetries"]), "tetrahedron: maps permute its vertices")
+check(isosym.detect(Vt, Ft, subdivide_below=0)["detected_on_vertices"] in (0, 4), "subdivide_below=0: on the mesh itself")
 n = V.shape[0]
 for s in r["symmetries"]:
     m = s["map"]
