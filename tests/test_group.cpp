@@ -191,12 +191,38 @@ TEST(GroupNames, DihedralTimesC2) {
   EXPECT_EQ(classify(dihedral(3, 2, {cycle(5, {3, 4})})).name, "D6");
 }
 
-TEST(GroupNames, OtherGroupsFallBackToTheirOrder) {
-  // S4 (order 24): not cyclic, abelian, dihedral or D_n x C2.
+TEST(GroupNames, PolyhedralGroups) {
+  // A tetrahedron's turns (A4), its turns and mirrors or a cube's turns (S4), a cube's turns
+  // and mirrors (S4 x C2), an icosahedron's turns (A5) and turns and mirrors (A5 x C2); the
+  // products as permutations with a swap of two extra points.
+  const Perm c3 = cycle(4, {0, 1, 2}), v = compose(cycle(4, {0, 1}), cycle(4, {2, 3}));
+  const GroupStructure a4 = classify(make_group(4, {c3, v}));
+  EXPECT_EQ(a4.name, "A4");
+  EXPECT_EQ(a4.aliases, std::vector<std::string>{"T"});
   const GroupStructure s4 = classify(make_group(4, {cycle(4, {0, 1, 2, 3}), cycle(4, {0, 1})}));
-  EXPECT_EQ(s4.name, "G24");
+  EXPECT_EQ(s4.name, "S4");
   EXPECT_EQ(s4.generators.size(), 2u);
   EXPECT_EQ(order_histogram(s4), (std::map<int, int>{{1, 1}, {2, 9}, {3, 8}, {4, 6}}));
+  const Perm swap6 = cycle(6, {4, 5});
+  EXPECT_EQ(classify(make_group(6, {cycle(6, {0, 1, 2}), compose(cycle(6, {0, 1}), cycle(6, {2, 3})), swap6})).name,
+            "A4xC2");
+  const GroupStructure oh = classify(make_group(6, {cycle(6, {0, 1, 2, 3}), cycle(6, {0, 1}), swap6}));
+  EXPECT_EQ(oh.name, "S4xC2");
+  EXPECT_EQ(oh.order, 48);
+  const GroupStructure a5 = classify(make_group(5, {cycle(5, {0, 1, 2, 3, 4}), cycle(5, {0, 1, 2})}));
+  EXPECT_EQ(a5.name, "A5");
+  EXPECT_EQ(a5.order, 60);
+  const GroupStructure ih =
+      classify(make_group(7, {cycle(7, {0, 1, 2, 3, 4}), cycle(7, {0, 1, 2}), cycle(7, {5, 6})}));
+  EXPECT_EQ(ih.name, "A5xC2");
+  EXPECT_EQ(ih.aliases, std::vector<std::string>{"Ih"});
+  // S5 has the order of A5 x C2, but 25 involutions and elements of order 4: no such name.
+  const GroupStructure s5 = classify(make_group(5, {cycle(5, {0, 1, 2, 3, 4}), cycle(5, {0, 1})}));
+  EXPECT_EQ(s5.order, 120);
+  EXPECT_EQ(s5.name, "G120");
+}
+
+TEST(GroupNames, OtherGroupsFallBackToTheirOrder) {
   // The quaternion group has the order and non-commutativity of D4 but one involution only:
   // names must not be looked up by order. Q8 as permutations of its own 8 elements (regular
   // action): i = (0 2 1 3)(4 6 5 7), j = (0 4 1 5)(2 7 3 6) on {1, -1, i, -i, j, -j, k, -k}.

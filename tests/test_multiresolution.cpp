@@ -293,6 +293,7 @@ TEST(Multiresolution, CoarseMeshIsDetectedOnASubdividedCopy) {
   EXPECT_EQ(r.detected_on_vertices, 642);
   ASSERT_EQ(r.symmetries.size(), 120u);
   EXPECT_EQ(r.group.order, 120);
+  EXPECT_EQ(r.group.name, "A5xC2");
   std::set<std::vector<int>> distinct;
   for (const Symmetry& s : r.symmetries) {
     EXPECT_TRUE(is_mesh_automorphism(mesh, s.map));

@@ -4,6 +4,7 @@
 #include "isosym/group.hpp"
 
 #include <algorithm>
+#include <map>
 #include <limits>
 #include <numeric>
 #include <string>
@@ -228,6 +229,29 @@ Naming name_group(const Table& t, int e) {
         }
       }
   }
+  // The polyhedral groups (a tetrahedron's, a cube's, an icosahedron's symmetries), each told
+  // apart from the other groups of its order by how many elements have each order: A4 is the
+  // only group of order 12 with 8 elements of order 3; of order 24 with 8 of order 3 only S4,
+  // A4 x C2 and SL(2,3), with 9, 7 and 1 involutions; S4 x C2 the only group of order 48 with
+  // 19 involutions and 8 elements of order 3; A5 the only group of order 60 with 24 of order 5;
+  // A5 x C2 has 31 involutions where S5 has 25 and SL(2,5) 1. Aliases: the point groups.
+  struct Polyhedral {
+    int order;
+    std::map<int, int> orders;  // element order -> how many
+    const char* name;
+    std::vector<std::string> aliases;
+  };
+  static const Polyhedral polyhedral[] = {
+      {12, {{1, 1}, {2, 3}, {3, 8}}, "A4", {"T"}},
+      {24, {{1, 1}, {2, 9}, {3, 8}, {4, 6}}, "S4", {"O", "Td"}},
+      {24, {{1, 1}, {2, 7}, {3, 8}, {6, 8}}, "A4xC2", {"Th"}},
+      {48, {{1, 1}, {2, 19}, {3, 8}, {4, 12}, {6, 8}}, "S4xC2", {"Oh"}},
+      {60, {{1, 1}, {2, 15}, {3, 20}, {5, 24}}, "A5", {"I"}},
+      {120, {{1, 1}, {2, 31}, {3, 20}, {5, 24}, {6, 20}, {10, 24}}, "A5xC2", {"Ih"}}};
+  std::map<int, int> histogram;
+  for (int o : orders) ++histogram[o];
+  for (const Polyhedral& p : polyhedral)
+    if (p.order == m && p.orders == histogram) return {p.name, p.aliases};
   return {named("G", m), {}};
 }
 
