@@ -139,7 +139,7 @@ TriMesh validate_mesh(const MatrixV& V, const MatrixF& F, const std::string& nam
     throw InvalidInput(name + ": " + std::to_string(components) +
                        " connected components, expected 1 (vertex counts " + sizes +
                        (components > 3 ? ", ..." : "") +
-                       "; ask for the largest component or allow components)");
+                       "; --largest-component keeps the largest, as ValidationOptions::largest_component does)");
   }
   if (components > 1 && options.largest_component) return extract_component(mesh, 0);
   if (has_isolated) {
