@@ -93,9 +93,10 @@ SymmetryResult detect_with(const std::string& method, const TriMesh& mesh, const
                            const ProgressFn& progress);
 
 // Detects on `coarse`, a simplified or subdivided copy of `mesh`, and carries the maps back,
-// measured on the mesh itself (`measured_on` waits for its solver and samples); a map that
-// carries back too distorted is dropped, with a warning that ends in `hint`. `dropped`: maps
-// lost on the way.
+// measured on the mesh itself (`measured_on` waits for its solver and samples). A simplified
+// copy's map that carries back too distorted is dropped, with a warning that ends in `hint`
+// (`hint` null: a subdivided copy, whose geodesics are the finer ones, and nothing is dropped).
+// `dropped`: maps lost on the way.
 SymmetryResult detect_on_copy(const std::string& method, const TriMesh& mesh, const TriMesh& coarse,
                               const MethodOptions& options, const ProgressFn& progress,
                               const std::function<const FullResolution&()>& measured_on, const char* hint,
@@ -127,7 +128,7 @@ SymmetryResult detect_on_copy(const std::string& method, const TriMesh& mesh, co
   // carried back (0.046-0.056 before the transfer weighed normals); true maps elsewhere
   // 0.0017-0.019.
   std::vector<std::string> warnings;
-  if (found.diameter > 0 && r.symmetries.size() > 1) {
+  if (hint && found.diameter > 0 && r.symmetries.size() > 1) {
     const double limit = options.zoomout.polish_drop_floor * found.accept_distortion / found.diameter * r.diameter;
     const double diameter = r.diameter;
     for (const Symmetry& s : detail::drop_maps_above(solver, fps, r, limit, options.zoomout.measure)) {
@@ -179,9 +180,12 @@ SymmetryResult detect_with(const std::string& method, const TriMesh& mesh, const
     detail::logf(options.isosym.log, "subdivided: %d vertices, detecting on a copy of %d", mesh.num_vertices(),
                  copy.num_vertices());
     int dropped = 0;
+    // The copy is the same surface with finer geodesics: its maps are kept, measured on the
+    // mesh with the mesh's own (michael0 simplified to 201 vertices: its reflection 0.0037 of
+    // the diameter on the copy, 0.0129 measured on the mesh, over the simplified copies' drop
+    // limit of 0.012).
     SymmetryResult r = detect_on_copy(method, mesh, copy, options, progress,
-                                      [&full]() -> const FullResolution& { return full; },
-                                      "--subdivide-below 0 detects on the mesh itself", dropped);
+                                      [&full]() -> const FullResolution& { return full; }, nullptr, dropped);
     r.timings_s["subdivide"] = t_subdivide;
     r.timings_s["total"] = seconds_since(t_all);
     return r;
