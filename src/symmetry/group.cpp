@@ -4,8 +4,8 @@
 #include "isosym/group.hpp"
 
 #include <algorithm>
-#include <map>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <string>
 #include <vector>
