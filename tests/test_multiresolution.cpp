@@ -271,8 +271,7 @@ bool is_mesh_automorphism(const TriMesh& mesh, const std::vector<int>& map) {
     hit[w] = 1;
   }
   std::set<std::pair<int, int>> edges;
-  for (int f = 0; f < mesh.num_faces(); ++f)
-    for (int k = 0; k < 3; ++k) edges.insert(std::minmax(mesh.F()(f, k), mesh.F()(f, (k + 1) % 3)));
+  for (const auto& e : mesh.edges()) edges.insert({e[0], e[1]});
   for (const auto& [a, b] : edges)
     if (!edges.count(std::minmax(map[a], map[b]))) return false;
   return true;

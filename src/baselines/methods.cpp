@@ -93,13 +93,15 @@ SymmetryResult detect_with(const std::string& method, const TriMesh& mesh, const
                            const ProgressFn& progress);
 
 // Detects on `coarse`, a simplified or subdivided copy of `mesh`, and carries the maps back,
-// measured on the mesh itself (`measured_on` waits for its solver and samples). A simplified
+// measured on the mesh itself (`measured_on`, given what was found on the copy, waits for the
+// mesh's solver and samples). A simplified
 // copy's map that carries back too distorted is dropped, with a warning that ends in `hint`
 // (`hint` null: a subdivided copy, whose geodesics are the finer ones, and nothing is dropped).
 // `dropped`: maps lost on the way.
 SymmetryResult detect_on_copy(const std::string& method, const TriMesh& mesh, const TriMesh& coarse,
                               const MethodOptions& options, const ProgressFn& progress,
-                              const std::function<const FullResolution&()>& measured_on, const char* hint,
+                              const std::function<const FullResolution&(const SymmetryResult&)>& measured_on,
+                              const char* hint,
                               int& dropped) {
   MethodOptions at_coarse = options;
   at_coarse.simplify_above = 0;
@@ -118,7 +120,7 @@ SymmetryResult detect_on_copy(const std::string& method, const TriMesh& mesh, co
   std::vector<std::vector<int>> maps;
   for (size_t k = 1; k < found.symmetries.size(); ++k)
     maps.push_back(transfer(precise_map_images(coarse, b, found.symmetries[k].map)));
-  const FullResolution& full = measured_on();
+  const FullResolution& full = measured_on(found);
   const GeodesicSolver& solver = *full.solver;
   const FarthestPointSamples& fps = full.fps;
   SymmetryResult r = measure_symmetries(solver, fps, maps, options.zoomout.measure);
@@ -164,18 +166,8 @@ SymmetryResult detect_with(const std::string& method, const TriMesh& mesh, const
     while (V.rows() < options.subdivide_below) subdivide_midpoint(V, F);
     const TriMesh copy(std::move(V), std::move(F));
     FullResolution full{std::make_unique<GeodesicSolver>(mesh), {}};
-    const int measured_samples = std::min(options.zoomout.measure.samples, mesh.num_vertices());
-    full.fps = farthest_point_samples(*full.solver, measured_samples);
-    if (measured_samples == mesh.num_vertices()) {
-      // Every vertex a sample: R, and with it δ (maps within δ are one), is the spacing of
-      // that many samples on the copy, not half an edge: an 8-vertex cube's 48 maps, found on
-      // its copy, kept 4 with δ from half its longest edge.
-      const GeodesicSolver on_copy(copy);
-      full.fps.covering_radius =
-          farthest_point_samples(on_copy, std::min(options.zoomout.measure.samples, copy.num_vertices()),
-                                 FarthestPointOptions{-1, false})
-              .covering_radius;
-    }
+    const bool every_vertex_sampled = options.zoomout.measure.samples >= mesh.num_vertices();
+    full.fps = farthest_point_samples(*full.solver, std::min(options.zoomout.measure.samples, mesh.num_vertices()));
     const double t_subdivide = seconds_since(t_all);
     detail::logf(options.isosym.log, "subdivided: %d vertices, detecting on a copy of %d", mesh.num_vertices(),
                  copy.num_vertices());
@@ -184,8 +176,14 @@ SymmetryResult detect_with(const std::string& method, const TriMesh& mesh, const
     // mesh with the mesh's own (michael0 simplified to 201 vertices: its reflection 0.0037 of
     // the diameter on the copy, 0.0129 measured on the mesh, over the simplified copies' drop
     // limit of 0.012).
-    SymmetryResult r = detect_on_copy(method, mesh, copy, options, progress,
-                                      [&full]() -> const FullResolution& { return full; }, nullptr, dropped);
+    // With every vertex a sample, R, and with it δ (maps within δ are one), is the spacing of
+    // the detection's samples on the copy, not half an edge: an 8-vertex cube's 48 maps, found
+    // on its copy, kept 4 with δ from half its longest edge.
+    const auto measured_on = [&](const SymmetryResult& found) -> const FullResolution& {
+      if (every_vertex_sampled && found.covering_radius > 0) full.fps.covering_radius = found.covering_radius;
+      return full;
+    };
+    SymmetryResult r = detect_on_copy(method, mesh, copy, options, progress, measured_on, nullptr, dropped);
     r.timings_s["subdivide"] = t_subdivide;
     r.timings_s["total"] = seconds_since(t_all);
     return r;
@@ -217,7 +215,7 @@ SymmetryResult detect_with(const std::string& method, const TriMesh& mesh, const
     double t_simplify = seconds_since(t_all);
     // The mesh's solver and samples, once ready, for both copies.
     std::optional<FullResolution> measured;
-    const auto measured_on = [&]() -> const FullResolution& {
+    const auto measured_on = [&](const SymmetryResult&) -> const FullResolution& {
       if (!measured) measured = full.get();
       return *measured;
     };

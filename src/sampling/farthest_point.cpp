@@ -72,12 +72,7 @@ FarthestPointSamples farthest_point_samples(const GeodesicSolver& solver, int co
     // Every vertex a sample: no vertex is off one, but the surface between them is. Half the
     // longest edge bounds that from below, and keeps what R scales (ε, δ, the area
     // asymmetry's radius) from collapsing to 0 on a coarse mesh (an icosahedron's 12 vertices).
-    double longest = 0;
-    const MatrixF& F = mesh.F();
-    for (int f = 0; f < mesh.num_faces(); ++f)
-      for (int k = 0; k < 3; ++k)
-        longest = std::max(longest, (mesh.V().row(F(f, k)) - mesh.V().row(F(f, (k + 1) % 3))).norm());
-    result.covering_radius = 0.5 * longest;
+    result.covering_radius = 0.5 * mesh.edge_lengths().maxCoeff();
   }
   result.D.resize(count, count);
   for (int i = 0; i < count; ++i)
