@@ -95,3 +95,32 @@ TEST_F(Gmds, StressAndStepsDoNotDependOnTheThreadCount) {
   }
   omp_set_num_threads(threads);
 }
+
+TEST_F(Gmds, KeepGoingEndsTheStepsWhereItSaysAndChangesNothingBefore) {
+  // keep_going sees every step that lowered the stress, in order; answering false after the
+  // third ends the refinement there, with the images a three-step refinement has.
+  plain.max_iterations = 10;
+  std::vector<int> seen;
+  GmdsOptions stopping = plain;
+  stopping.keep_going = [&seen](const std::vector<SurfacePoint>& images, int steps) {
+    EXPECT_EQ(images.size(), 48u);
+    seen.push_back(steps);
+    return steps < 3;
+  };
+  const GmdsResult stopped = refine(stopping);
+  EXPECT_EQ(seen, (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(stopped.iterations, 3);
+  EXPECT_EQ(stopped.stress.size(), 4u);
+  GmdsOptions three = plain;
+  three.max_iterations = 3;
+  const GmdsResult reference = refine(three);
+  ASSERT_EQ(reference.iterations, 3);
+  for (size_t i = 0; i < reference.images.size(); ++i) {
+    EXPECT_EQ(stopped.images[i].face, reference.images[i].face) << i;
+    EXPECT_EQ(stopped.images[i].bary, reference.images[i].bary) << i;
+  }
+  // Always true: the same steps as with no callback at all.
+  GmdsOptions always = plain;
+  always.keep_going = [](const std::vector<SurfacePoint>&, int) { return true; };
+  EXPECT_EQ(refine(always).stress, refine(plain).stress);
+}

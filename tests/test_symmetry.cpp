@@ -71,12 +71,17 @@ LoggedDetection detect_logged(const TriMesh& mesh, SymmetryOptions o = {}) {
   return d;
 }
 
+// Both detections found one map beside the identity, the same one.
+void expect_same_reflection(const LoggedDetection& with, const LoggedDetection& without) {
+  ASSERT_EQ(with.result.symmetries.size(), 2u) << with.log;
+  ASSERT_EQ(without.result.symmetries.size(), 2u) << without.log;
+  EXPECT_EQ(with.result.symmetries[1].map, without.result.symmetries[1].map);
+}
+
 // A rule that refuses copies unprobed leaves the search as long and its one map the same.
 void expect_same_search_and_reflection(const LoggedDetection& with, const LoggedDetection& without) {
   EXPECT_EQ(with.result.refined_candidates, without.result.refined_candidates) << with.log << without.log;
-  ASSERT_EQ(with.result.symmetries.size(), 2u);
-  ASSERT_EQ(without.result.symmetries.size(), 2u);
-  EXPECT_EQ(with.result.symmetries[1].map, without.result.symmetries[1].map);
+  expect_same_reflection(with, without);
 }
 
 // How often `what` occurs in `log`.
@@ -599,6 +604,33 @@ TEST(SymmetryRealData, CopiesOfAMapAboveTheCapAreRefusedUnprobed) {
       expect_copies_refused_unprobed(read_mesh(path), probed, "of a map refined above the cap at", 4);
   std::printf("cat2: %lu vertex distance maps with the rule, %lu with every copy probed\n", with, without);
   EXPECT_LT(with, without);
+}
+
+// TOSCA cat2's last four probed candidates end 1.4-1.7 times the probe's limit above it. After
+// two of the probe's six GMDS steps three of them are already over 1.25 times it, and stopped
+// there (the fourth is then refused unprobed, as near one of those three). The candidates that
+// pass the probe, their distortions and the map found stay the same.
+TEST(SymmetryRealData, ProbesFarOverTheLimitStopEarly) {
+  const std::string path = tosca("cat2");
+  ISOSYM_REQUIRE_SHARED(path);
+  SymmetryOptions full_probes;
+  full_probes.probe_early_iterations = 0;
+  const TriMesh mesh = read_mesh(path);
+  const LoggedDetection with = detect_logged(mesh), without = detect_logged(mesh, full_probes);
+  const std::string stopped = "times the limit: stopped";
+  EXPECT_GE(count(with.log, stopped), 3u) << with.log;
+  EXPECT_EQ(count(without.log, stopped), 0u);
+  EXPECT_LE(count(with.log, "rejected by the probe"), count(without.log, "rejected by the probe"));
+  const std::vector<RefinedCandidate> a = refined_candidates_in(with.log), b = refined_candidates_in(without.log);
+  ASSERT_EQ(a.size(), b.size()) << with.log << without.log;
+  for (size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].number, b[k].number);
+    EXPECT_EQ(a[k].distortion, b[k].distortion);
+  }
+  expect_same_reflection(with, without);
+  std::printf("cat2: %lu vertex distance maps with early stops, %lu without\n", maps_cached(with.log),
+              maps_cached(without.log));
+  EXPECT_LT(maps_cached(with.log), 0.9 * maps_cached(without.log));
 }
 
 // SHREC'07 human 9 is far from isometric at the arms (its arm landmarks' distortion under the

@@ -382,6 +382,15 @@ void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
                  "A candidate still above this many times --accept-cap after the probe's GMDS steps is dropped unrefined")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd.add_option("--probe-early-iterations", options.probe_early_iterations,
+                 "After this many of the probe's GMDS steps, a candidate above --probe-early-factor times the "
+                 "probe's limit is dropped (0: never)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd.add_option("--probe-early-factor", options.probe_early_factor,
+                 "The early stop's limit, in multiples of the probe's (--probe-factor x --accept-cap)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd.add_option("--gmds-settle-iterations", options.gmds_settle_iterations,
                  "Further GMDS steps (over-relaxed, until the stress settles) for each kept symmetry (0: none)")
       ->check(CLI::NonNegativeNumber)

@@ -271,6 +271,8 @@ void add_detect_commands(CLI::App& app) {
         {"gmds_iterations", opts->gmds_iterations},
         {"gmds_probe_iterations", opts->gmds_probe_iterations},
         {"probe_factor", opts->probe_factor},
+        {"probe_early_iterations", opts->probe_early_iterations},
+        {"probe_early_factor", opts->probe_early_factor},
         {"gmds_settle_iterations", opts->gmds_settle_iterations},
         {"gmds_settle_tolerance", opts->gmds_settle_tolerance},
         {"gmds_settle_step_scale", opts->gmds_settle_step_scale},

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include <functional>
 #include <vector>
 
 namespace isosym {
@@ -20,6 +21,9 @@ struct GmdsOptions {
   /// distances, is short on a curved surface (cone3's turns: mean distortion after 30 steps
   /// 0.0049 at 1, 0.00043 at 4).
   double max_step_scale = 1.0;
+  /// Called after each step that lowered the stress, with the images and the steps taken so
+  /// far; returning false ends the refinement there, as if converged (empty: never).
+  std::function<bool(const std::vector<SurfacePoint>& images, int iterations)> keep_going;
 };
 
 struct GmdsResult {

@@ -291,7 +291,25 @@ Built build_symmetry(Context& c, const std::vector<int>& image_vertices, double 
   if (c.options.refine) {
     GmdsOptions go;
     go.max_iterations = std::min(c.options.gmds_probe_iterations, c.options.gmds_iterations);
+    const double early_limit = c.options.probe_early_factor * reject_above;
+    double early_distortion = -1;  // set when the probe stopped early
+    if (c.options.probe_early_iterations > 0 && c.options.probe_early_iterations < go.max_iterations)
+      go.keep_going = [&](const std::vector<SurfacePoint>& now, int steps) {
+        if (steps != c.options.probe_early_iterations) return true;
+        const double d = mean_image_distortion(c.cache, c.fps.D, now);
+        if (d <= early_limit) return true;
+        early_distortion = d;
+        return false;
+      };
     images = refine_gmds(c.cache, c.fps.D, images, W, go).images;
+    go.keep_going = nullptr;
+    if (early_distortion >= 0) {
+      logf(c.options.log, "  probe: mean distortion %.5f of the diameter after %d GMDS steps, over %.2f times the limit: stopped",
+           early_distortion / c.diameter, c.options.probe_early_iterations, c.options.probe_early_factor);
+      s.sample_images = images;
+      s.distortion_mean = early_distortion;
+      return Built::kRejectedByProbe;
+    }
     const double probe_distortion = mean_image_distortion(c.cache, c.fps.D, images);
     logf(c.options.log, "  probe: mean distortion %.5f of the diameter after %d GMDS steps", probe_distortion / c.diameter,
          go.max_iterations);

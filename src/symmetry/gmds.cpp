@@ -215,6 +215,7 @@ GmdsResult refine_gmds(DistanceMapCache& cache, const Eigen::MatrixXd& D,
         result.iterations = it + 1;
         scale = std::min(options.max_step_scale, scale * 1.5);
         if (rel < options.tolerance) return result;
+        if (options.keep_going && !options.keep_going(result.images, result.iterations)) return result;
       } else {
         scale *= 0.5;
       }
