@@ -201,12 +201,15 @@ struct PartialRun {
 // solve(start) gives the points from the chosen start (its solver, solve_options and result).
 template <typename Solve>
 PartialRun run_partial(const TriMesh& mesh, int symmetry, int starts, int simplify_above, int simplified_vertices,
-                       const py::dict& detect_options, const PartialOptions& solve_options, Solve solve) {
+                       int subdivide_below, const py::dict& detect_options, const PartialOptions& solve_options,
+                       Solve solve) {
+  if (subdivide_below < 0) throw InvalidInput("partial: subdivide_below must be >= 0");
   PartialStartOptions so;
   so.symmetry = symmetry;
   so.starts = starts;
   so.simplify_above = simplify_above;
   so.simplified_vertices = simplified_vertices;
+  so.subdivide_below = subdivide_below;
   set_symmetry_options(so.detect, detect_options);  // over partial_start_options()
   py::gil_scoped_release release;
   const PartialStart start = start_partial_symmetry(mesh, so, {}, solve_options);
@@ -578,12 +581,13 @@ PYBIND11_MODULE(isosym, m) {
         "(V, F, new_to_old), so ground truth transfers to the cut mesh.");
 
   m.def("partial", [](const MatrixV& V, const MatrixF& F, double partiality, double eta, int symmetry, int starts,
-                      int simplify_above, int simplified_vertices, const py::dict& detect_options) {
+                      int simplify_above, int simplified_vertices, int subdivide_below,
+                      const py::dict& detect_options) {
     PartialOptions po;
     po.partiality = partiality;
     po.eta = eta;
     const PartialRun run = run_partial(mesh_of(V, F), symmetry, starts, simplify_above, simplified_vertices,
-                                       detect_options, po,
+                                       subdivide_below, detect_options, po,
                                        [&](const PartialStart& start) {
                                          PartialSweepPoint p;
                                          p.partiality = partiality;
@@ -597,22 +601,24 @@ PYBIND11_MODULE(isosym, m) {
         py::arg("eta") = PartialOptions{}.eta, py::arg("symmetry") = -1,
         py::arg("starts") = PartialStartOptions{}.starts,
         py::arg("simplify_above") = MethodOptions{}.simplify_above,
-        py::arg("simplified_vertices") = MethodOptions{}.simplified_vertices, py::arg("detect_options") = py::dict(),
+        py::arg("simplified_vertices") = MethodOptions{}.simplified_vertices,
+        py::arg("subdivide_below") = PartialStartOptions{}.subdivide_below, py::arg("detect_options") = py::dict(),
         "Partial intrinsic symmetry, as `isosym partial`: the full candidate `symmetry` (default: of the "
         "`starts` least distorted, the one whose part has the least objective) starts the alternating minimisation; a dict with 'membership' (u per "
         "vertex), 'map' (-1 outside the part), 'area_fraction', 'boundary_length_relative', "
         "distortions / diameter (the part's and the full map's), 'tolerance', 'objective', "
         "'detected_on_vertices' (a mesh above simplify_above vertices is solved on a simplified copy of "
-        "simplified_vertices and the results carried back; 0: solved on the mesh itself). detect_options= sets "
+        "simplified_vertices and the results carried back, one below subdivide_below on a subdivided copy; 0: "
+        "solved on the mesh itself). detect_options= sets "
         "fields of the candidates' detection as detect(options=) does, over partial's own defaults "
         "(accept_cap 0.05, max_rejections 4, no settling).");
 
   m.def("partial_sweep", [](const MatrixV& V, const MatrixF& F, const std::vector<double>& partialities,
                             const std::vector<double>& etas, int symmetry, int starts, int simplify_above,
-                            int simplified_vertices, const py::dict& detect_options) {
+                            int simplified_vertices, int subdivide_below, const py::dict& detect_options) {
     if (partialities.empty() || etas.empty()) throw InvalidInput("partial_sweep: empty partialities or etas");
     const PartialRun run = run_partial(mesh_of(V, F), symmetry, starts, simplify_above, simplified_vertices,
-                                       detect_options, {},
+                                       subdivide_below, detect_options, {},
                                        [&](const PartialStart& start) {
                                          return partial_symmetry_sweep(*start.solver, partialities, etas,
                                                                        start.solve_options);
@@ -630,7 +636,8 @@ PYBIND11_MODULE(isosym, m) {
         py::arg("etas") = std::vector<double>{0, 0.02, 0.1, 0.5}, py::arg("symmetry") = -1,
         py::arg("starts") = PartialStartOptions{}.starts,
         py::arg("simplify_above") = MethodOptions{}.simplify_above,
-        py::arg("simplified_vertices") = MethodOptions{}.simplified_vertices, py::arg("detect_options") = py::dict(),
+        py::arg("simplified_vertices") = MethodOptions{}.simplified_vertices,
+        py::arg("subdivide_below") = PartialStartOptions{}.subdivide_below, py::arg("detect_options") = py::dict(),
         "The (λ0, η) sweep, as `isosym partial --sweep` (same default grids): one detection and solver, "
         "one partial() dict per pair (partialities outer, etas inner) with 'partiality', 'eta' and "
         "'pareto' (no other point drops less area with a lower mean distortion of the part); "

@@ -320,38 +320,24 @@ TEST(Multiresolution, CoarseMeshIsDetectedOnASubdividedCopy) {
 TEST(MultiresolutionRealData, LowPolyHumanIsDetectedOnASubdividedCopy) {
   const std::string path = test::tosca("michael0");
   ISOSYM_REQUIRE_SHARED(path);
-  const TriMesh full = read_mesh(path);
-  std::string why;
-  const std::optional<TriMesh> low = simplified_copy(full, 1, 200, &why);
-  ASSERT_TRUE(low) << why;
-  const std::string corres = test::shared_data("tosca_r_bcicp/Dataset/TOSCA_Isometric/vtx_5k/corres");
-  const GroundTruthPairs truth =
-      read_ground_truth_pairs(corres + "/michael0.vts", corres + "/michael0.sym.vts", full.num_vertices());
-  const auto nearest_low = [&](int v) {
-    Eigen::Index k;
-    (low->V().rowwise() - full.V().row(v)).rowwise().squaredNorm().minCoeff(&k);
-    return static_cast<int>(k);
-  };
-  GroundTruthPairs moved;
-  for (size_t i = 0; i < truth.src.size(); ++i) {
-    moved.src.push_back(nearest_low(truth.src[i]));
-    moved.dst.push_back(nearest_low(truth.dst[i]));
-  }
-  const GeodesicSolver solver(*low);
+  const test::SubdividedShape shape = test::simplified_tosca("michael0", 200);
+  const TriMesh& low = shape.mesh;
+  const GroundTruthPairs& moved = shape.truth;
+  const GeodesicSolver solver(low);
   const auto reflection_d_c = [&](const SymmetryResult& r) {
     for (size_t k = 1; k < r.symmetries.size(); ++k)
       if (r.symmetries[k].orientation_reversing) return evaluate_map(solver, r.symmetries[k].map, moved, r.diameter).d_c;
     return 1.0;
   };
-  const SymmetryResult on_copy = detect_symmetries_with("isosym", *low);
+  const SymmetryResult on_copy = detect_symmetries_with("isosym", low);
   MethodOptions itself;
   itself.subdivide_below = 0;
-  const SymmetryResult on_itself = detect_symmetries_with("isosym", *low, itself);
+  const SymmetryResult on_itself = detect_symmetries_with("isosym", low, itself);
   const double d_copy = reflection_d_c(on_copy), d_itself = reflection_d_c(on_itself);
   std::printf("michael0 at %d vertices: %s on a %d-vertex copy, d_C %.4f; %s on itself, d_C %.4f\n",
-              low->num_vertices(), on_copy.group.name.c_str(), on_copy.detected_on_vertices, d_copy,
+              low.num_vertices(), on_copy.group.name.c_str(), on_copy.detected_on_vertices, d_copy,
               on_itself.group.name.c_str(), d_itself);
-  EXPECT_GT(on_copy.detected_on_vertices, low->num_vertices());
+  EXPECT_GT(on_copy.detected_on_vertices, low.num_vertices());
   EXPECT_EQ(on_copy.group.name, "C2");
   EXPECT_TRUE(on_copy.warnings.empty()) << on_copy.warnings[0];
   EXPECT_LT(d_copy, 0.02);

@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sys/wait.h>
 
 using namespace isosym;
@@ -300,6 +301,64 @@ TEST(Partial, SimplifiedCopyResultIsCarriedToTheFullMesh) {
   }
 }
 
+// A mesh with too few vertices for the samples (a 4-vertex tetrahedron, one corner's three
+// edges alike: D3) had no full-symmetry candidate to start from; on its subdivided copy it has
+// all five, and its part is the whole surface, mapped by a permutation that keeps that corner.
+TEST(Partial, TetrahedronIsSolvedOnASubdividedCopy) {
+  MatrixV V(4, 3);
+  V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1;
+  MatrixF F(4, 3);
+  F << 0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3;
+  const TriMesh tet(V, F);
+  const PartialStart start = start_partial_symmetry(tet);
+  ASSERT_TRUE(start.copy);
+  EXPECT_GE(start.copy->num_vertices(), PartialStartOptions{}.subdivide_below);
+  EXPECT_EQ(start.full.symmetries.size(), 6u);
+  ASSERT_GT(start.symmetry, 0);
+  ASSERT_TRUE(start.solver);
+  const PartialResult& r = start.result;
+  ASSERT_EQ(r.map.size(), 4u);
+  EXPECT_EQ(r.map[0], 0);
+  EXPECT_EQ(std::set<int>(r.map.begin(), r.map.end()), (std::set<int>{0, 1, 2, 3}));
+  EXPECT_GT(r.area_fraction, 0.99);
+  PartialStartOptions itself;
+  itself.subdivide_below = 0;
+  EXPECT_FALSE(start_partial_symmetry(tet, itself).solver);
+}
+
+// A low-poly model: TOSCA cat0 simplified to 100 vertices. On itself the start is a map that
+// turns the body (d_C 0.39 against the reflection's ground truth); on its subdivided copy
+// (1586 vertices) the reflection, and the part, the whole cat, scores d_C 0.0197.
+TEST(PartialRealData, LowPolyCatIsSolvedOnASubdividedCopy) {
+  ISOSYM_REQUIRE_SHARED(tosca("cat0"));
+  const SubdividedShape low = simplified_tosca("cat0", 100);
+  const GeodesicSolver solver(low.mesh);
+  const auto part_d_c = [&](const PartialStart& start) {
+    GroundTruthPairs in_part;
+    for (size_t i = 0; i < low.truth.src.size(); ++i)
+      if (start.result.map[low.truth.src[i]] >= 0) {
+        in_part.src.push_back(low.truth.src[i]);
+        in_part.dst.push_back(low.truth.dst[i]);
+      }
+    EXPECT_GT(in_part.src.size(), 0.9 * low.truth.src.size());
+    return evaluate_map(solver, start.result.full_map, in_part, start.full.diameter).d_c;
+  };
+  const PartialStart on_copy = start_partial_symmetry(low.mesh);
+  PartialStartOptions itself_options;
+  itself_options.subdivide_below = 0;
+  const PartialStart itself = start_partial_symmetry(low.mesh, itself_options);
+  ASSERT_TRUE(on_copy.solver);
+  ASSERT_TRUE(itself.solver);
+  ASSERT_TRUE(on_copy.copy);
+  const double d_copy = part_d_c(on_copy), d_itself = part_d_c(itself);
+  std::printf("cat0 at %d vertices: on a %d-vertex copy from a %s, part %.3f, d_C %.4f; on itself from a %s, d_C %.4f\n",
+              low.mesh.num_vertices(), on_copy.copy->num_vertices(), on_copy.full.symmetries[on_copy.symmetry].kind.c_str(),
+              on_copy.result.area_fraction, d_copy, itself.full.symmetries[itself.symmetry].kind.c_str(), d_itself);
+  EXPECT_EQ(on_copy.full.symmetries[on_copy.symmetry].kind, "reflection");
+  EXPECT_LT(d_copy, 0.03);
+  EXPECT_LT(d_copy, d_itself);
+}
+
 // Issue 4 targets on a TOSCA human with a foot removed (ball of 0.1 sqrt(area)).
 TEST(PartialRealData, ToscaHumanWithAFootRemoved) {
   const std::string path = tosca("michael0");
@@ -501,6 +560,27 @@ TEST(PartialCli, LargeMeshIsSolvedOnASimplifiedCopy) {
   std::printf("part %.3f of the area, map error in it %.2f edge lengths\n", p["area_fraction"].get<double>(),
               error / kept / mesh.edge_lengths().mean());
   EXPECT_LT(error / kept, 2 * mesh.edge_lengths().mean());
+}
+
+// The CLI: `isosym partial` of the tetrahedron exits 0 with its results on the 4 vertices; with
+// --subdivide-below 0 it has no candidate to start from (exit 3, as before the copy).
+TEST(PartialCli, CoarseMeshIsSolvedOnASubdividedCopy) {
+  if (std::string(ISOSYM_CLI_PATH).empty()) GTEST_SKIP() << "CLI not built";
+  iotest::TempDir dir;
+  const std::string off = iotest::write_raw(dir.file("tet.off"),
+                                            "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
+                                            "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  const CliRun part = run_cli("partial " + off + " --out " + dir.file("p") + " -q", dir);
+  ASSERT_EQ(part.code, 0) << part.err;
+  const nlohmann::json report = nlohmann::json::parse(iotest::read_raw(dir.file("p/partial.json")));
+  EXPECT_GE(report["parameters"]["detected_on_vertices"].get<int>(), 500);
+  EXPECT_EQ(report["parameters"]["subdivide_below"].get<int>(), 500);
+  const nlohmann::json& p = report["points"][0];
+  EXPECT_EQ(read_index_file(dir.file("p/" + p["map"].get<std::string>())).size(), 4u);
+  EXPECT_EQ(read_mesh(dir.file("p/" + p["ply"].get<std::string>())).num_vertices(), 4);
+  const CliRun itself = run_cli("partial " + off + " --out " + dir.file("q") + " -q --subdivide-below 0", dir);
+  EXPECT_EQ(itself.code, 3) << itself.err;
+  EXPECT_NE(itself.err.find("no full-symmetry candidate"), std::string::npos) << itself.err;
 }
 
 // A shape that is exactly symmetric keeps all of itself. cone3's 120° turn leaves a map with

@@ -8,6 +8,7 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Surface_mesh_shortest_path.h>
 
+#include <optional>
 #include <vector>
 
 namespace isosym::test {
@@ -35,6 +36,27 @@ DetectedShape detected_stretched_arm_humanoid() {
 
 SubdividedShape loop_subdivided_tosca(const std::string& name) {
   return loop_subdivided(tosca(name), shared_data("tosca_r_bcicp/Dataset/TOSCA_Isometric/vtx_5k/corres/"), name);
+}
+
+SubdividedShape simplified_tosca(const std::string& name, int vertices) {
+  const TriMesh full = read_mesh(tosca(name));
+  std::string why;
+  std::optional<TriMesh> low = simplified_copy(full, 1, vertices, &why);
+  if (!low) throw InvalidInput(name + " not simplified: " + why);
+  const std::string corres = shared_data("tosca_r_bcicp/Dataset/TOSCA_Isometric/vtx_5k/corres/");
+  const GroundTruthPairs truth =
+      read_ground_truth_pairs(corres + name + ".vts", corres + name + ".sym.vts", full.num_vertices());
+  SubdividedShape s{std::move(*low), {}};
+  const auto nearest_low = [&](int v) {
+    Eigen::Index k;
+    (s.mesh.V().rowwise() - full.V().row(v)).rowwise().squaredNorm().minCoeff(&k);
+    return static_cast<int>(k);
+  };
+  for (size_t i = 0; i < truth.src.size(); ++i) {
+    s.truth.src.push_back(nearest_low(truth.src[i]));
+    s.truth.dst.push_back(nearest_low(truth.dst[i]));
+  }
+  return s;
 }
 
 SubdividedShape loop_subdivided_faust(const std::string& name) {

@@ -74,6 +74,10 @@ struct SubdividedShape {
   GroundTruthPairs truth;
 };
 SubdividedShape loop_subdivided_tosca(const std::string& name);
+/// A TOSCA shape simplified to `vertices` vertices (simplified_copy), a low-poly model, and its
+/// reflection ground truth with each pair's ends moved to their nearest vertices. Call after
+/// ISOSYM_REQUIRE_SHARED(tosca(name)).
+SubdividedShape simplified_tosca(const std::string& name, int vertices);
 /// The same for a FAUST shape; call after ISOSYM_REQUIRE_SHARED(faust(name)).
 SubdividedShape loop_subdivided_faust(const std::string& name);
 /// The same for a gorilla; call after ISOSYM_REQUIRE_SHARED(tosca_gorilla(name)).

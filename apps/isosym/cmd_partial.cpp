@@ -118,6 +118,7 @@ void add_partial_commands(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--seed", so->seed, "Seed of every randomised step")->capture_default_str();
     add_simplify_options(*cmd, start_options->simplify_above, start_options->simplified_vertices);
+    add_subdivide_option(*cmd, start_options->subdivide_below);
     auto guide = std::make_shared<GuideFileOptions>();
     guide->add_to(*cmd);
     cmd->callback([in, out, po, start_options, sweep, lambdas, etas, guide] {
@@ -205,6 +206,7 @@ void add_partial_commands(CLI::App& app) {
                               {"accept_cap_over_diameter", so->accept_cap},
                               {"seed", so->seed},
                               {"simplify_above", start_options->simplify_above},
+                              {"subdivide_below", start_options->subdivide_below},
                               {"detected_on_vertices", coarse ? coarse->num_vertices() : 0},
                               {"guide", guide->json()}};
       if (full.symmetries[k].guide_error_max >= 0)  // the start's guide error, on the mesh it was detected on

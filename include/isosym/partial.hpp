@@ -125,7 +125,8 @@ class PartialSymmetrySolver {
   /// the full-symmetry candidate whose local asymmetry initialises u.
   PartialSymmetrySolver(const TriMesh& mesh, const SymmetryResult& full, int symmetry);
   /// For a large mesh: `full` was detected on `coarse`, a simplified copy of `mesh`
-  /// (simplified_copy). The minimisation runs on the copy; solve() carries each result to
+  /// (simplified_copy); for a coarse one, a subdivided copy (PartialStartOptions::
+  /// subdivide_below). The minimisation runs on the copy; solve() carries each result to
   /// `mesh`: u interpolated at each vertex's closest point on the copy, the map by
   /// SelfMapTransfer with sub-vertex images (precise_map_images on the copy's eigenbasis,
   /// computed here: michael0 at 20k without a foot, d_C in the part 0.0040 -> 0.0034), the part's area, partiality and boundary length measured on `mesh`, the
@@ -157,7 +158,8 @@ SymmetryOptions partial_start_options();
 int least_distorted_symmetry(const SymmetryResult& result, const std::string& kind = "");
 
 /// What `isosym partial` starts from: the full-symmetry detection and a solver on it, both on
-/// a simplified copy (simplified_copy) when the mesh has more than `simplify_above` vertices.
+/// a simplified copy (simplified_copy) when the mesh has more than `simplify_above` vertices,
+/// on a subdivided one when it has fewer than `subdivide_below`.
 struct PartialStartOptions {
   SymmetryOptions detect = partial_start_options();
   int symmetry = -1;              ///< the candidate to start from; -1: the best of `starts`
@@ -176,9 +178,12 @@ struct PartialStartOptions {
   int starts = 1;
   int simplify_above = 10000;     ///< as MethodOptions::simplify_above (0: never)
   int simplified_vertices = 5000;
+  /// As MethodOptions::subdivide_below (0: never): a mesh with fewer vertices is detected and
+  /// solved on a midpoint-subdivided copy, the part and the map carried back to it.
+  int subdivide_below = 500;
 };
 struct PartialStart {
-  std::unique_ptr<TriMesh> copy;  ///< the simplified copy worked on, or null
+  std::unique_ptr<TriMesh> copy;  ///< the simplified or subdivided copy worked on, or null
   std::string not_simplified;     ///< why a large mesh was not simplified (empty otherwise)
   SymmetryResult full;            ///< detected on the copy when there is one
   int symmetry = -1;              ///< the start candidate; -1 when only the identity was found

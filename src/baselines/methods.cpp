@@ -3,6 +3,7 @@
 #include "../detail/detection_record.hpp"
 #include "../detail/drop_distorted_maps.hpp"
 #include "../detail/stage_log.hpp"
+#include "../detail/subdivided_copy.hpp"
 #include "isosym/baselines.hpp"
 #include "isosym/symmetry.hpp"
 
@@ -161,10 +162,7 @@ SymmetryResult detect_with(const std::string& method, const TriMesh& mesh, const
     // maps carried back and measured on the mesh.
     const auto t_all = Clock::now();
     report_progress(progress, "subdivide", 0);
-    MatrixV V = mesh.V();
-    MatrixF F = mesh.F();
-    while (V.rows() < options.subdivide_below) subdivide_midpoint(V, F);
-    const TriMesh copy(std::move(V), std::move(F));
+    const TriMesh copy = detail::subdivided_copy(mesh, options.subdivide_below);
     FullResolution full{std::make_unique<GeodesicSolver>(mesh), {}};
     const bool every_vertex_sampled = options.zoomout.measure.samples >= mesh.num_vertices();
     full.fps = farthest_point_samples(*full.solver, std::min(options.zoomout.measure.samples, mesh.num_vertices()));

@@ -389,6 +389,15 @@ q = isosym.partial(Vc, Fc, simplify_above=1000, simplified_vertices=2000)
 check(1500 < q["detected_on_vertices"] < 2500, "partial: solved on a copy of %d vertices" % q["detected_on_vertices"])
 check(len(q["membership"]) == len(Vc) and len(q["map"]) == len(Vc), "partial: the copy's results carried to the mesh")
 check(np.all((q["map"] >= 0) == (q["membership"] >= 0.5)), "partial: the map is defined exactly on the part")
+# A tetrahedron: solved on a subdivided copy, its part and map on its 4 vertices.
+pt = isosym.partial(Vt, Ft)
+check(pt["detected_on_vertices"] >= 500 and sorted(pt["map"].tolist()) == [0, 1, 2, 3],
+      "partial: tetrahedron on a subdivided copy of %d vertices, map %s" % (pt["detected_on_vertices"], pt["map"]))
+try:
+    isosym.partial(Vt, Ft, subdivide_below=0)
+    check(False, "partial of the tetrahedron on itself has no start")
+except ValueError as err:
+    check("no full-symmetry candidate" in str(err), "partial(subdivide_below=0) of the tetrahedron: %s" % err)
 try:
     isosym.cut_geodesic_ball(V, F, -1, 0.1)
     check(False, "a bad cut vertex raises")
