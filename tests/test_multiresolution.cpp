@@ -278,6 +278,24 @@ bool is_mesh_automorphism(const TriMesh& mesh, const std::vector<int>& map) {
 }
 }  // namespace
 
+// subdivided_copy: the icosahedron's faces split in four until it has 500 vertices (12 -> 42 ->
+// 162 -> 642), the same surface with its own vertices first; no copy at or above the bound.
+TEST(Multiresolution, SubdividedCopyKeepsTheSurfaceAndItsVerticesFirst) {
+  MatrixV V;
+  MatrixF F;
+  test::icosphere(0, V, F);
+  const TriMesh mesh(V, F);
+  const std::optional<TriMesh> copy = subdivided_copy(mesh, 500);
+  ASSERT_TRUE(copy);
+  EXPECT_EQ(copy->num_vertices(), 642);
+  EXPECT_EQ(copy->num_faces(), 20 * 64);
+  EXPECT_EQ(copy->V().topRows(12), mesh.V());
+  EXPECT_NEAR(copy->total_area(), mesh.total_area(), 1e-12 * mesh.total_area());
+  EXPECT_FALSE(subdivided_copy(mesh, 12));
+  EXPECT_FALSE(subdivided_copy(mesh, 0));
+  EXPECT_EQ(subdivided_copy(mesh, 13)->num_vertices(), 42);
+}
+
 // An icosahedron has 12 vertices, fewer than the 128 samples, and first-order geodesics on 20
 // faces are far off. On a copy with its faces split in four until it has 500 vertices or more
 // (642), all 120 of its symmetries are found, each a permutation of its vertices that keeps

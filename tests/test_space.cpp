@@ -233,6 +233,32 @@ TEST(Space, CliReadsADetectReportAndWritesJsonCsvAndPage) {
   fs::remove_all(dir);
 }
 
+// A coarse mesh is explored on a subdivided copy: the 4-vertex tetrahedron with one corner's
+// three edges alike shows the six elements of D3 as clusters (one, the identity, on itself).
+TEST(Space, CliExploresACoarseMeshOnASubdividedCopy) {
+  const std::string cli = ISOSYM_CLI_PATH;
+  if (cli.empty()) GTEST_SKIP() << "CLI not built";
+  const fs::path dir = fs::temp_directory_path() / "isosym_space_coarse_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string mesh = (dir / "tet.off").string();
+  write_text_file(mesh, "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  const auto space = [&](const std::string& extra) {
+    const std::string cmd = cli + " space " + mesh + " --out " + dir.string() + " -q " + extra + " > " +
+                            (dir / "out.json").string() + " 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << slurp(dir / "out.json");
+    return nlohmann::json::parse(slurp(dir / "space.json"));
+  };
+  const nlohmann::json on_copy = space("");
+  EXPECT_GE(on_copy["parameters"]["detected_on_vertices"].get<int>(), 500);
+  EXPECT_EQ(on_copy["known_symmetries"]["count"], 6);
+  EXPECT_EQ(on_copy["symmetry_clusters"], 6);
+  const nlohmann::json itself = space("--subdivide-below 0");
+  EXPECT_EQ(itself["parameters"]["detected_on_vertices"], 0);
+  EXPECT_EQ(itself["known_symmetries"]["count"], 1);
+  fs::remove_all(dir);
+}
+
 TEST(Report, Base64MatchesRfc4648) {
   EXPECT_EQ(base64_encode("", 0), "");
   EXPECT_EQ(base64_encode("f", 1), "Zg==");

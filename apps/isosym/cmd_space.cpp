@@ -46,9 +46,11 @@ nlohmann::json run_space(const TriMesh& mesh, const std::string& mesh_path, cons
   fs::create_directories(out, ec);
   if (ec) throw IOError(out + ": cannot create the output folder (" + ec.message() + ")");
   // A large mesh: the space of maps of a simplified copy (the space is measured on samples, so
-  // nothing per vertex has to come back).
+  // nothing per vertex has to come back); a coarse one: of a subdivided copy (a 12-vertex
+  // icosahedron had 24 of its 120 symmetries on itself).
   std::string why;
-  const std::optional<TriMesh> copy = simplified_copy(mesh, run.simplify_above, run.simplified_vertices, &why);
+  std::optional<TriMesh> copy = simplified_copy(mesh, run.simplify_above, run.simplified_vertices, &why);
+  if (!copy) copy = subdivided_copy(mesh, run.subdivide_below);
   if (!why.empty() && !run.quiet)
     std::fprintf(stderr, "%s: simplification skipped (%s): working at full resolution\n", mesh_path.c_str(),
                  why.c_str());
@@ -99,6 +101,7 @@ nlohmann::json run_space(const TriMesh& mesh, const std::string& mesh_path, cons
                      {"dim", options.dim},
                      {"seed", options.seed},
                      {"simplify_above", run.simplify_above},
+                     {"subdivide_below", run.subdivide_below},
                      {"detected_on_vertices", copy ? copy->num_vertices() : 0}};
   j["covering_radius"] = R;
   j["covering_radius_over_diameter"] = R / diam;
@@ -212,6 +215,7 @@ void add_space_command(CLI::App& app) {
                   "(default: --out when it holds a report.json)");
   cmd->add_flag("--redetect", run->redetect, "Run the detection even if a report exists");
   add_simplify_options(*cmd, run->simplify_above, run->simplified_vertices);
+  add_subdivide_option(*cmd, run->subdivide_below);
   cmd->add_flag("--report", *report, "Also write DIR/index.html (isosym report)");
   cmd->callback([in, out, opts, run, sweep, report] {
     const TriMesh mesh = load_mesh(*in);

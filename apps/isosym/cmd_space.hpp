@@ -20,6 +20,9 @@ struct SpaceRunOptions {
   /// `simplified_vertices` (simplified_copy; the known maps are carried onto it). 0: never.
   int simplify_above = 10000;
   int simplified_vertices = 5000;
+  /// A mesh with fewer vertices than this is explored on a subdivided copy (subdivided_copy;
+  /// the known maps are carried onto it). 0: never.
+  int subdivide_below = 500;
 };
 
 /// Computes the symmetry space of `mesh` around the symmetries of a detect report (or a new

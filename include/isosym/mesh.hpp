@@ -130,5 +130,10 @@ TriMesh simplify_mesh(const TriMesh& mesh, int target_vertices, CollapseCost cos
 /// resolution.
 std::optional<TriMesh> simplified_copy(const TriMesh& mesh, int above, int target_vertices,
                                        std::string* why = nullptr, CollapseCost cost = CollapseCost::kShape);
+/// The subdivided copy a coarse mesh is worked on (MethodOptions::subdivide_below): the mesh
+/// with its faces split in four (subdivide_midpoint) until it has at least `below` vertices,
+/// when it has fewer (below > 0). The same surface, its vertices first. Empty when it has not,
+/// or when it has no face to split.
+std::optional<TriMesh> subdivided_copy(const TriMesh& mesh, int below);
 
 }  // namespace isosym

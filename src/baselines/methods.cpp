@@ -3,7 +3,6 @@
 #include "../detail/detection_record.hpp"
 #include "../detail/drop_distorted_maps.hpp"
 #include "../detail/stage_log.hpp"
-#include "../detail/subdivided_copy.hpp"
 #include "isosym/baselines.hpp"
 #include "isosym/symmetry.hpp"
 
@@ -155,14 +154,14 @@ SymmetryResult detect_on_copy(const std::string& method, const TriMesh& mesh, co
 
 SymmetryResult detect_with(const std::string& method, const TriMesh& mesh, const MethodOptions& options,
                            const ProgressFn& progress) {
-  if (options.subdivide_below > 0 && mesh.num_vertices() < options.subdivide_below) {
+  const auto t_all = Clock::now();
+  if (const std::optional<TriMesh> subdivided = subdivided_copy(mesh, options.subdivide_below)) {
     // A coarse mesh (a low-poly model, an icosahedron's 12 vertices) has too few vertices for
     // the samples and for first-order geodesics: detected on a copy whose faces are split in
     // four until it has subdivide_below vertices (the same surface, its vertices first), the
     // maps carried back and measured on the mesh.
-    const auto t_all = Clock::now();
     report_progress(progress, "subdivide", 0);
-    const TriMesh copy = detail::subdivided_copy(mesh, options.subdivide_below);
+    const TriMesh& copy = *subdivided;
     FullResolution full{std::make_unique<GeodesicSolver>(mesh), {}};
     const bool every_vertex_sampled = options.zoomout.measure.samples >= mesh.num_vertices();
     full.fps = farthest_point_samples(*full.solver, std::min(options.zoomout.measure.samples, mesh.num_vertices()));
@@ -187,7 +186,6 @@ SymmetryResult detect_with(const std::string& method, const TriMesh& mesh, const
     return r;
   }
   if (options.simplify_above > 0 && mesh.num_vertices() > options.simplify_above) {
-    const auto t_all = Clock::now();
     report_progress(progress, "simplify", 0);
     MethodOptions at_coarse = options;
     at_coarse.simplify_above = 0;

@@ -6,6 +6,7 @@
 #include <CGAL/subdivision_method_3.h>
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,14 @@ void subdivide_midpoint(MatrixV& V, MatrixF& F) {
   V.resize(pts.size(), 3);
   for (size_t i = 0; i < pts.size(); ++i) V.row(i) = pts[i];
   F = G;
+}
+
+std::optional<TriMesh> subdivided_copy(const TriMesh& mesh, int below) {
+  if (below <= 0 || mesh.num_vertices() >= below || mesh.num_faces() == 0) return std::nullopt;
+  MatrixV V = mesh.V();
+  MatrixF F = mesh.F();
+  while (V.rows() < below) subdivide_midpoint(V, F);  // each pass adds a vertex per edge
+  return TriMesh(std::move(V), std::move(F));
 }
 
 void subdivide_loop(MatrixV& V, MatrixF& F) {

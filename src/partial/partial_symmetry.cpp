@@ -3,7 +3,6 @@
 // for fixed u, weighted GMDS for the map (Eq. 30); for fixed map, projected gradient for u
 // under the box and partiality constraints (Eq. 31).
 #include "../detail/stage_log.hpp"
-#include "../detail/subdivided_copy.hpp"
 #include "isosym/baselines.hpp"
 #include "isosym/gmds.hpp"
 #include "isosym/partial.hpp"
@@ -597,8 +596,9 @@ PartialStart start_partial_symmetry(const TriMesh& mesh, const PartialStartOptio
     start.copy = std::make_unique<TriMesh>(std::move(*copy));
   // A coarse mesh, as detect_with does: too few vertices for the samples (a 4-vertex
   // tetrahedron had no candidate to start from) and coarse first-order geodesics.
-  if (!start.copy && options.subdivide_below > 0 && mesh.num_vertices() < options.subdivide_below)
-    start.copy = std::make_unique<TriMesh>(detail::subdivided_copy(mesh, options.subdivide_below));
+  if (!start.copy)
+    if (std::optional<TriMesh> copy = subdivided_copy(mesh, options.subdivide_below))
+      start.copy = std::make_unique<TriMesh>(std::move(*copy));
   SymmetryOptions detect = options.detect;
   if (start.copy) detect.guide = guide_on(detect.guide, mesh, *start.copy);
   start.full = detect_symmetries(start.copy ? *start.copy : mesh, detect, progress);
