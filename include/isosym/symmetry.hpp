@@ -131,8 +131,8 @@ struct SymmetryOptions {
   /// distortion is then above probe_early_factor × the probe's limit (probe_factor ×
   /// accept_cap); probe_early_iterations <= 0: never. Over the 31 dataset shapes, no candidate
   /// that passed the probe was above 1.116 × the limit after 2 steps, and 52 of the 106 it
-  /// rejected were above 1.25 (cat2: 3 stopped, a fourth then refused as near one of them; 2407 -> 2053
-  /// distance maps).
+  /// rejected were above 1.25 (cat2: 3 stopped, a fourth then refused as near one of them;
+  /// 2407 -> 2053 distance maps).
   int probe_early_iterations = 2;
   double probe_early_factor = 1.25;
   int max_refined = 32;        ///< at most this many candidates of the search go through GMDS

@@ -304,7 +304,8 @@ Built build_symmetry(Context& c, const std::vector<int>& image_vertices, double 
     images = refine_gmds(c.cache, c.fps.D, images, W, go).images;
     go.keep_going = nullptr;
     if (early_distortion >= 0) {
-      logf(c.options.log, "  probe: mean distortion %.5f of the diameter after %d GMDS steps, over %.2f times the limit: stopped",
+      logf(c.options.log,
+           "  probe: mean distortion %.5f of the diameter after %d GMDS steps, over %.2f times the limit: stopped",
            early_distortion / c.diameter, c.options.probe_early_iterations, c.options.probe_early_factor);
       s.sample_images = images;
       s.distortion_mean = early_distortion;
