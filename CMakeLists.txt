@@ -46,6 +46,12 @@ target_link_libraries(isosym PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
 target_compile_options(isosym PRIVATE -Wall -Wextra)
 # CGAL asks for this to silence its own Release-mode assertions cost.
 target_compile_definitions(isosym PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK)
+# The library parallelises at its own level (OpenMP loops, the eigenbasis beside the search);
+# Eigen's threaded products inside that spin-wait for peers the scheduler has put aside, and
+# on a loaded machine burn the time away (the 8-vertex cube beside two busy processes: 16.3 s
+# -> 10.0 s; cat2 3.96 -> 3.46 s; alone the same, median ratio 1.00 over the 21 TOSCA/FAUST
+# shapes, and the same maps on all 31 dataset shapes). PUBLIC, so every caller's Eigen agrees.
+target_compile_definitions(isosym PUBLIC EIGEN_DONT_PARALLELIZE)
 
 # Eigen's alignment depends on the instruction set, so a program using the installed library
 # must be compiled for the same one (an AVX2 library and an SSE caller free each other's
