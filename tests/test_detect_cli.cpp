@@ -284,9 +284,7 @@ TEST(DetectCli, RequireSymmetryAndBadInput) {
 TEST(DetectCli, TetrahedronWithFourVerticesReadsD3) {
   if (std::string(ISOSYM_CLI_PATH).empty()) GTEST_SKIP() << "CLI not built";
   TempDir dir;
-  const std::string off = iotest::write_raw(dir.file("tet.off"),
-                                            "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
-                                            "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  const std::string off = iotest::write_raw(dir.file("tet.off"), test::kTetrahedronOff);
   const CliRun run = run_cli("detect " + off + " --out " + dir.file("t") + " -q", dir);
   ASSERT_EQ(run.code, 0) << run.err;
   EXPECT_EQ(nlohmann::json::parse(run.out)["group"], "D3") << run.out;

@@ -567,9 +567,7 @@ TEST(PartialCli, LargeMeshIsSolvedOnASimplifiedCopy) {
 TEST(PartialCli, CoarseMeshIsSolvedOnASubdividedCopy) {
   if (std::string(ISOSYM_CLI_PATH).empty()) GTEST_SKIP() << "CLI not built";
   iotest::TempDir dir;
-  const std::string off = iotest::write_raw(dir.file("tet.off"),
-                                            "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
-                                            "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  const std::string off = iotest::write_raw(dir.file("tet.off"), kTetrahedronOff);
   const CliRun part = run_cli("partial " + off + " --out " + dir.file("p") + " -q", dir);
   ASSERT_EQ(part.code, 0) << part.err;
   const nlohmann::json report = nlohmann::json::parse(iotest::read_raw(dir.file("p/partial.json")));

@@ -242,7 +242,7 @@ TEST(Space, CliExploresACoarseMeshOnASubdividedCopy) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string mesh = (dir / "tet.off").string();
-  write_text_file(mesh, "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  write_text_file(mesh, test::kTetrahedronOff);
   const auto space = [&](const std::string& extra) {
     const std::string cmd = cli + " space " + mesh + " --out " + dir.string() + " -q " + extra + " > " +
                             (dir / "out.json").string() + " 2>&1";

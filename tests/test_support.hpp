@@ -61,6 +61,11 @@ inline std::string tosca_gorilla(const std::string& name) {
   return shared_data("tosca_r_bcicp/Dataset/TOSCA_nonIsometric/vtx_5k/" + name + ".off");
 }
 
+/// A tetrahedron with one corner's three edges alike (D3), as OFF text: fewer vertices than the
+/// samples, for the coarse-mesh paths.
+inline constexpr const char* kTetrahedronOff =
+    "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+
 #define ISOSYM_REQUIRE_SHARED(path)                                                          \
   do {                                                                                       \
     if ((path).empty()) GTEST_SKIP() << "../shared/data not found: real-data test skipped"; \
