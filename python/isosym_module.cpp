@@ -46,6 +46,7 @@ void set_symmetry_options(SymmetryOptions& o, const py::dict& options) {
       {"max_symmetries", &SymmetryOptions::max_symmetries},
       {"seed", &SymmetryOptions::seed},
       {"refine", &SymmetryOptions::refine},
+      {"probe_early_copies", &SymmetryOptions::probe_early_copies},
       {"gmds_iterations", &SymmetryOptions::gmds_iterations},
       {"gmds_probe_iterations", &SymmetryOptions::gmds_probe_iterations},
       {"probe_early_iterations", &SymmetryOptions::probe_early_iterations},

@@ -146,6 +146,18 @@ std::vector<RefinedCandidate> refined_candidates_in(const std::string& log,
   return out;
 }
 
+// Both searches refined the same candidates (by number) to the same distortions, and found the
+// same one map.
+void expect_same_refined_candidates(const LoggedDetection& with, const LoggedDetection& without) {
+  const std::vector<RefinedCandidate> a = refined_candidates_in(with.log), b = refined_candidates_in(without.log);
+  ASSERT_EQ(a.size(), b.size()) << with.log << without.log;
+  for (size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].number, b[k].number);
+    EXPECT_EQ(a[k].distortion, b[k].distortion);
+  }
+  expect_same_reflection(with, without);
+}
+
 }  // namespace
 
 TEST(Symmetry, PentapusHasAllTenElementsOfD5) {
@@ -621,16 +633,30 @@ TEST(SymmetryRealData, ProbesFarOverTheLimitStopEarly) {
   EXPECT_GE(count(with.log, stopped), 3u) << with.log;
   EXPECT_EQ(count(without.log, stopped), 0u);
   EXPECT_LE(count(with.log, "rejected by the probe"), count(without.log, "rejected by the probe"));
-  const std::vector<RefinedCandidate> a = refined_candidates_in(with.log), b = refined_candidates_in(without.log);
-  ASSERT_EQ(a.size(), b.size()) << with.log << without.log;
-  for (size_t k = 0; k < a.size(); ++k) {
-    EXPECT_EQ(a[k].number, b[k].number);
-    EXPECT_EQ(a[k].distortion, b[k].distortion);
-  }
-  expect_same_reflection(with, without);
+  expect_same_refined_candidates(with, without);
   std::printf("cat2: %lu vertex distance maps with early stops, %lu without\n", maps_cached(with.log),
               maps_cached(without.log));
   EXPECT_LT(maps_cached(with.log), 0.9 * maps_cached(without.log));
+}
+
+// TOSCA cat1's coarse maps 3-9 are copies of its reflection (candidate 1), and after two of the
+// probe's steps each already passes the copy test that the whole probe applies: stopped there,
+// with the candidates refined, their distortions and the map found the same.
+TEST(SymmetryRealData, ProbesOfCopiesStopEarly) {
+  const std::string path = tosca("cat1");
+  ISOSYM_REQUIRE_SHARED(path);
+  SymmetryOptions full_probes;
+  full_probes.probe_early_copies = false;
+  const TriMesh mesh = read_mesh(path);
+  const LoggedDetection with = detect_logged(mesh), without = detect_logged(mesh, full_probes);
+  const std::string stopped = "GMDS steps, a copy: stopped";
+  EXPECT_GE(count(with.log, stopped), 5u) << with.log;
+  EXPECT_EQ(count(without.log, stopped), 0u);
+  EXPECT_EQ(count(with.log, "a copy after the probe"), count(without.log, "a copy after the probe"));
+  expect_same_refined_candidates(with, without);
+  std::printf("cat1: %lu vertex distance maps with early copies, %lu without\n", maps_cached(with.log),
+              maps_cached(without.log));
+  EXPECT_LT(maps_cached(with.log), 0.97 * maps_cached(without.log));
 }
 
 // SHREC'07 human 9 is far from isometric at the arms (its arm landmarks' distortion under the

@@ -391,6 +391,9 @@ void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
                  "The early stop's limit, in multiples of the probe's (--probe-factor x --accept-cap)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd.add_option("--probe-early-copies", options.probe_early_copies,
+                 "At that step, a candidate already a copy of a map found (as after the whole probe) is dropped too")
+      ->capture_default_str();
   cmd.add_option("--gmds-settle-iterations", options.gmds_settle_iterations,
                  "Further GMDS steps (over-relaxed, until the stress settles) for each kept symmetry (0: none)")
       ->check(CLI::NonNegativeNumber)

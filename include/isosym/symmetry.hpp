@@ -135,6 +135,12 @@ struct SymmetryOptions {
   /// 2407 -> 2053 distance maps).
   int probe_early_iterations = 2;
   double probe_early_factor = 1.25;
+  /// At that same step, a candidate whose images already pass the full probe's copy test (its
+  /// d_Π to a map found) is dropped there as a copy. Of the 25 such candidates of the 31
+  /// dataset shapes, 22 were copies after the whole probe and 3 rejected by it (dog1): none
+  /// went on to be refined. The same maps on all 31; 51726 -> 50892 distance maps (cat1 2550
+  /// -> 2390, dog1 1883 -> 1514).
+  bool probe_early_copies = true;
   int max_refined = 32;        ///< at most this many candidates of the search go through GMDS
   /// Compositions refined by completion, a budget of their own: the search can spend all of
   /// max_refined on one shape's many copies and near-copies (cone3: 32 before completion ran,

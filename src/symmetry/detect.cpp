@@ -269,7 +269,8 @@ bool reverses_orientation(const Context& c, const std::vector<SurfacePoint>& ima
 
 // kTooDistorted: refined, but above the distortion that could still make it a symmetry or the
 // fallback; measured on the samples only.
-enum class Built { kRefined, kTooDistorted, kRejectedByProbe, kDuplicate };
+// kEarlyCopy: a copy found by the probe's early test (SymmetryOptions::probe_early_copies).
+enum class Built { kRefined, kTooDistorted, kRejectedByProbe, kDuplicate, kEarlyCopy };
 
 bool measure_refined(Context& c, const std::vector<SurfacePoint>& images, Symmetry& s,
                      double dense_above = std::numeric_limits<double>::infinity());
@@ -293,23 +294,31 @@ Built build_symmetry(Context& c, const std::vector<int>& image_vertices, double 
     go.max_iterations = std::min(c.options.gmds_probe_iterations, c.options.gmds_iterations);
     const double early_limit = c.options.probe_early_factor * reject_above;
     double early_distortion = -1;  // set when the probe stopped early
+    bool early_copy = false;
     if (c.options.probe_early_iterations > 0 && c.options.probe_early_iterations < go.max_iterations)
       go.keep_going = [&](const std::vector<SurfacePoint>& now, int steps) {
         if (steps != c.options.probe_early_iterations) return true;
         const double d = mean_image_distortion(c.cache, c.fps.D, now);
-        if (d <= early_limit) return true;
+        if (d <= early_limit) {
+          if (!c.options.probe_early_copies || !is_duplicate || !is_duplicate(now)) return true;
+          early_copy = true;
+        }
         early_distortion = d;
         return false;
       };
     images = refine_gmds(c.cache, c.fps.D, images, W, go).images;
     go.keep_going = nullptr;
     if (early_distortion >= 0) {
-      logf(c.options.log,
-           "  probe: mean distortion %.5f of the diameter after %d GMDS steps, over %.2f times the limit: stopped",
-           early_distortion / c.diameter, c.options.probe_early_iterations, c.options.probe_early_factor);
+      if (early_copy)
+        logf(c.options.log, "  probe: mean distortion %.5f of the diameter after %d GMDS steps, a copy: stopped",
+             early_distortion / c.diameter, c.options.probe_early_iterations);
+      else
+        logf(c.options.log,
+             "  probe: mean distortion %.5f of the diameter after %d GMDS steps, over %.2f times the limit: stopped",
+             early_distortion / c.diameter, c.options.probe_early_iterations, c.options.probe_early_factor);
       s.sample_images = images;
       s.distortion_mean = early_distortion;
-      return Built::kRejectedByProbe;
+      return early_copy ? Built::kEarlyCopy : Built::kRejectedByProbe;
     }
     const double probe_distortion = mean_image_distortion(c.cache, c.fps.D, images);
     logf(c.options.log, "  probe: mean distortion %.5f of the diameter after %d GMDS steps", probe_distortion / c.diameter,
@@ -749,7 +758,7 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
                     fallback_candidate ? "a fallback candidate, dense map deferred" : "no dense map");
     logf(options.log, "candidate %d: %s, mean distortion %.5f of the diameter%s", refined_count,
          probe_ok || built == Built::kTooDistorted ? "refined"
-         : built == Built::kDuplicate              ? "a copy after the probe"
+         : built == Built::kDuplicate || built == Built::kEarlyCopy ? "a copy after the probe"
                                                    : "rejected by the probe",
          s.distortion_mean / result.diameter, measured);
     // A map that keeps a patch of the surface in place is piecewise, no isometry (SHREC'07
@@ -766,7 +775,10 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
     if (fallback_candidate) fallback_candidates.emplace_back(refined_count, s);
     if (!probe_ok || unfit || s.distortion_mean > cap || !far_from_found) {
       if (built == Built::kTooDistorted) above_cap.push_back(rejected.size());
-      rejected.push_back(std::move(s));
+      // An early copy's images are two steps from its coarse map, short of the map it copies,
+      // and coarse maps near them are left to the copy tests (kept as rejected, they were
+      // refused unnumbered while the next ones were probed: TOSCA dog0 13 -> 24 candidates).
+      if (built != Built::kEarlyCopy) rejected.push_back(std::move(s));
       return false;
     }
     return true;
