@@ -259,6 +259,28 @@ TEST(Space, CliExploresACoarseMeshOnASubdividedCopy) {
   fs::remove_all(dir);
 }
 
+// With no detect report, space detects as `isosym detect` does by default: the cube's 48
+// symmetries, where the search alone stops at max_symmetries (32).
+TEST(Space, CliOwnDetectionFindsTheWholeGroupOfTheCube) {
+  const std::string cli = ISOSYM_CLI_PATH;
+  if (cli.empty()) GTEST_SKIP() << "CLI not built";
+  const fs::path dir = fs::temp_directory_path() / "isosym_space_cube_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string mesh = (dir / "cube.off").string();
+  write_text_file(mesh,
+                  "OFF\n8 12 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n"
+                  "3 0 2 1\n3 0 3 2\n3 4 5 6\n3 4 6 7\n3 0 1 5\n3 0 5 4\n"
+                  "3 1 2 6\n3 1 6 5\n3 2 3 7\n3 2 7 6\n3 3 0 4\n3 3 4 7\n");
+  const std::string cmd = cli + " space " + mesh + " --out " + dir.string() + " -q > " + (dir / "out.json").string() +
+                          " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir / "out.json");
+  const nlohmann::json space = nlohmann::json::parse(slurp(dir / "space.json"));
+  EXPECT_EQ(space["known_symmetries"]["count"], 48);
+  EXPECT_EQ(space["symmetry_clusters"], 48);
+  fs::remove_all(dir);
+}
+
 TEST(Report, Base64MatchesRfc4648) {
   EXPECT_EQ(base64_encode("", 0), "");
   EXPECT_EQ(base64_encode("f", 1), "Zg==");

@@ -3,6 +3,7 @@
 // written as space.json and space.csv.
 #include "cli_common.hpp"
 #include "cmd_space.hpp"
+#include "isosym/baselines.hpp"
 #include "isosym/space.hpp"
 #include "isosym/symmetry.hpp"
 
@@ -63,9 +64,15 @@ nlohmann::json run_space(const TriMesh& mesh, const std::string& mesh_path, cons
                      mesh.num_vertices(), maps, names)) {
     maps.clear();
     names.clear();
-    known_from = "detect_symmetries (default options)";
+    // The maps `isosym detect` finds by default: its spectral polish completes a group that the
+    // search alone caps at max_symmetries (the cube: 48 maps, not 32).
+    known_from = "detect_symmetries_with(\"isosym\") (default options)";
     ProgressBar bar(run.quiet);
-    const SymmetryResult r = detect_symmetries(work, {}, bar.callback());
+    MethodOptions mo;  // space's own copy thresholds, so that 0 turns a copy off here too
+    mo.simplify_above = run.simplify_above;
+    mo.simplified_vertices = run.simplified_vertices;
+    mo.subdivide_below = run.subdivide_below;
+    const SymmetryResult r = detect_symmetries_with("isosym", work, mo, bar.callback());
     bar.finish();
     for (const auto& s : r.symmetries) {
       maps.push_back(s.map);
