@@ -67,6 +67,7 @@ void set_symmetry_options(SymmetryOptions& o, const py::dict& options) {
       {"isolated_image_jump", &SymmetryOptions::isolated_image_jump},
       {"probe_factor", &SymmetryOptions::probe_factor},
       {"probe_early_factor", &SymmetryOptions::probe_early_factor},
+      {"probe_refine_factor", &SymmetryOptions::probe_refine_factor},
       {"max_refined", &SymmetryOptions::max_refined},
       {"max_completion_refined", &SymmetryOptions::max_completion_refined},
       {"max_rejections", &SymmetryOptions::max_rejections},

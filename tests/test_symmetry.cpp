@@ -659,6 +659,39 @@ TEST(SymmetryRealData, ProbesOfCopiesStopEarly) {
   EXPECT_LT(maps_cached(with.log), 0.97 * maps_cached(without.log));
 }
 
+// TOSCA david1's reflection is its candidate 9; after it, two candidates are 1.3-1.35 times
+// accept_cap after the probe. With a map under the cap found, no fallback can be taken, so they
+// are measured as they are instead of refined on to 1.3 times the cap; the candidates under the
+// cap and the map found stay the same.
+TEST(SymmetryRealData, ProbesFarAboveTheCapAreNotRefinedOnceAMapIsFound) {
+  const std::string path = tosca("david1");
+  ISOSYM_REQUIRE_SHARED(path);
+  SymmetryOptions refined;
+  refined.probe_refine_factor = 0;
+  const TriMesh mesh = read_mesh(path);
+  const LoggedDetection with = detect_logged(mesh), without = detect_logged(mesh, refined);
+  const std::string unrefined = "measured as it is";
+  EXPECT_GE(count(with.log, unrefined), 2u) << with.log;
+  EXPECT_EQ(count(without.log, unrefined), 0u);
+  const auto under_cap = [](const std::string& log) {
+    std::vector<RefinedCandidate> out;
+    for (const RefinedCandidate& c : refined_candidates_in(log))
+      if (c.rest.rfind("above the cap", 0) != 0) out.push_back(c);
+    return out;
+  };
+  const std::vector<RefinedCandidate> a = under_cap(with.log), b = under_cap(without.log);
+  ASSERT_EQ(a.size(), b.size()) << with.log << without.log;
+  ASSERT_GE(a.size(), 1u);
+  for (size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].number, b[k].number);
+    EXPECT_EQ(a[k].distortion, b[k].distortion);
+  }
+  expect_same_reflection(with, without);
+  std::printf("david1: %lu vertex distance maps measuring unrefined, %lu refining\n", maps_cached(with.log),
+              maps_cached(without.log));
+  EXPECT_LT(maps_cached(with.log), 0.97 * maps_cached(without.log));
+}
+
 // SHREC'07 human 9 is far from isometric at the arms (its arm landmarks' distortion under the
 // left-right swap is 0.027 of the diameter). Its least distorted refined maps (0.011) swap the
 // legs and keep the rest of the body in place: piecewise, no isometry, and until the

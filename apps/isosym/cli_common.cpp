@@ -394,6 +394,11 @@ void add_symmetry_options(CLI::App& cmd, SymmetryOptions& options) {
   cmd.add_option("--probe-early-copies", options.probe_early_copies,
                  "At that step, a candidate already a copy of a map found (as after the whole probe) is dropped too")
       ->capture_default_str();
+  cmd.add_option("--probe-refine-factor", options.probe_refine_factor,
+                 "While no fallback can be taken, a candidate above this many times --accept-cap after the probe "
+                 "is measured unrefined (0: always refined)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd.add_option("--gmds-settle-iterations", options.gmds_settle_iterations,
                  "Further GMDS steps (over-relaxed, until the stress settles) for each kept symmetry (0: none)")
       ->check(CLI::NonNegativeNumber)

@@ -274,6 +274,7 @@ void add_detect_commands(CLI::App& app) {
         {"probe_early_iterations", opts->probe_early_iterations},
         {"probe_early_factor", opts->probe_early_factor},
         {"probe_early_copies", opts->probe_early_copies},
+        {"probe_refine_factor", opts->probe_refine_factor},
         {"gmds_settle_iterations", opts->gmds_settle_iterations},
         {"gmds_settle_tolerance", opts->gmds_settle_tolerance},
         {"gmds_settle_step_scale", opts->gmds_settle_step_scale},

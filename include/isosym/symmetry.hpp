@@ -141,6 +141,12 @@ struct SymmetryOptions {
   /// went on to be refined. The same maps on all 31; 51726 -> 50892 distance maps (cat1 2550
   /// -> 2390, dog1 1883 -> 1514).
   bool probe_early_copies = true;
+  /// While no fallback can be taken (a map under accept_cap found, or in the completion), a
+  /// candidate above probe_refine_factor × accept_cap after the probe is measured as it is,
+  /// not refined further: it would end above the cap. Over the 31 dataset shapes every
+  /// candidate that ended under the cap was at most 1.07 × accept_cap after the probe, while
+  /// those that ended above it reached 1.49 (<= 0: always refined).
+  double probe_refine_factor = 1.2;
   int max_refined = 32;        ///< at most this many candidates of the search go through GMDS
   /// Compositions refined by completion, a budget of their own: the search can spend all of
   /// max_refined on one shape's many copies and near-copies (cone3: 32 before completion ran,

@@ -282,7 +282,7 @@ bool measure_refined(Context& c, const std::vector<SurfacePoint>& images, Symmet
 // distortion. A refined map above `dense_above` gets no dense map (nothing would read it).
 Built build_symmetry(Context& c, const std::vector<int>& image_vertices, double reject_above,
                      const std::function<bool(const std::vector<SurfacePoint>&)>& is_duplicate,
-                     double dense_above, Symmetry& s) {
+                     double dense_above, double refine_above, Symmetry& s) {
   std::vector<SurfacePoint> images;
   for (int v : image_vertices) images.push_back(vertex_point(c.mesh, v));
   // Stress weights exp(-(d_ij / σ)²): long-range pairs change most under the non-isometric
@@ -329,6 +329,11 @@ Built build_symmetry(Context& c, const std::vector<int>& image_vertices, double 
       return probe_distortion > reject_above ? Built::kRejectedByProbe : Built::kDuplicate;
     }
     go.max_iterations = c.options.gmds_iterations - go.max_iterations;
+    if (probe_distortion > refine_above) {
+      logf(c.options.log, "  probe: above the refinement's limit (%.5f of the diameter): measured as it is",
+           refine_above / c.diameter);
+      go.max_iterations = 0;
+    }
     if (go.max_iterations > 0) images = refine_gmds(c.cache, c.fps.D, images, W, go).images;
   }
   return measure_refined(c, images, s, dense_above) ? Built::kRefined : Built::kTooDistorted;
@@ -743,7 +748,10 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
            "not probed", refined_count, options.near_copy_radius_factor, options.above_cap_near_copy_agreement);
       return false;
     }
-    const Built built = build_symmetry(c, imgs, options.probe_factor * cap, is_duplicate, cap, s);
+    const double refine_above = fallback_open || options.probe_refine_factor <= 0
+                                    ? std::numeric_limits<double>::infinity()
+                                    : options.probe_refine_factor * cap;
+    const Built built = build_symmetry(c, imgs, options.probe_factor * cap, is_duplicate, cap, refine_above, s);
     const bool probe_ok = built == Built::kRefined;
     const std::vector<int> refined = vertices_of(s.sample_images);
     const bool far_from_found = !near_any(refined, syms, result.delta) && !near_any(refined, pool, 0.25 * result.delta);
