@@ -146,16 +146,46 @@ std::vector<RefinedCandidate> refined_candidates_in(const std::string& log,
   return out;
 }
 
-// Both searches refined the same candidates (by number) to the same distortions, and found the
-// same one map.
-void expect_same_refined_candidates(const LoggedDetection& with, const LoggedDetection& without) {
-  const std::vector<RefinedCandidate> a = refined_candidates_in(with.log), b = refined_candidates_in(without.log);
+// Both searches refined the same candidates (by number; with `under_cap_only`, those not
+// above the cap) to the same distortions, and found the same one map.
+void expect_same_refined_candidates(const LoggedDetection& with, const LoggedDetection& without,
+                                    bool under_cap_only = false) {
+  const auto refined = [under_cap_only](const std::string& log) {
+    std::vector<RefinedCandidate> out;
+    for (const RefinedCandidate& c : refined_candidates_in(log))
+      if (!under_cap_only || c.rest.rfind("above the cap", 0) != 0) out.push_back(c);
+    return out;
+  };
+  const std::vector<RefinedCandidate> a = refined(with.log), b = refined(without.log);
   ASSERT_EQ(a.size(), b.size()) << with.log << without.log;
+  ASSERT_GE(a.size(), 1u);
   for (size_t k = 0; k < a.size(); ++k) {
     EXPECT_EQ(a[k].number, b[k].number);
     EXPECT_EQ(a[k].distortion, b[k].distortion);
   }
   expect_same_reflection(with, without);
+}
+
+// Detections of the mesh at `path` by default and with a rule off (`rule_off`): the rule's log
+// line (`marker`) occurs at least `at_least` times with it and never without.
+struct RuleRuns {
+  LoggedDetection with, without;
+};
+RuleRuns detect_with_and_without(const std::string& path, const SymmetryOptions& rule_off, const std::string& marker,
+                                 size_t at_least) {
+  const TriMesh mesh = read_mesh(path);
+  RuleRuns r{detect_logged(mesh), detect_logged(mesh, rule_off)};
+  EXPECT_GE(count(r.with.log, marker), at_least) << r.with.log;
+  EXPECT_EQ(count(r.without.log, marker), 0u);
+  return r;
+}
+
+// The rule saved vertex distance maps: fewer than `ratio` times as many as without it.
+void expect_fewer_maps(const std::string& path, const RuleRuns& r, double ratio) {
+  const unsigned long with = maps_cached(r.with.log), without = maps_cached(r.without.log);
+  const std::string name = path.substr(path.find_last_of('/') + 1);
+  std::printf("%s: %lu vertex distance maps with the rule, %lu without\n", name.c_str(), with, without);
+  EXPECT_LT(with, ratio * without);
 }
 
 }  // namespace
@@ -627,16 +657,10 @@ TEST(SymmetryRealData, ProbesFarOverTheLimitStopEarly) {
   ISOSYM_REQUIRE_SHARED(path);
   SymmetryOptions full_probes;
   full_probes.probe_early_iterations = 0;
-  const TriMesh mesh = read_mesh(path);
-  const LoggedDetection with = detect_logged(mesh), without = detect_logged(mesh, full_probes);
-  const std::string stopped = "times the limit: stopped";
-  EXPECT_GE(count(with.log, stopped), 3u) << with.log;
-  EXPECT_EQ(count(without.log, stopped), 0u);
-  EXPECT_LE(count(with.log, "rejected by the probe"), count(without.log, "rejected by the probe"));
-  expect_same_refined_candidates(with, without);
-  std::printf("cat2: %lu vertex distance maps with early stops, %lu without\n", maps_cached(with.log),
-              maps_cached(without.log));
-  EXPECT_LT(maps_cached(with.log), 0.9 * maps_cached(without.log));
+  const RuleRuns r = detect_with_and_without(path, full_probes, "times the limit: stopped", 3);
+  EXPECT_LE(count(r.with.log, "rejected by the probe"), count(r.without.log, "rejected by the probe"));
+  expect_same_refined_candidates(r.with, r.without);
+  expect_fewer_maps(path, r, 0.9);
 }
 
 // TOSCA cat1's coarse maps 3-9 are copies of its reflection (candidate 1), and after two of the
@@ -647,16 +671,10 @@ TEST(SymmetryRealData, ProbesOfCopiesStopEarly) {
   ISOSYM_REQUIRE_SHARED(path);
   SymmetryOptions full_probes;
   full_probes.probe_early_copies = false;
-  const TriMesh mesh = read_mesh(path);
-  const LoggedDetection with = detect_logged(mesh), without = detect_logged(mesh, full_probes);
-  const std::string stopped = "GMDS steps, a copy: stopped";
-  EXPECT_GE(count(with.log, stopped), 5u) << with.log;
-  EXPECT_EQ(count(without.log, stopped), 0u);
-  EXPECT_EQ(count(with.log, "a copy after the probe"), count(without.log, "a copy after the probe"));
-  expect_same_refined_candidates(with, without);
-  std::printf("cat1: %lu vertex distance maps with early copies, %lu without\n", maps_cached(with.log),
-              maps_cached(without.log));
-  EXPECT_LT(maps_cached(with.log), 0.97 * maps_cached(without.log));
+  const RuleRuns r = detect_with_and_without(path, full_probes, "GMDS steps, a copy: stopped", 5);
+  EXPECT_EQ(count(r.with.log, "a copy after the probe"), count(r.without.log, "a copy after the probe"));
+  expect_same_refined_candidates(r.with, r.without);
+  expect_fewer_maps(path, r, 0.97);
 }
 
 // TOSCA david1's reflection is its candidate 9; after it, two candidates are 1.3-1.35 times
@@ -668,28 +686,9 @@ TEST(SymmetryRealData, ProbesFarAboveTheCapAreNotRefinedOnceAMapIsFound) {
   ISOSYM_REQUIRE_SHARED(path);
   SymmetryOptions refined;
   refined.probe_refine_factor = 0;
-  const TriMesh mesh = read_mesh(path);
-  const LoggedDetection with = detect_logged(mesh), without = detect_logged(mesh, refined);
-  const std::string unrefined = "measured as it is";
-  EXPECT_GE(count(with.log, unrefined), 2u) << with.log;
-  EXPECT_EQ(count(without.log, unrefined), 0u);
-  const auto under_cap = [](const std::string& log) {
-    std::vector<RefinedCandidate> out;
-    for (const RefinedCandidate& c : refined_candidates_in(log))
-      if (c.rest.rfind("above the cap", 0) != 0) out.push_back(c);
-    return out;
-  };
-  const std::vector<RefinedCandidate> a = under_cap(with.log), b = under_cap(without.log);
-  ASSERT_EQ(a.size(), b.size()) << with.log << without.log;
-  ASSERT_GE(a.size(), 1u);
-  for (size_t k = 0; k < a.size(); ++k) {
-    EXPECT_EQ(a[k].number, b[k].number);
-    EXPECT_EQ(a[k].distortion, b[k].distortion);
-  }
-  expect_same_reflection(with, without);
-  std::printf("david1: %lu vertex distance maps measuring unrefined, %lu refining\n", maps_cached(with.log),
-              maps_cached(without.log));
-  EXPECT_LT(maps_cached(with.log), 0.97 * maps_cached(without.log));
+  const RuleRuns r = detect_with_and_without(path, refined, "measured as it is", 2);
+  expect_same_refined_candidates(r.with, r.without, true);
+  expect_fewer_maps(path, r, 0.97);
 }
 
 // SHREC'07 human 9 is far from isometric at the arms (its arm landmarks' distortion under the
