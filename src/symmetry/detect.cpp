@@ -279,7 +279,8 @@ bool measure_refined(Context& c, const std::vector<SurfacePoint>& images, Symmet
 // probe comes first: a candidate whose distortion stays above `reject_above` after it, or
 // that `is_duplicate` recognises as a map already found, is dropped before the full
 // refinement and the dense map are paid for; `s` then holds the probe's images and mean
-// distortion. A refined map above `dense_above` gets no dense map (nothing would read it).
+// distortion. A probed map above `refine_above` is measured as it is, without the remaining
+// GMDS steps. A refined map above `dense_above` gets no dense map (nothing would read it).
 Built build_symmetry(Context& c, const std::vector<int>& image_vertices, double reject_above,
                      const std::function<bool(const std::vector<SurfacePoint>&)>& is_duplicate,
                      double dense_above, double refine_above, Symmetry& s) {
@@ -765,9 +766,9 @@ SymmetryResult detect_at_one_epsilon(const TriMesh& mesh, PreparedShape& prepare
       std::snprintf(measured, sizeof measured, ", above the cap (%s)",
                     fallback_candidate ? "a fallback candidate, dense map deferred" : "no dense map");
     logf(options.log, "candidate %d: %s, mean distortion %.5f of the diameter%s", refined_count,
-         probe_ok || built == Built::kTooDistorted ? "refined"
+         probe_ok || built == Built::kTooDistorted                  ? "refined"
          : built == Built::kDuplicate || built == Built::kEarlyCopy ? "a copy after the probe"
-                                                   : "rejected by the probe",
+                                                                    : "rejected by the probe",
          s.distortion_mean / result.diameter, measured);
     // A map that keeps a patch of the surface in place is piecewise, no isometry (SHREC'07
     // human 9: its legs swapped, the rest kept, 0.011 of the diameter, under the cap).
