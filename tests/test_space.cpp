@@ -233,6 +233,19 @@ TEST(Space, CliReadsADetectReportAndWritesJsonCsvAndPage) {
   fs::remove_all(dir);
 }
 
+// `isosym space DIR/file --out DIR -q EXTRA`, with `mesh_text` written to DIR/file: expects
+// exit 0 and returns DIR/space.json.
+nlohmann::json run_space_cli(const std::string& cli, const fs::path& dir, const std::string& file,
+                             const std::string& mesh_text, const std::string& extra = "") {
+  const std::string mesh = (dir / file).string();
+  fs::create_directories(dir);
+  write_text_file(mesh, mesh_text);
+  const std::string cmd =
+      cli + " space " + mesh + " --out " + dir.string() + " -q " + extra + " > " + (dir / "out.json").string() + " 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << slurp(dir / "out.json");
+  return nlohmann::json::parse(slurp(dir / "space.json"));
+}
+
 // A coarse mesh is explored on a subdivided copy: the 4-vertex tetrahedron with one corner's
 // three edges alike shows the six elements of D3 as clusters (one, the identity, on itself).
 TEST(Space, CliExploresACoarseMeshOnASubdividedCopy) {
@@ -240,20 +253,11 @@ TEST(Space, CliExploresACoarseMeshOnASubdividedCopy) {
   if (cli.empty()) GTEST_SKIP() << "CLI not built";
   const fs::path dir = fs::temp_directory_path() / "isosym_space_coarse_test";
   fs::remove_all(dir);
-  fs::create_directories(dir);
-  const std::string mesh = (dir / "tet.off").string();
-  write_text_file(mesh, test::kTetrahedronOff);
-  const auto space = [&](const std::string& extra) {
-    const std::string cmd = cli + " space " + mesh + " --out " + dir.string() + " -q " + extra + " > " +
-                            (dir / "out.json").string() + " 2>&1";
-    EXPECT_EQ(std::system(cmd.c_str()), 0) << slurp(dir / "out.json");
-    return nlohmann::json::parse(slurp(dir / "space.json"));
-  };
-  const nlohmann::json on_copy = space("");
+  const nlohmann::json on_copy = run_space_cli(cli, dir, "tet.off", test::kTetrahedronOff);
   EXPECT_GE(on_copy["parameters"]["detected_on_vertices"].get<int>(), 500);
   EXPECT_EQ(on_copy["known_symmetries"]["count"], 6);
   EXPECT_EQ(on_copy["symmetry_clusters"], 6);
-  const nlohmann::json itself = space("--subdivide-below 0");
+  const nlohmann::json itself = run_space_cli(cli, dir, "tet.off", test::kTetrahedronOff, "--subdivide-below 0");
   EXPECT_EQ(itself["parameters"]["detected_on_vertices"], 0);
   EXPECT_EQ(itself["known_symmetries"]["count"], 1);
   fs::remove_all(dir);
@@ -266,16 +270,11 @@ TEST(Space, CliOwnDetectionFindsTheWholeGroupOfTheCube) {
   if (cli.empty()) GTEST_SKIP() << "CLI not built";
   const fs::path dir = fs::temp_directory_path() / "isosym_space_cube_test";
   fs::remove_all(dir);
-  fs::create_directories(dir);
-  const std::string mesh = (dir / "cube.off").string();
-  write_text_file(mesh,
-                  "OFF\n8 12 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n"
-                  "3 0 2 1\n3 0 3 2\n3 4 5 6\n3 4 6 7\n3 0 1 5\n3 0 5 4\n"
-                  "3 1 2 6\n3 1 6 5\n3 2 3 7\n3 2 7 6\n3 3 0 4\n3 3 4 7\n");
-  const std::string cmd = cli + " space " + mesh + " --out " + dir.string() + " -q > " + (dir / "out.json").string() +
-                          " 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir / "out.json");
-  const nlohmann::json space = nlohmann::json::parse(slurp(dir / "space.json"));
+  const nlohmann::json space =
+      run_space_cli(cli, dir, "cube.off",
+                    "OFF\n8 12 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n"
+                    "3 0 2 1\n3 0 3 2\n3 4 5 6\n3 4 6 7\n3 0 1 5\n3 0 5 4\n"
+                    "3 1 2 6\n3 1 6 5\n3 2 3 7\n3 2 7 6\n3 3 0 4\n3 3 4 7\n");
   EXPECT_EQ(space["known_symmetries"]["count"], 48);
   EXPECT_EQ(space["symmetry_clusters"], 48);
   fs::remove_all(dir);
